@@ -1,0 +1,74 @@
+# ravac - plain make. `make` builds everything into build/, `make test` runs every check.
+CC      ?= cc
+CXX     ?= c++
+CLANG   ?= clang
+CLANGXX ?= clang++
+WARN     = -Wall -Wextra -Wpedantic -Werror
+CFLAGS  ?= -O2 -g
+CXXFLAGS?= -O2 -g
+SAN      = -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+B        = build
+HEADER   = ravac.h
+
+TEST_SRC = tests/test_main.cpp tests/test_util.cpp tests/test_shape.cpp \
+           tests/test_geodesic.cpp tests/test_assign.cpp
+TEST_HDR = tests/test_util.h
+
+PROGRAMS = $(B)/ravac-tests $(B)/ravac-geodesic $(B)/minimal $(B)/ravac-bench-geodesic
+
+.PHONY: all test sanitize check-compile clean
+all: $(PROGRAMS)
+
+$(B):
+	@mkdir -p $(B)
+
+# the one translation unit with the implementation, as C99
+$(B)/ravac.o: ravac.c $(HEADER) | $(B)
+	$(CC) -std=c99 $(WARN) $(CFLAGS) -I. -c ravac.c -o $@
+
+$(B)/ravac-asan.o: ravac.c $(HEADER) | $(B)
+	$(CC) -std=c99 $(WARN) -O1 -g $(SAN) -I. -c ravac.c -o $@
+
+$(B)/ravac-tests: $(TEST_SRC) $(TEST_HDR) $(B)/ravac.o
+	$(CXX) -std=c++17 $(WARN) $(CXXFLAGS) -I. $(TEST_SRC) $(B)/ravac.o -o $@
+
+$(B)/ravac-tests-asan: $(TEST_SRC) $(TEST_HDR) $(B)/ravac-asan.o
+	$(CXX) -std=c++17 $(WARN) -O1 -g $(SAN) -I. $(TEST_SRC) $(B)/ravac-asan.o -o $@
+
+$(B)/ravac-geodesic: examples/ravac_geodesic.c examples/mesh_io.h $(B)/ravac.o
+	$(CC) -std=c99 $(WARN) $(CFLAGS) -I. examples/ravac_geodesic.c $(B)/ravac.o -lm -o $@
+
+$(B)/minimal: examples/minimal.c $(B)/ravac.o
+	$(CC) -std=c99 $(WARN) $(CFLAGS) -I. examples/minimal.c $(B)/ravac.o -lm -o $@
+
+$(B)/ravac-bench-geodesic: examples/bench_geodesic.cpp examples/mesh_io.h $(B)/ravac.o
+	$(CXX) -std=c++17 $(WARN) -O2 -g -I. examples/bench_geodesic.cpp $(B)/ravac.o -o $@
+
+# The header as C99/C11 and C++11/C++17 under gcc and clang, once with RAVAC_STATIC,
+# once declarations only.
+check-compile: | $(B)
+	@set -e; for cc in "$(CC)" "$(CLANG)"; do for std in c99 c11; do \
+	  echo "compile $$cc -std=$$std"; \
+	  $$cc -std=$$std $(WARN) -I. -c ravac.c -o $(B)/check.o; done; done; \
+	for cxx in "$(CXX)" "$(CLANGXX)"; do for std in c++11 c++17; do \
+	  echo "compile $$cxx -std=$$std"; \
+	  $$cxx -x c++ -std=$$std $(WARN) -I. -c ravac.c -o $(B)/check.o; \
+	  $$cxx -x c++ -std=$$std $(WARN) -I. -c tests/check_declarations.cpp -o $(B)/check.o; done; done; \
+	echo "compile RAVAC_STATIC"; \
+	$(CC) -std=c99 $(WARN) -I. tests/check_static.c -lm -o $(B)/check-static && $(B)/check-static; \
+	rm -f $(B)/check.o
+
+sanitize: $(B)/ravac-tests-asan
+	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 $(B)/ravac-tests-asan
+
+# Every check; the last line is "N passed, N failed" for CI.
+test: all $(B)/ravac-tests-asan
+	@sh tests/run_checks.sh \
+	  "compile matrix (gcc, clang; C99, C11, C++11, C++17; RAVAC_STATIC)=$(MAKE) --no-print-directory check-compile" \
+	  "doctest suite=$(B)/ravac-tests" \
+	  "doctest suite under ASan+UBSan=$(MAKE) --no-print-directory sanitize" \
+	  "minimal example=$(B)/minimal" \
+	  "main job=$(B)/ravac-geodesic examples/data/blob.obj"
+
+clean:
+	rm -rf $(B)

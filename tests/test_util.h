@@ -1,0 +1,69 @@
+/* Shared helpers of the ravac test suites: meshes (made here or read from ../shared/data),
+   a counting allocator that can fail the n-th allocation, small geometry. */
+#ifndef RAVAC_TEST_UTIL_H
+#define RAVAC_TEST_UTIL_H
+
+#include "ravac.h"
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+struct TestMesh {
+    std::vector<float> positions; /* xyz */
+    std::vector<uint32_t> indices;
+    size_t vertex_count() const { return positions.size() / 3; }
+    size_t triangle_count() const { return indices.size() / 3; }
+    ravac_mesh_desc desc() const;
+};
+
+/* ../shared/data relative to the project root (tests run from the root or from build/);
+   empty when the corpus is not there. */
+std::string corpus_dir();
+/* Reads an OBJ of the corpus (path relative to the corpus dir) with tinyobjloader. */
+bool load_obj(const std::string &path, TestMesh &out);
+/* Prints once per name that a corpus test was skipped. */
+void report_skip(const char *what);
+
+/* A jittered grid of nx x ny vertices over [0,1]^2 (z = 0) with random diagonals. */
+TestMesh make_plane(int nx, int ny, unsigned seed, float jitter = 0.35f);
+/* A cylinder of radius r and height h: n_around x n_up jittered vertices, random diagonals. */
+TestMesh make_cylinder(int n_around, int n_up, float r, float h, unsigned seed);
+/* A unit sphere: icosahedron subdivided `levels` times, jittered tangentially. */
+TestMesh make_sphere(int levels, unsigned seed, float jitter = 0.3f);
+/* Appends b to a (a second component). */
+void append_mesh(TestMesh &a, const TestMesh &b, float dx);
+
+/* A deterministic pseudo-random generator for tests (xorshift). */
+struct Rng {
+    uint64_t s;
+    explicit Rng(uint64_t seed) : s(seed * 2654435761u + 88172645463325252ull) {}
+    uint64_t next() { s ^= s << 13; s ^= s >> 7; s ^= s << 17; return s; }
+    double uniform() { return (double)(next() >> 11) * (1.0 / 9007199254740992.0); }
+    int below(int n) { return (int)(next() % (uint64_t)n); }
+};
+
+/* An allocator that counts live blocks and fails the fail_at-th allocation (1-based;
+   0 never fails). */
+struct CountingAllocator {
+    long live = 0;
+    long calls = 0;
+    long fail_at = 0;
+    size_t peak_bytes = 0, bytes = 0;
+    ravac_allocator get();
+};
+
+struct ShapeHolder {
+    ravac_shape *shape = nullptr;
+    ShapeHolder() = default;
+    explicit ShapeHolder(ravac_shape *s) : shape(s) {}
+    ~ShapeHolder() { ravac_shape_destroy(shape); }
+    ShapeHolder(const ShapeHolder &) = delete;
+    ShapeHolder &operator=(const ShapeHolder &) = delete;
+};
+
+ravac_shape *create_shape(const TestMesh &mesh, const ravac_shape_options *options = nullptr,
+                          ravac_status *status = nullptr);
+
+#endif
