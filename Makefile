@@ -11,10 +11,11 @@ B        = build
 HEADER   = ravac.h
 
 TEST_SRC = tests/test_main.cpp tests/test_util.cpp tests/test_shape.cpp \
-           tests/test_geodesic.cpp tests/test_assign.cpp
-TEST_HDR = tests/test_util.h
+           tests/test_geodesic.cpp tests/test_assign.cpp tests/test_sample.cpp \
+           tests/test_mesh_io.cpp
+TEST_HDR = tests/test_util.h examples/mesh_io.h
 
-PROGRAMS = $(B)/ravac-tests $(B)/ravac-geodesic $(B)/minimal $(B)/ravac-bench-geodesic
+PROGRAMS = $(B)/ravac-tests $(B)/minimal $(B)/ravac-bench $(B)/bench-geodesic $(B)/bench-assign
 
 .PHONY: all test sanitize check-compile clean
 all: $(PROGRAMS)
@@ -30,19 +31,23 @@ $(B)/ravac-asan.o: ravac.c $(HEADER) | $(B)
 	$(CC) -std=c99 $(WARN) -O1 -g $(SAN) -I. -c ravac.c -o $@
 
 $(B)/ravac-tests: $(TEST_SRC) $(TEST_HDR) $(B)/ravac.o
-	$(CXX) -std=c++17 $(WARN) $(CXXFLAGS) -I. $(TEST_SRC) $(B)/ravac.o -o $@
+	$(CXX) -std=c++17 $(WARN) $(CXXFLAGS) -I. -Iexamples $(TEST_SRC) $(B)/ravac.o -lpthread -o $@
 
 $(B)/ravac-tests-asan: $(TEST_SRC) $(TEST_HDR) $(B)/ravac-asan.o
-	$(CXX) -std=c++17 $(WARN) -O1 -g $(SAN) -I. $(TEST_SRC) $(B)/ravac-asan.o -o $@
-
-$(B)/ravac-geodesic: examples/ravac_geodesic.c examples/mesh_io.h $(B)/ravac.o
-	$(CC) -std=c99 $(WARN) $(CFLAGS) -I. examples/ravac_geodesic.c $(B)/ravac.o -lm -o $@
+	$(CXX) -std=c++17 $(WARN) -O1 -g $(SAN) -I. -Iexamples $(TEST_SRC) $(B)/ravac-asan.o -lpthread -o $@
 
 $(B)/minimal: examples/minimal.c $(B)/ravac.o
 	$(CC) -std=c99 $(WARN) $(CFLAGS) -I. examples/minimal.c $(B)/ravac.o -lm -o $@
 
-$(B)/ravac-bench-geodesic: examples/bench_geodesic.cpp examples/mesh_io.h $(B)/ravac.o
-	$(CXX) -std=c++17 $(WARN) -O2 -g -I. examples/bench_geodesic.cpp $(B)/ravac.o -o $@
+# benchmarks: programs, never tests
+$(B)/bench-geodesic: examples/bench_geodesic.cpp $(B)/ravac.o
+	$(CXX) -std=c++17 $(WARN) $(CXXFLAGS) -I. examples/bench_geodesic.cpp $(B)/ravac.o -o $@
+
+$(B)/bench-assign: examples/bench_assign.cpp $(B)/ravac.o
+	$(CXX) -std=c++17 $(WARN) $(CXXFLAGS) -I. examples/bench_assign.cpp $(B)/ravac.o -o $@
+
+$(B)/ravac-bench: examples/ravac_bench.cpp examples/mesh_io.h $(B)/ravac.o
+	$(CXX) -std=c++17 $(WARN) $(CXXFLAGS) -I. -Iexamples examples/ravac_bench.cpp $(B)/ravac.o -lpthread -o $@
 
 # The header as C99/C11 and C++11/C++17 under gcc and clang, once with RAVAC_STATIC,
 # once declarations only.
@@ -67,8 +72,7 @@ test: all $(B)/ravac-tests-asan
 	  "compile matrix (gcc, clang; C99, C11, C++11, C++17; RAVAC_STATIC)=$(MAKE) --no-print-directory check-compile" \
 	  "doctest suite=$(B)/ravac-tests" \
 	  "doctest suite under ASan+UBSan=$(MAKE) --no-print-directory sanitize" \
-	  "minimal example=$(B)/minimal" \
-	  "main job=$(B)/ravac-geodesic examples/data/blob.obj"
+	  "minimal example=$(B)/minimal"
 
 clean:
 	rm -rf $(B)

@@ -158,6 +158,16 @@ typedef enum ravac_geodesic_graph {
 #define RAVAC_DEFAULT_SAMPLING_SCALE 15.0f
 #define RAVAC_DEFAULT_SMOOTHING_ITERATIONS 3
 #define RAVAC_DEFAULT_BASE_VERTEX_COUNT 128
+#define RAVAC_DEFAULT_EXTREMUM_RADIUS 0.04f
+
+/* Which local minima of mu (points near a centre) become extremities. */
+typedef enum ravac_minima {
+    RAVAC_MINIMA_DEFAULT = 0, /* RAVAC_DEFAULT_MINIMA */
+    RAVAC_MINIMA_ALL = 1,     /* every minimum that survives the pruning (the paper) */
+    RAVAC_MINIMA_CENTRAL = 2, /* only the most central one of each component */
+    RAVAC_MINIMA_NONE = 3     /* tips only */
+} ravac_minima;
+#define RAVAC_DEFAULT_MINIMA RAVAC_MINIMA_CENTRAL
 
 /* Options of ravac_shape_create; zero-initialise, then set what you need. */
 typedef struct ravac_shape_options {
@@ -168,6 +178,10 @@ typedef struct ravac_shape_options {
     int base_vertex_count;     /* base vertices of the integral geodesic mu;
                                   0 = RAVAC_DEFAULT_BASE_VERTEX_COUNT */
     int geodesic_graph;        /* a ravac_geodesic_graph; 0 = RAVAC_GEODESIC_CHORDS */
+    float extremum_radius;     /* an extremum beats every vertex within this fraction of
+                                  g_max; 0 = RAVAC_DEFAULT_EXTREMUM_RADIUS, negative = the
+                                  1-ring only (the paper's literal reading) */
+    int minima;                /* a ravac_minima; 0 = RAVAC_DEFAULT_MINIMA */
     ravac_hooks hooks;
 } ravac_shape_options;
 
@@ -245,6 +259,32 @@ RAVAC_API ravac_status ravac_assign(const float *cost, size_t rows, size_t cols,
                                     const uint32_t *forced, size_t forced_count,
                                     const ravac_allocator *allocator, uint32_t *row_to_col,
                                     double *total_cost);
+
+/* A pair of corresponding vertices: source on the source shape, target on the target. */
+typedef struct ravac_pair {
+    uint32_t source;     /* vertex index on the source shape */
+    uint32_t target;     /* vertex index on the target shape */
+    float confidence;    /* in [0,1]; higher is surer */
+} ravac_pair;
+
+/* The paper's D_grd (eq. 6): the mean over pairs of the geodesic distance on the target
+   between pair.target and the ground-truth image truth[pair.source], divided by the
+   target's largest geodesic (ravac_shape_diameter). truth must have an entry for every
+   pair's source (RAVAC_NO_MATCH: no counterpart, the pair is skipped). A truth image in
+   another component than pair.target counts as an error of 1. *evaluated (may be NULL)
+   says how many pairs were used; with none, *mean_error is 0. INVALID_ARGUMENT for NULL
+   pointers or a target or truth index >= the target's vertex count. Each pair costs a
+   Dijkstra that stops at the answer, so it is fast when errors are small. */
+RAVAC_API ravac_status ravac_geodesic_error(const ravac_shape *target, const ravac_pair *pairs,
+                                            size_t pair_count, const uint32_t *truth,
+                                            double *mean_error, size_t *evaluated);
+
+/* As ravac_geodesic_error, and errors[i] (pair_count floats) gets pair i's normalised
+   error, NAN where the pair was skipped. */
+RAVAC_API ravac_status ravac_geodesic_errors(const ravac_shape *target, const ravac_pair *pairs,
+                                             size_t pair_count, const uint32_t *truth,
+                                             float *errors, double *mean_error,
+                                             size_t *evaluated);
 
 #ifdef __cplusplus
 }
@@ -392,6 +432,18 @@ static int ravac__progress(const ravac_hooks *hooks, float fraction, const char 
     return hooks->progress(fraction, stage, hooks->user) != 0;
 }
 
+/* body(i) for i in [0, count) through the hook, or a plain loop. */
+static void ravac__parallel_for(const ravac_hooks *hooks, size_t count,
+                                void (*body)(size_t, void *), void *context)
+{
+    size_t i;
+    if (hooks->parallel_for) {
+        hooks->parallel_for(count, body, context, hooks->user);
+        return;
+    }
+    for (i = 0; i < count; ++i) body(i, context);
+}
+
 static int ravac__finite(float x)
 {
     uint32_t bits;
@@ -424,6 +476,7 @@ typedef struct ravac__mesh {
     uint32_t *component;    /* vertex_count: component label, 0.. in order of lowest vertex */
     uint32_t component_count;
     uint32_t largest_component; /* by area */
+    uint32_t *seed;         /* component_count: a start vertex independent of numbering */
     ravac__graph graph;
 } ravac__mesh;
 
@@ -773,6 +826,43 @@ static ravac_status ravac__components(ravac__mesh *m, ravac__pool *pool, ravac__
     return RAVAC_OK;
 }
 
+/* The vertex of each component farthest (Euclidean) from the component's area-weighted
+   centroid, lowest index on ties: a start that depends on the geometry only, not on the
+   vertex numbering, a rigid motion or the scale. */
+static ravac_status ravac__component_seeds(ravac__mesh *m, ravac__pool *pool,
+                                           ravac__pool *scratch)
+{
+    uint32_t v, c, k, *seed = m->seed = RAVAC__ALLOC(pool, uint32_t, m->component_count);
+    double *sum = RAVAC__ALLOC(scratch, double, (size_t)m->component_count * 4);
+    float *far = RAVAC__ALLOC(scratch, float, m->component_count);
+    if (!seed || !sum || !far) return RAVAC_ERROR_OUT_OF_MEMORY;
+    for (c = 0; c < m->component_count * 4; ++c) sum[c] = 0.0;
+    for (v = 0; v < m->vertex_count; ++v) {
+        double a = m->vertex_areas[v];
+        c = m->component[v];
+        for (k = 0; k < 3; ++k) sum[4 * c + k] += a * m->positions[3 * (size_t)v + k];
+        sum[4 * c + 3] += a;
+    }
+    for (c = 0; c < m->component_count; ++c) {
+        far[c] = -1.0f;
+        seed[c] = RAVAC_NO_MATCH;
+    }
+    for (v = 0; v < m->vertex_count; ++v) {
+        float centre[3], d;
+        c = m->component[v];
+        for (k = 0; k < 3; ++k)
+            centre[k] = (float)(sum[4 * c + 3] > 0.0 ? sum[4 * c + k] / sum[4 * c + 3] : 0.0);
+        d = ravac__distance3(centre, m->positions + 3 * (size_t)v);
+        if (d > far[c]) {
+            far[c] = d;
+            seed[c] = v;
+        }
+    }
+    ravac__free(scratch, far);
+    ravac__free(scratch, sum);
+    return RAVAC_OK;
+}
+
 /* >>geodesic =========================================================================== */
 
 #define RAVAC__UNSEEN 0xFFFFFFFFu
@@ -859,10 +949,11 @@ static void ravac__relax(ravac__dijkstra *w, float *dist, uint32_t v, float d)
 
 /* Multi-source Dijkstra into dist (which must hold INFINITY at every vertex the run may
    reach, e.g. after ravac__dijkstra_clear). Vertices farther than radius stay INFINITY and
-   are never queued. Edges only, or edges and chords. */
+   are never queued. Edges only, or edges and chords. The run ends early once vertex stop
+   (RAVAC_NO_MATCH: none) is settled; dist[stop] is then exact, the rest tentative. */
 static void ravac__dijkstra_run(const ravac__graph *g, ravac__dijkstra *w, float *dist,
                                 const uint32_t *sources, size_t source_count, float radius,
-                                int edges_only)
+                                int edges_only, uint32_t stop)
 {
     size_t i;
     const uint32_t *offsets = g->offsets, *ends = edges_only ? g->edge_end : g->offsets + 1;
@@ -871,6 +962,7 @@ static void ravac__dijkstra_run(const ravac__graph *g, ravac__dijkstra *w, float
     while (w->size) {
         ravac__heap_item top = ravac__heap_pop(w);
         uint32_t j, end = ends[top.vertex];
+        if (top.vertex == stop) break;
         for (j = offsets[top.vertex]; j < end; ++j) {
             uint32_t v = g->targets[j];
             float d = top.key + g->weights[j];
@@ -889,6 +981,7 @@ static void ravac__dijkstra_clear(ravac__dijkstra *w, float *dist)
         if (dist) dist[w->touched[i]] = INFINITY;
     }
     w->touched_count = 0;
+    w->size = 0; /* an early stop leaves entries queued */
 }
 
 static void ravac__fill(float *a, size_t n, float value)
@@ -902,7 +995,7 @@ static void ravac__geodesic_field(const ravac__graph *g, ravac__dijkstra *w, flo
                                   const uint32_t *sources, size_t source_count, int edges_only)
 {
     ravac__fill(dist, g->vertex_count, INFINITY);
-    ravac__dijkstra_run(g, w, dist, sources, source_count, INFINITY, edges_only);
+    ravac__dijkstra_run(g, w, dist, sources, source_count, INFINITY, edges_only, RAVAC_NO_MATCH);
     ravac__dijkstra_clear(w, NULL);
 }
 
@@ -920,18 +1013,13 @@ static uint32_t ravac__farthest(const float *dist, uint32_t n, float *out_distan
     return best;
 }
 
-/* g_max: double sweeps (three) from the lowest vertex of the largest component. */
+/* g_max: double sweeps (three) from the seed of the largest component. */
 static float ravac__diameter(const ravac__mesh *m, ravac__dijkstra *w, float *dist,
                              int edges_only)
 {
-    uint32_t i, v = 0;
+    uint32_t v = m->seed[m->largest_component];
     float best = 0.0f, far;
     int sweep;
-    for (i = 0; i < m->vertex_count; ++i)
-        if (m->component[i] == m->largest_component) {
-            v = i;
-            break;
-        }
     for (sweep = 0; sweep < 3; ++sweep) {
         ravac__geodesic_field(&m->graph, w, dist, &v, 1, edges_only);
         v = ravac__farthest(dist, m->vertex_count, &far);
@@ -972,85 +1060,98 @@ typedef struct ravac__assign_pair {
 
 typedef struct ravac__sap {
     size_t rows, cols;      /* the oriented problem: rows <= cols */
-    const ravac__matrix *cost;
-    int transposed;
-    const unsigned char *row_free, *col_free; /* 0 for rows/cols taken by forced pairs */
-    double shift, big;
+    double *c;              /* rows x cols, shifted to >= 0; INFINITY where forbidden */
+    int dummies;            /* some entry is forbidden: rows may stay unmatched */
+    double big;
     double *u, *v, *shortest; /* v, shortest: cols + rows (real then dummy columns) */
-    size_t *path, *col4row, *row4col, *remaining;
-    unsigned char *row_seen;
+    size_t *path, *col4row, *row4col, *remaining, *dummy_remaining;
+    unsigned char *row_seen, *col_done;
 } ravac__sap;
 
 #define RAVAC__NONE ((size_t)-1)
 
-static double ravac__sap_cost(const ravac__sap *s, size_t i, size_t j)
+/* The closest of the columns list[0..n) (free columns win ties) into lowest and best. */
+static void ravac__sap_closest(const ravac__sap *s, const size_t *list, size_t n,
+                               double *lowest, size_t *best, size_t *best_list)
 {
-    float c;
-    if (j >= s->cols) return (j - s->cols == i) ? s->big : INFINITY;
-    c = s->transposed ? *ravac__at(s->cost, j, i) : *ravac__at(s->cost, i, j);
-    if (!s->col_free[j] || !ravac__finite(c)) return INFINITY;
-    return (double)c - s->shift;
+    size_t k;
+    for (k = 0; k < n; ++k) {
+        size_t j = list[k];
+        double d = s->shortest[j];
+        if (d < *lowest || (d == *lowest && d != INFINITY && s->row4col[j] == RAVAC__NONE)) {
+            *lowest = d;
+            *best = k;
+            *best_list = (size_t)(list == s->dummy_remaining);
+        }
+    }
 }
 
-/* One shortest augmenting path from free row start; returns 0 if none exists. */
-static int ravac__sap_augment(ravac__sap *s, size_t start)
+/* Relaxes the real columns still remaining from row i. */
+static void ravac__sap_scan(ravac__sap *s, size_t i, size_t nrem, double min_value)
 {
-    size_t ncols = s->cols, nrem = 0, k, i = start, sink = RAVAC__NONE, j;
+    const double *row = s->c + i * s->cols;
+    double base = min_value - s->u[i];
+    size_t k;
+    for (k = 0; k < nrem; ++k) {
+        size_t j = s->remaining[k];
+        double r = base + row[j] - s->v[j];
+        if (r < s->shortest[j]) {
+            s->path[j] = i;
+            s->shortest[j] = r;
+        }
+    }
+}
+
+/* One shortest augmenting path from free row start; returns 0 if none exists. Row i's
+   private dummy column (cols + i, cost BIG) joins the candidates when row i is scanned. */
+static int ravac__sap_augment(ravac__sap *s, size_t start, const unsigned char *col_free)
+{
+    size_t nrem = 0, ndum = 0, k, i = start, sink = RAVAC__NONE, j, ncols = s->cols;
     double min_value = 0.0;
-    for (j = 0; j < s->cols; ++j)
-        if (s->col_free[j]) {
+    for (j = 0; j < ncols; ++j)
+        if (col_free[j]) {
             s->remaining[nrem++] = j;
             s->shortest[j] = INFINITY;
         }
-    for (k = 0; k < s->rows; ++k) s->row_seen[k] = 0;
     while (sink == RAVAC__NONE) {
-        size_t best_k = RAVAC__NONE;
         double lowest = INFINITY;
+        size_t best = RAVAC__NONE, in_dummies = 0;
         s->row_seen[i] = 1;
-        /* the dummy column of row i becomes reachable */
-        s->remaining[nrem++] = ncols + i;
-        s->shortest[ncols + i] = INFINITY;
-        for (k = 0; k < nrem; ++k) {
-            double c, r;
-            j = s->remaining[k];
-            c = ravac__sap_cost(s, i, j);
-            if (c != INFINITY) {
-                r = min_value + c - s->u[i] - s->v[j];
-                if (r < s->shortest[j]) {
-                    s->path[j] = i;
-                    s->shortest[j] = r;
-                }
-            }
-            if (s->shortest[j] < lowest ||
-                (s->shortest[j] == lowest && lowest != INFINITY &&
-                 s->row4col[j] == RAVAC__NONE)) {
-                lowest = s->shortest[j];
-                best_k = k;
-            }
+        ravac__sap_scan(s, i, nrem, min_value);
+        if (s->dummies) {
+            j = ncols + i;
+            s->shortest[j] = min_value + s->big - s->u[i] - s->v[j];
+            s->path[j] = i;
+            s->dummy_remaining[ndum++] = j;
         }
-        if (best_k == RAVAC__NONE) return 0;
-        min_value = lowest;
-        j = s->remaining[best_k];
-        s->remaining[best_k] = s->remaining[--nrem];
+        ravac__sap_closest(s, s->remaining, nrem, &lowest, &best, &in_dummies);
+        ravac__sap_closest(s, s->dummy_remaining, ndum, &lowest, &best, &in_dummies);
+        if (best == RAVAC__NONE) return 0;
+        if (in_dummies) {
+            j = s->dummy_remaining[best];
+            s->dummy_remaining[best] = s->dummy_remaining[--ndum];
+        } else {
+            j = s->remaining[best];
+            s->remaining[best] = s->remaining[--nrem];
+        }
+        min_value = s->shortest[j];
+        s->col_done[j] = 1;
         if (s->row4col[j] == RAVAC__NONE) sink = j;
         else i = s->row4col[j];
     }
-    /* potentials: columns scanned are the ones no longer remaining with finite shortest */
+    /* potentials of the rows and columns of the search tree */
     s->u[start] += min_value;
     for (k = 0; k < s->rows; ++k)
-        if (s->row_seen[k] && k != start) s->u[k] += min_value - s->shortest[s->col4row[k]];
+        if (s->row_seen[k]) {
+            if (k != start) s->u[k] += min_value - s->shortest[s->col4row[k]];
+            s->row_seen[k] = 0;
+        }
     for (j = 0; j < ncols + s->rows; ++j)
-        s->remaining[j] = 0;
-    /* mark the scanned columns: every column on the tree except those still remaining
-       is the set {col4row[k] : row_seen[k], k != start} plus the sink */
-    for (k = 0; k < s->rows; ++k)
-        if (s->row_seen[k] && k != start) s->remaining[s->col4row[k]] = 1;
-    s->remaining[sink] = 1;
-    for (j = 0; j < ncols + s->rows; ++j)
-        if (s->remaining[j]) s->v[j] -= min_value - s->shortest[j];
-    /* augment */
-    j = sink;
-    for (;;) {
+        if (s->col_done[j]) {
+            s->v[j] -= min_value - s->shortest[j];
+            s->col_done[j] = 0;
+        }
+    for (j = sink;;) { /* augment */
         size_t r = s->path[j], previous = s->col4row[r];
         s->row4col[j] = r;
         s->col4row[r] = j;
@@ -1058,6 +1159,54 @@ static int ravac__sap_augment(ravac__sap *s, size_t start)
         j = previous;
     }
     return 1;
+}
+
+/* A feasible start: u[i] = the row minimum (so every reduced cost is >= 0), and a row whose
+   minimum column is still free takes it (a tight edge). Often most rows, leaving fewer and
+   shorter augmenting paths. */
+static void ravac__sap_greedy(ravac__sap *s, const unsigned char *row_free,
+                              const unsigned char *col_free)
+{
+    size_t i, j;
+    for (i = 0; i < s->rows; ++i) {
+        const double *row = s->c + i * s->cols;
+        size_t best = RAVAC__NONE;
+        if (!row_free[i]) continue;
+        for (j = 0; j < s->cols; ++j)
+            if (col_free[j] && row[j] != INFINITY && (best == RAVAC__NONE || row[j] < row[best]))
+                best = j;
+        if (best == RAVAC__NONE) continue;
+        s->u[i] = row[best];
+        if (s->row4col[best] == RAVAC__NONE) {
+            s->row4col[best] = i;
+            s->col4row[i] = best;
+        }
+    }
+}
+
+/* The oriented (rows <= cols), shifted cost matrix; INFINITY for forbidden entries and
+   for the columns of forced pairs. BIG exceeds any difference real pairs can make. */
+static void ravac__sap_costs(ravac__sap *s, const ravac__matrix *cost, int transposed,
+                             const unsigned char *col_free)
+{
+    size_t i, j;
+    double lo = INFINITY, hi = -INFINITY;
+    s->dummies = 0;
+    for (i = 0; i < s->rows; ++i)
+        for (j = 0; j < s->cols; ++j) {
+            float c = transposed ? *ravac__at(cost, j, i) : *ravac__at(cost, i, j);
+            if (!ravac__finite(c)) s->dummies = 1;
+            if (!col_free[j] || !ravac__finite(c)) {
+                s->c[i * s->cols + j] = INFINITY;
+                continue;
+            }
+            s->c[i * s->cols + j] = c;
+            if (c < lo) lo = c;
+            if (c > hi) hi = c;
+        }
+    if (lo == INFINITY) lo = hi = 0.0;
+    for (i = 0; i < s->rows * s->cols; ++i) s->c[i] -= lo;
+    s->big = ((double)s->rows + 1.0) * (hi - lo) * 2.0 + 1.0;
 }
 
 /* cost: rows x cols; forced: forced_count pairs with distinct rows and columns, each an
@@ -1070,58 +1219,49 @@ static ravac_status ravac__assign(const ravac__matrix *cost, const ravac__assign
 {
     ravac__pool scratch;
     ravac__sap s;
-    size_t i, j, nr = cost->rows, nc = cost->cols, all;
+    size_t i, j, nr = cost->rows, nc = cost->cols, all, cells;
+    int transposed = nr > nc;
     unsigned char *row_free, *col_free;
-    double lo = INFINITY, hi = -INFINITY, sum = 0.0;
+    double sum = 0.0;
     ravac_status status = RAVAC_ERROR_OUT_OF_MEMORY;
     ravac__pool_init(&scratch, &pool->allocator);
     memset(&s, 0, sizeof s);
     for (i = 0; i < nr; ++i) row_to_col[i] = RAVAC_NO_MATCH;
-    s.transposed = nr > nc;
-    s.rows = s.transposed ? nc : nr;
-    s.cols = s.transposed ? nr : nc;
-    s.cost = cost;
+    s.rows = transposed ? nc : nr;
+    s.cols = transposed ? nr : nc;
     all = s.cols + s.rows;
+    cells = s.rows * s.cols; /* no overflow: the caller's matrix has as many */
     row_free = RAVAC__ALLOC(&scratch, unsigned char, s.rows + 1);
     col_free = RAVAC__ALLOC(&scratch, unsigned char, s.cols + 1);
+    s.c = RAVAC__ALLOC(&scratch, double, cells + 1);
     s.u = RAVAC__ALLOC(&scratch, double, s.rows + 1);
     s.v = RAVAC__ALLOC(&scratch, double, all + 1);
     s.shortest = RAVAC__ALLOC(&scratch, double, all + 1);
     s.path = RAVAC__ALLOC(&scratch, size_t, all + 1);
     s.row4col = RAVAC__ALLOC(&scratch, size_t, all + 1);
     s.remaining = RAVAC__ALLOC(&scratch, size_t, all + 1);
+    s.dummy_remaining = RAVAC__ALLOC(&scratch, size_t, s.rows + 1);
     s.col4row = RAVAC__ALLOC(&scratch, size_t, s.rows + 1);
     s.row_seen = RAVAC__ALLOC(&scratch, unsigned char, s.rows + 1);
-    if (!row_free || !col_free || !s.u || !s.v || !s.shortest || !s.path || !s.row4col ||
-        !s.remaining || !s.col4row || !s.row_seen)
+    s.col_done = RAVAC__ALLOC(&scratch, unsigned char, all + 1);
+    if (!row_free || !col_free || !s.c || !s.u || !s.v || !s.shortest || !s.path ||
+        !s.row4col || !s.remaining || !s.dummy_remaining || !s.col4row || !s.row_seen || !s.col_done)
         goto done;
     memset(row_free, 1, s.rows + 1);
     memset(col_free, 1, s.cols + 1);
+    memset(s.row_seen, 0, s.rows + 1);
+    memset(s.col_done, 0, all + 1);
     status = RAVAC_ERROR_INVALID_ARGUMENT;
     for (i = 0; i < forced_count; ++i) {
         size_t r = forced[i].row, c = forced[i].col, orow, ocol;
         if (r >= nr || c >= nc || !ravac__finite(*ravac__at(cost, r, c))) goto done;
-        orow = s.transposed ? c : r;
-        ocol = s.transposed ? r : c;
+        orow = transposed ? c : r;
+        ocol = transposed ? r : c;
         if (!row_free[orow] || !col_free[ocol]) goto done;
         row_free[orow] = 0;
         col_free[ocol] = 0;
     }
-    s.row_free = row_free;
-    s.col_free = col_free;
-    /* shift to non-negative costs; BIG exceeds any sum of differences of a matching */
-    for (i = 0; i < s.rows; ++i) {
-        if (!row_free[i]) continue;
-        for (j = 0; j < s.cols; ++j) {
-            float c = s.transposed ? *ravac__at(cost, j, i) : *ravac__at(cost, i, j);
-            if (!col_free[j] || !ravac__finite(c)) continue;
-            if (c < lo) lo = c;
-            if (c > hi) hi = c;
-        }
-    }
-    if (lo == INFINITY) lo = hi = 0.0;
-    s.shift = lo;
-    s.big = ((double)s.rows + 1.0) * (hi - lo) * 2.0 + 1.0;
+    ravac__sap_costs(&s, cost, transposed, col_free);
     for (i = 0; i < s.rows; ++i) {
         s.u[i] = 0.0;
         s.col4row[i] = RAVAC__NONE;
@@ -1130,8 +1270,9 @@ static ravac_status ravac__assign(const ravac__matrix *cost, const ravac__assign
         s.v[j] = 0.0;
         s.row4col[j] = RAVAC__NONE;
     }
+    ravac__sap_greedy(&s, row_free, col_free);
     for (i = 0; i < s.rows; ++i)
-        if (row_free[i]) ravac__sap_augment(&s, i); /* the dummy column always exists */
+        if (row_free[i] && s.col4row[i] == RAVAC__NONE) ravac__sap_augment(&s, i, col_free);
     for (i = 0; i < forced_count; ++i) {
         row_to_col[forced[i].row] = forced[i].col;
         sum += *ravac__at(cost, forced[i].row, forced[i].col);
@@ -1139,7 +1280,7 @@ static ravac_status ravac__assign(const ravac__matrix *cost, const ravac__assign
     for (i = 0; i < s.rows; ++i) {
         size_t c = s.col4row[i];
         if (!row_free[i] || c == RAVAC__NONE || c >= s.cols) continue;
-        if (s.transposed) {
+        if (transposed) {
             row_to_col[c] = (uint32_t)i;
             sum += *ravac__at(cost, c, i);
         } else {
@@ -1187,6 +1328,399 @@ RAVAC_API ravac_status ravac_assign(const float *cost, size_t rows, size_t cols,
     return status;
 }
 
+/* >>sample ============================================================================= */
+
+/* Section 3 of the paper: extremities are local extrema of the integral geodesic
+   mu(v) = sum over base vertices b of g(v, b) * area(b) [Hilaga et al. 2001], computed on a
+   smoothed copy, clustered within g_max / h and pruned against the mean of mu.
+
+   Choices where the paper is silent (measured with build/ravac-bench, see README):
+   - smoothing: uniform Laplacian, step 1/2, on a copy used only for mu;
+   - base vertices: farthest-point sampling on the smoothed graph; area(b) is the area of
+     b's Voronoi cell (the vertices nearer to b than to any other base vertex);
+   - an extremum must beat every vertex within extremum_radius * g_max (a geodesic ball),
+     not only its 1-ring, which keeps shallow bumps out;
+   - components: every component with at least a tenth of the largest one's area is
+     sampled, with mu normalised to [0,1] per component; smaller pieces get no extremity;
+   - "arbitrary" choices are deterministic: ties go to the lowest vertex. */
+
+typedef struct ravac__sampler {
+    const ravac__mesh *mesh;
+    const ravac__graph *graph;    /* original geometry */
+    ravac__graph smooth;          /* same topology, smoothed weights */
+    int edges_only;
+    float diameter;
+    const ravac_shape_options *options;
+    unsigned char *sampled;       /* per vertex: its component is sampled */
+    uint32_t *bases;
+    uint32_t base_count;
+    double *base_area;
+    double *mu;                   /* per vertex, normalised per component */
+    ravac__dijkstra *work;        /* one per task */
+    float **fields;               /* one per task */
+    double **partial;             /* RAVAC__MU_TASKS partial sums */
+    uint32_t round_begin, round_end;
+} ravac__sampler;
+
+#define RAVAC__MU_TASKS 8u
+
+/* Uniform Laplacian smoothing of a copy: p += (mean of edge neighbours - p) / 2. */
+static ravac_status ravac__smooth(const ravac__mesh *m, int iterations, float *out,
+                                  ravac__pool *scratch)
+{
+    const ravac__graph *g = &m->graph;
+    uint32_t n = m->vertex_count, v;
+    float *tmp = RAVAC__ALLOC(scratch, float, (size_t)n * 3), *src = out, *dst = tmp;
+    int it;
+    if (!tmp) return RAVAC_ERROR_OUT_OF_MEMORY;
+    memcpy(out, m->positions, (size_t)n * 3 * sizeof(float));
+    for (it = 0; it < iterations; ++it) {
+        for (v = 0; v < n; ++v) {
+            double s[3] = {0.0, 0.0, 0.0};
+            uint32_t j, begin = g->offsets[v], end = g->edge_end[v];
+            int k;
+            for (j = begin; j < end; ++j)
+                for (k = 0; k < 3; ++k) s[k] += src[3 * (size_t)g->targets[j] + k];
+            for (k = 0; k < 3; ++k) {
+                float p = src[3 * (size_t)v + k];
+                dst[3 * (size_t)v + k] =
+                    end > begin ? (float)(0.5 * p + 0.5 * s[k] / (end - begin)) : p;
+            }
+        }
+        src = dst;
+        dst = (dst == tmp) ? out : tmp;
+    }
+    if (src != out) memcpy(out, src, (size_t)n * 3 * sizeof(float));
+    ravac__free(scratch, tmp);
+    return RAVAC_OK;
+}
+
+/* The graph of m with weights measured on other positions (topology shared). */
+static ravac_status ravac__reweighted_graph(const ravac__graph *g, const float *positions,
+                                            ravac__graph *out, ravac__pool *scratch)
+{
+    uint32_t u, j;
+    *out = *g;
+    out->weights = RAVAC__ALLOC(scratch, float, g->offsets[g->vertex_count] + 1);
+    if (!out->weights) return RAVAC_ERROR_OUT_OF_MEMORY;
+    for (u = 0; u < g->vertex_count; ++u)
+        for (j = g->offsets[u]; j < g->offsets[u + 1]; ++j)
+            out->weights[j] = ravac__distance3(positions + 3 * (size_t)u,
+                                               positions + 3 * (size_t)g->targets[j]);
+    return RAVAC_OK;
+}
+
+/* The sampled vertex of largest nearest-base distance (INFINITY first: an unseeded
+   component), lowest index on ties; RAVAC_NO_MATCH if there is none. */
+static uint32_t ravac__farthest_sampled(const ravac__sampler *s, const float *mind)
+{
+    uint32_t v, best = RAVAC_NO_MATCH;
+    float far = -1.0f;
+    for (v = 0; v < s->mesh->vertex_count; ++v)
+        if (s->sampled[v] && mind[v] > far) {
+            far = mind[v];
+            best = v;
+        }
+    return best;
+}
+
+/* Farthest-point base vertices on the smoothed graph, with the areas of their Voronoi
+   cells: after each incremental run, the vertices it lowered are nearest to the new base.
+   An unseeded component (still at INFINITY) is entered at its seed. */
+static ravac_status ravac__base_vertices(ravac__sampler *s, uint32_t wanted,
+                                         ravac__pool *scratch)
+{
+    const ravac__mesh *m = s->mesh;
+    uint32_t n = m->vertex_count, v, b;
+    float far;
+    ravac__dijkstra *w = &s->work[0];
+    float *mind = s->fields[0];
+    const uint32_t *seed = m->seed;
+    uint32_t *label = RAVAC__ALLOC(scratch, uint32_t, n);
+    s->bases = RAVAC__ALLOC(scratch, uint32_t, wanted);
+    s->base_area = RAVAC__ALLOC(scratch, double, wanted);
+    if (!label || !s->bases || !s->base_area) return RAVAC_ERROR_OUT_OF_MEMORY;
+    /* the first base: the farthest vertex from the largest component's seed */
+    v = seed[m->largest_component];
+    ravac__geodesic_field(&s->smooth, w, mind, &v, 1, s->edges_only);
+    b = ravac__farthest(mind, n, &far);
+    ravac__fill(mind, n, INFINITY);
+    for (v = 0; v < n; ++v) label[v] = RAVAC_NO_MATCH;
+    s->base_count = 0;
+    while (s->base_count < wanted && b != RAVAC_NO_MATCH && (s->base_count == 0 || mind[b] > 0.0f)) {
+        uint32_t i;
+        s->bases[s->base_count] = b;
+        ravac__dijkstra_run(&s->smooth, w, mind, &b, 1, INFINITY, s->edges_only, RAVAC_NO_MATCH);
+        for (i = 0; i < w->touched_count; ++i) label[w->touched[i]] = s->base_count;
+        ravac__dijkstra_clear(w, NULL);
+        ++s->base_count;
+        b = ravac__farthest_sampled(s, mind);
+        if (b != RAVAC_NO_MATCH && mind[b] == INFINITY) b = seed[m->component[b]];
+    }
+    for (b = 0; b < s->base_count; ++b) s->base_area[b] = 0.0;
+    for (v = 0; v < n; ++v)
+        if (label[v] != RAVAC_NO_MATCH) s->base_area[label[v]] += m->vertex_areas[v];
+    ravac__free(scratch, label);
+    return RAVAC_OK;
+}
+
+/* One task of the mu loop: the fields of bases task, task + T, ... within the round. */
+static void ravac__mu_task(size_t task, void *context)
+{
+    ravac__sampler *s = (ravac__sampler *)context;
+    size_t slot = s->options->hooks.parallel_for ? task : 0;
+    uint32_t b, v, n = s->mesh->vertex_count;
+    float *field = s->fields[slot];
+    double *acc = s->partial[task];
+    for (b = s->round_begin + (uint32_t)task; b < s->round_end; b += RAVAC__MU_TASKS) {
+        double area = s->base_area[b];
+        ravac__geodesic_field(&s->smooth, &s->work[slot], field, &s->bases[b], 1, s->edges_only);
+        for (v = 0; v < n; ++v)
+            if (field[v] != INFINITY) acc[v] += area * field[v];
+    }
+}
+
+/* mu at every vertex of the sampled components, normalised to [0,1] per component. The
+   partial sums are per task, added in task order: the same bits with or without threads. */
+static ravac_status ravac__integral_geodesic(ravac__sampler *s, ravac__pool *scratch)
+{
+    const ravac__mesh *m = s->mesh;
+    const ravac_hooks *hooks = &s->options->hooks;
+    uint32_t n = m->vertex_count, v, t, c, rounds = 4, r;
+    double *lo, *hi;
+    s->mu = RAVAC__ALLOC(scratch, double, n);
+    lo = RAVAC__ALLOC(scratch, double, m->component_count);
+    hi = RAVAC__ALLOC(scratch, double, m->component_count);
+    if (!s->mu || !lo || !hi) return RAVAC_ERROR_OUT_OF_MEMORY;
+    for (t = 0; t < RAVAC__MU_TASKS; ++t)
+        for (v = 0; v < n; ++v) s->partial[t][v] = 0.0;
+    for (r = 0; r < rounds; ++r) {
+        uint32_t per = (s->base_count + rounds - 1) / rounds;
+        s->round_begin = r * per < s->base_count ? r * per : s->base_count;
+        s->round_end = s->round_begin + per < s->base_count ? s->round_begin + per : s->base_count;
+        ravac__parallel_for(hooks, RAVAC__MU_TASKS, ravac__mu_task, s);
+        if (ravac__progress(hooks, (float)(r + 1) / (float)rounds, "integral geodesic"))
+            return RAVAC_ERROR_CANCELLED;
+    }
+    for (c = 0; c < m->component_count; ++c) {
+        lo[c] = INFINITY;
+        hi[c] = -INFINITY;
+    }
+    for (v = 0; v < n; ++v) {
+        double sum = 0.0;
+        for (t = 0; t < RAVAC__MU_TASKS; ++t) sum += s->partial[t][v];
+        s->mu[v] = sum;
+        if (!s->sampled[v]) continue;
+        c = m->component[v];
+        if (sum < lo[c]) lo[c] = sum;
+        if (sum > hi[c]) hi[c] = sum;
+    }
+    for (v = 0; v < n; ++v) {
+        c = m->component[v];
+        s->mu[v] = (s->sampled[v] && hi[c] > lo[c]) ? (s->mu[v] - lo[c]) / (hi[c] - lo[c]) : 0.0;
+    }
+    ravac__free(scratch, hi);
+    ravac__free(scratch, lo);
+    return RAVAC_OK;
+}
+
+/* The total order of extremity tests: a beats b on mu (sign +1 for maxima, -1 for
+   minima), ties to the lower vertex. */
+static int ravac__beats(const double *mu, int sign, uint32_t a, uint32_t b)
+{
+    if (mu[a] != mu[b]) return sign > 0 ? mu[a] > mu[b] : mu[a] < mu[b];
+    return a < b;
+}
+
+/* Is v an extremum of mu (of the given sign) over its 1-ring and over the geodesic ball of
+   the given radius on the original geometry? */
+static int ravac__is_extremum(ravac__sampler *s, uint32_t v, int sign, float radius,
+                              float *field)
+{
+    const ravac__graph *g = s->graph;
+    ravac__dijkstra *w = &s->work[0];
+    uint32_t j, i;
+    int ok = 1;
+    if (g->edge_end[v] == g->offsets[v]) return 0; /* isolated */
+    for (j = g->offsets[v]; j < g->edge_end[v]; ++j)
+        if (!ravac__beats(s->mu, sign, v, g->targets[j])) return 0;
+    if (!(radius > 0.0f)) return 1;
+    ravac__dijkstra_run(g, w, field, &v, 1, radius, s->edges_only, RAVAC_NO_MATCH);
+    for (i = 0; i < w->touched_count && ok; ++i)
+        if (w->touched[i] != v && !ravac__beats(s->mu, sign, v, w->touched[i])) ok = 0;
+    ravac__dijkstra_clear(w, field);
+    return ok;
+}
+
+typedef struct ravac__candidate {
+    uint32_t vertex;
+    double mu;
+    int sign;
+} ravac__candidate;
+
+static int ravac__candidate_compare(const void *pa, const void *pb)
+{
+    const ravac__candidate *a = (const ravac__candidate *)pa, *b = (const ravac__candidate *)pb;
+    if (a->sign != b->sign) return a->sign > b->sign ? -1 : 1; /* maxima first */
+    if (a->mu != b->mu) return (a->sign > 0 ? a->mu > b->mu : a->mu < b->mu) ? -1 : 1;
+    return a->vertex < b->vertex ? -1 : (a->vertex > b->vertex);
+}
+
+/* Candidates sorted most extreme first, maxima then minima; clustered greedily: a kept
+   candidate removes the later ones of its kind within radius. */
+static void ravac__cluster(ravac__sampler *s, ravac__candidate *c, uint32_t *count,
+                           float radius, float *field)
+{
+    ravac__dijkstra *w = &s->work[0];
+    uint32_t i, j, kept = 0;
+    qsort(c, *count, sizeof *c, ravac__candidate_compare);
+    for (i = 0; i < *count; ++i) {
+        if (c[i].sign == 0) continue; /* removed */
+        c[kept++] = c[i];
+        ravac__dijkstra_run(s->graph, w, field, &c[i].vertex, 1, radius, s->edges_only,
+                            RAVAC_NO_MATCH);
+        for (j = i + 1; j < *count; ++j)
+            if (c[j].sign == c[i].sign && field[c[j].vertex] <= radius) c[j].sign = 0;
+        ravac__dijkstra_clear(w, field);
+    }
+    *count = kept;
+}
+
+/* Area-weighted mean of mu per component into mean[component]. */
+static void ravac__mu_means(const ravac__sampler *s, double *mean, double *area)
+{
+    const ravac__mesh *m = s->mesh;
+    uint32_t v, c;
+    for (c = 0; c < m->component_count; ++c) mean[c] = area[c] = 0.0;
+    for (v = 0; v < m->vertex_count; ++v) {
+        mean[m->component[v]] += s->mu[v] * m->vertex_areas[v];
+        area[m->component[v]] += m->vertex_areas[v];
+    }
+    for (c = 0; c < m->component_count; ++c)
+        if (area[c] > 0.0) mean[c] /= area[c];
+}
+
+/* Candidates of both kinds, clustered, pruned against the mean, minima per policy. */
+static ravac_status ravac__select_extremities(ravac__sampler *s, ravac__candidate **out,
+                                              uint32_t *out_count, ravac__pool *scratch)
+{
+    const ravac__mesh *m = s->mesh;
+    const ravac_shape_options *o = s->options;
+    uint32_t n = m->vertex_count, v, count = 0, i, kept = 0;
+    float ball = o->extremum_radius > 0.0f ? o->extremum_radius * s->diameter : 0.0f;
+    float *field = s->fields[0];
+    double *mean = RAVAC__ALLOC(scratch, double, m->component_count);
+    double *area = RAVAC__ALLOC(scratch, double, m->component_count);
+    unsigned char *central = RAVAC__ALLOC(scratch, unsigned char, m->component_count);
+    ravac__candidate *c = RAVAC__ALLOC(scratch, ravac__candidate, (size_t)n * 2);
+    if (!mean || !area || !central || !c) return RAVAC_ERROR_OUT_OF_MEMORY;
+    ravac__fill(field, n, INFINITY);
+    for (v = 0; v < n; ++v) {
+        int sign;
+        if (!s->sampled[v]) continue;
+        for (sign = 1; sign >= -1; sign -= 2) {
+            if (sign < 0 && o->minima == RAVAC_MINIMA_NONE) continue;
+            if (!ravac__is_extremum(s, v, sign, ball, field)) continue;
+            c[count].vertex = v;
+            c[count].mu = s->mu[v];
+            c[count].sign = sign;
+            ++count;
+        }
+    }
+    ravac__cluster(s, c, &count, s->diameter / o->sampling_scale, field);
+    ravac__mu_means(s, mean, area);
+    memset(central, 0, m->component_count);
+    for (i = 0; i < count; ++i) {
+        uint32_t comp = m->component[c[i].vertex];
+        if (c[i].sign > 0 ? c[i].mu < mean[comp] : c[i].mu > mean[comp]) continue;
+        if (c[i].sign < 0 && o->minima == RAVAC_MINIMA_CENTRAL) {
+            if (central[comp]) continue; /* sorted: the first minimum is the most central */
+            central[comp] = 1;
+        }
+        c[kept++] = c[i];
+    }
+    *out = c;
+    *out_count = kept;
+    return RAVAC_OK;
+}
+
+/* Work arrays of the sampler: one workspace and field per task (one without threads),
+   RAVAC__MU_TASKS partial sums of mu. */
+static ravac_status ravac__sampler_init(ravac__sampler *s, ravac__pool *scratch)
+{
+    const ravac__mesh *m = s->mesh;
+    uint32_t n = m->vertex_count, v, t, slots = s->options->hooks.parallel_for ? RAVAC__MU_TASKS : 1;
+    double *component_area, largest;
+    ravac_status status;
+    float *smoothed = RAVAC__ALLOC(scratch, float, (size_t)n * 3);
+    s->sampled = RAVAC__ALLOC(scratch, unsigned char, n);
+    s->work = RAVAC__ALLOC(scratch, ravac__dijkstra, slots);
+    s->fields = RAVAC__ALLOC(scratch, float *, slots);
+    s->partial = RAVAC__ALLOC(scratch, double *, RAVAC__MU_TASKS);
+    component_area = RAVAC__ALLOC(scratch, double, m->component_count);
+    if (!smoothed || !s->sampled || !s->work || !s->fields || !s->partial || !component_area)
+        return RAVAC_ERROR_OUT_OF_MEMORY;
+    for (t = 0; t < slots; ++t) {
+        status = ravac__dijkstra_init(&s->work[t], n, scratch);
+        s->fields[t] = RAVAC__ALLOC(scratch, float, n);
+        if (status != RAVAC_OK || !s->fields[t]) return RAVAC_ERROR_OUT_OF_MEMORY;
+    }
+    for (t = 0; t < RAVAC__MU_TASKS; ++t)
+        if (!(s->partial[t] = RAVAC__ALLOC(scratch, double, n))) return RAVAC_ERROR_OUT_OF_MEMORY;
+    for (t = 0; t < m->component_count; ++t) component_area[t] = 0.0;
+    for (v = 0; v < n; ++v) component_area[m->component[v]] += m->vertex_areas[v];
+    largest = component_area[m->largest_component];
+    for (v = 0; v < n; ++v)
+        s->sampled[v] = component_area[m->component[v]] >= 0.1 * largest && largest > 0.0;
+    status = ravac__smooth(m, s->options->smoothing_iterations, smoothed, scratch);
+    if (status == RAVAC_OK) status = ravac__reweighted_graph(s->graph, smoothed, &s->smooth, scratch);
+    return status;
+}
+
+/* The extremities of a shape into shape-owned memory (section 3). */
+static ravac_status ravac__sample(const ravac__mesh *m, const ravac__graph *g, int edges_only,
+                                  float diameter, const ravac_shape_options *o,
+                                  ravac_extremity **out, size_t *out_count, ravac__pool *pool)
+{
+    ravac__pool scratch;
+    ravac__sampler s;
+    ravac__candidate *c = NULL;
+    uint32_t count = 0, i;
+    ravac_status status;
+    ravac__pool_init(&scratch, &pool->allocator);
+    memset(&s, 0, sizeof s);
+    s.mesh = m;
+    s.graph = g;
+    s.edges_only = edges_only;
+    s.diameter = diameter;
+    s.options = o;
+    status = ravac__sampler_init(&s, &scratch);
+    if (status == RAVAC_OK && ravac__progress(&o->hooks, 0.0f, "base vertices"))
+        status = RAVAC_ERROR_CANCELLED;
+    if (status == RAVAC_OK) {
+        uint32_t wanted = (uint32_t)o->base_vertex_count, sampled = 0, v;
+        for (v = 0; v < m->vertex_count; ++v) sampled += s.sampled[v];
+        status = ravac__base_vertices(&s, wanted < sampled ? wanted : sampled, &scratch);
+    }
+    if (status == RAVAC_OK) status = ravac__integral_geodesic(&s, &scratch);
+    if (status == RAVAC_OK) status = ravac__select_extremities(&s, &c, &count, &scratch);
+    if (status == RAVAC_OK) {
+        *out = RAVAC__ALLOC(pool, ravac_extremity, count ? count : 1);
+        if (!*out) status = RAVAC_ERROR_OUT_OF_MEMORY;
+    }
+    if (status == RAVAC_OK) {
+        for (i = 0; i < count; ++i) {
+            (*out)[i].vertex = m->representative[c[i].vertex];
+            (*out)[i].integral_geodesic = (float)c[i].mu;
+            (*out)[i].is_maximum = c[i].sign > 0;
+        }
+        *out_count = count;
+        if (ravac__progress(&o->hooks, 1.0f, "extremities")) status = RAVAC_ERROR_CANCELLED;
+    }
+    ravac__pool_release(&scratch);
+    return status;
+}
+
 /* >>shape ============================================================================== */
 
 struct ravac_shape {
@@ -1206,6 +1740,8 @@ RAVAC_API void ravac_shape_options_default(ravac_shape_options *options)
         options->smoothing_iterations = RAVAC_DEFAULT_SMOOTHING_ITERATIONS;
     if (options->base_vertex_count == 0)
         options->base_vertex_count = RAVAC_DEFAULT_BASE_VERTEX_COUNT;
+    if (options->extremum_radius == 0.0f) options->extremum_radius = RAVAC_DEFAULT_EXTREMUM_RADIUS;
+    if (options->minima == RAVAC_MINIMA_DEFAULT) options->minima = RAVAC_DEFAULT_MINIMA;
 }
 
 static ravac_status ravac__resolve_shape_options(const ravac_shape_options *in,
@@ -1218,6 +1754,11 @@ static ravac_status ravac__resolve_shape_options(const ravac_shape_options *in,
     if (!(out->sampling_scale > 0.0f) || !ravac__finite(out->sampling_scale))
         return RAVAC_ERROR_INVALID_ARGUMENT;
     if (out->base_vertex_count < 0) return RAVAC_ERROR_INVALID_ARGUMENT;
+    if (!ravac__finite(out->extremum_radius) || out->extremum_radius >= 1.0f)
+        return RAVAC_ERROR_INVALID_ARGUMENT;
+    if (out->minima < RAVAC_MINIMA_ALL || out->minima > RAVAC_MINIMA_NONE)
+        return RAVAC_ERROR_INVALID_ARGUMENT;
+    if (out->smoothing_iterations > 10000) return RAVAC_ERROR_INVALID_ARGUMENT;
     if (out->geodesic_graph != RAVAC_GEODESIC_CHORDS && out->geodesic_graph != RAVAC_GEODESIC_EDGES)
         return RAVAC_ERROR_INVALID_ARGUMENT;
     return RAVAC_OK;
@@ -1238,6 +1779,7 @@ static ravac_status ravac__shape_build(ravac_shape *shape, const ravac_mesh_desc
     if (status == RAVAC_OK)
         status = ravac__build_graph(&shape->mesh, shape->edges_only, &shape->pool, &scratch);
     if (status == RAVAC_OK) status = ravac__components(&shape->mesh, &shape->pool, &scratch);
+    if (status == RAVAC_OK) status = ravac__component_seeds(&shape->mesh, &shape->pool, &scratch);
     if (status == RAVAC_OK && ravac__progress(hooks, 0.5f, "mesh")) status = RAVAC_ERROR_CANCELLED;
     if (status == RAVAC_OK) status = ravac__dijkstra_init(&w, shape->mesh.vertex_count, &scratch);
     dist = RAVAC__ALLOC(&scratch, float, shape->mesh.vertex_count);
@@ -1247,6 +1789,10 @@ static ravac_status ravac__shape_build(ravac_shape *shape, const ravac_mesh_desc
         if (ravac__progress(hooks, 1.0f, "mesh")) status = RAVAC_ERROR_CANCELLED;
     }
     ravac__pool_release(&scratch);
+    if (status == RAVAC_OK)
+        status = ravac__sample(&shape->mesh, &shape->mesh.graph, shape->edges_only,
+                               shape->diameter, o, &shape->extremities,
+                               &shape->extremity_count, &shape->pool);
     return status;
 }
 
@@ -1337,7 +1883,7 @@ RAVAC_API ravac_status ravac_shape_geodesics_bounded(const ravac_shape *shape,
         for (i = 0; i < source_count; ++i) welded_sources[i] = m->weld[sources[i]];
         ravac__fill(dist, m->vertex_count, INFINITY);
         ravac__dijkstra_run(&m->graph, &w, dist, welded_sources, source_count, radius,
-                            shape->edges_only);
+                            shape->edges_only, RAVAC_NO_MATCH);
         if (dist != distances)
             for (i = 0; i < m->input_count; ++i) distances[i] = dist[m->weld[i]];
         status = RAVAC_OK;
@@ -1350,6 +1896,61 @@ RAVAC_API ravac_status ravac_shape_geodesics(const ravac_shape *shape, const uin
                                              size_t source_count, float *distances)
 {
     return ravac_shape_geodesics_bounded(shape, sources, source_count, INFINITY, distances);
+}
+
+/* >>eval =============================================================================== */
+
+RAVAC_API ravac_status ravac_geodesic_errors(const ravac_shape *target, const ravac_pair *pairs,
+                                             size_t pair_count, const uint32_t *truth,
+                                             float *errors, double *mean_error,
+                                             size_t *evaluated)
+{
+    ravac__pool scratch;
+    ravac__dijkstra w;
+    const ravac__mesh *m;
+    float *dist;
+    double sum = 0.0;
+    size_t i, used = 0;
+    ravac_status status = RAVAC_ERROR_OUT_OF_MEMORY;
+    if (!target || (!pairs && pair_count) || !truth || !mean_error)
+        return RAVAC_ERROR_INVALID_ARGUMENT;
+    m = &target->mesh;
+    for (i = 0; i < pair_count; ++i)
+        if (pairs[i].target >= m->input_count ||
+            (truth[pairs[i].source] != RAVAC_NO_MATCH && truth[pairs[i].source] >= m->input_count))
+            return RAVAC_ERROR_INVALID_ARGUMENT;
+    ravac__pool_init(&scratch, &target->pool.allocator);
+    dist = RAVAC__ALLOC(&scratch, float, m->vertex_count);
+    if (dist && ravac__dijkstra_init(&w, m->vertex_count, &scratch) == RAVAC_OK) {
+        ravac__fill(dist, m->vertex_count, INFINITY);
+        for (i = 0; i < pair_count; ++i) {
+            uint32_t t = truth[pairs[i].source], from, to;
+            float e;
+            if (errors) errors[i] = NAN;
+            if (t == RAVAC_NO_MATCH) continue;
+            from = m->weld[t];
+            to = m->weld[pairs[i].target];
+            ravac__dijkstra_run(&m->graph, &w, dist, &from, 1, INFINITY, target->edges_only, to);
+            e = dist[to] == INFINITY ? 1.0f
+                : (target->diameter > 0.0f ? dist[to] / target->diameter : 0.0f);
+            ravac__dijkstra_clear(&w, dist);
+            if (errors) errors[i] = e;
+            sum += e;
+            ++used;
+        }
+        *mean_error = used ? sum / (double)used : 0.0;
+        if (evaluated) *evaluated = used;
+        status = RAVAC_OK;
+    }
+    ravac__pool_release(&scratch);
+    return status;
+}
+
+RAVAC_API ravac_status ravac_geodesic_error(const ravac_shape *target, const ravac_pair *pairs,
+                                            size_t pair_count, const uint32_t *truth,
+                                            double *mean_error, size_t *evaluated)
+{
+    return ravac_geodesic_errors(target, pairs, pair_count, truth, NULL, mean_error, evaluated);
 }
 
 #ifdef __cplusplus

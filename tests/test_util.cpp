@@ -9,6 +9,9 @@
 #include <cstring>
 #include <set>
 #include <sys/stat.h>
+#include <algorithm>
+#include <thread>
+#include <atomic>
 
 ravac_mesh_desc TestMesh::desc() const
 {
@@ -216,4 +219,82 @@ ravac_shape *create_shape(const TestMesh &mesh, const ravac_shape_options *optio
     ravac_status st = ravac_shape_create(&d, options, &s);
     if (status) *status = st;
     return s;
+}
+
+static const double kLimbDirections[8][3] = {{1, 0, 0}, {-1, 0.2, 0}, {0, 1, 0.1}, {0.1, -1, 0},
+                                             {0, 0, 1}, {0, 0.1, -1}, {0.6, 0.6, 0.5}, {-0.6, -0.5, 0.6}};
+
+TestMesh make_hedgehog(int levels, int limbs, std::vector<uint32_t> *tips, unsigned seed)
+{
+    TestMesh m = make_sphere(levels, seed, 0.2f);
+    std::vector<double> dirs;
+    for (int k = 0; k < limbs; ++k) {
+        const double *d = kLimbDirections[k];
+        double n = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        for (int c = 0; c < 3; ++c) dirs.push_back(d[c] / n);
+    }
+    std::vector<double> best(limbs, -2.0);
+    if (tips) tips->assign(limbs, 0);
+    for (size_t v = 0; v < m.vertex_count(); ++v) {
+        float *p = &m.positions[3 * v];
+        double r = 1.0;
+        for (int k = 0; k < limbs; ++k) {
+            double dot = p[0] * dirs[3 * k] + p[1] * dirs[3 * k + 1] + p[2] * dirs[3 * k + 2];
+            double ang = std::acos(std::max(-1.0, std::min(1.0, dot)));
+            r += (1.0 + 0.15 * k) * std::exp(-ang * ang / (2 * 0.18 * 0.18));
+            if (tips && dot > best[k]) {
+                best[k] = dot;
+                (*tips)[k] = (uint32_t)v;
+            }
+        }
+        for (int c = 0; c < 3; ++c) p[c] = (float)(p[c] * r);
+    }
+    return m;
+}
+
+void transform_mesh(TestMesh &m, double angle, float scale, const float t[3])
+{
+    double ax[3] = {0.48, 0.6, 0.64}; /* unit axis */
+    double c = std::cos(angle), s = std::sin(angle);
+    for (size_t v = 0; v < m.vertex_count(); ++v) {
+        double p[3] = {m.positions[3 * v], m.positions[3 * v + 1], m.positions[3 * v + 2]}, q[3];
+        double d = ax[0] * p[0] + ax[1] * p[1] + ax[2] * p[2];
+        double x[3] = {ax[1] * p[2] - ax[2] * p[1], ax[2] * p[0] - ax[0] * p[2], ax[0] * p[1] - ax[1] * p[0]};
+        for (int k = 0; k < 3; ++k) q[k] = p[k] * c + x[k] * s + ax[k] * d * (1 - c);
+        for (int k = 0; k < 3; ++k) m.positions[3 * v + k] = (float)(q[k] * scale + t[k]);
+    }
+}
+
+TestMesh renumber(const TestMesh &m, unsigned seed, std::vector<uint32_t> &new_of_old)
+{
+    Rng rng(seed);
+    size_t n = m.vertex_count(), t = m.triangle_count();
+    new_of_old.resize(n);
+    for (size_t i = 0; i < n; ++i) new_of_old[i] = (uint32_t)i;
+    for (size_t i = n; i > 1; --i) std::swap(new_of_old[i - 1], new_of_old[rng.next() % i]);
+    TestMesh r;
+    r.positions.resize(m.positions.size());
+    for (size_t i = 0; i < n; ++i)
+        for (int k = 0; k < 3; ++k) r.positions[3 * new_of_old[i] + k] = m.positions[3 * i + k];
+    std::vector<size_t> order(t);
+    for (size_t i = 0; i < t; ++i) order[i] = i;
+    for (size_t i = t; i > 1; --i) std::swap(order[i - 1], order[rng.next() % i]);
+    for (size_t i = 0; i < t; ++i) {
+        int rot = (int)(rng.next() % 3); /* rotate the corners, keeping the orientation */
+        for (int k = 0; k < 3; ++k) r.indices.push_back(new_of_old[m.indices[3 * order[i] + (k + rot) % 3]]);
+    }
+    return r;
+}
+
+void thread_parallel_for(size_t count, void (*body)(size_t, void *), void *context, void *user)
+{
+    size_t threads = (size_t)(intptr_t)user;
+    if (threads < 1) threads = 1;
+    std::vector<std::thread> pool;
+    std::atomic<size_t> next(0);
+    for (size_t t = 0; t < threads; ++t)
+        pool.emplace_back([&] {
+            for (size_t i; (i = next.fetch_add(1)) < count;) body(i, context);
+        });
+    for (auto &th : pool) th.join();
 }

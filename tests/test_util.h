@@ -67,3 +67,14 @@ ravac_shape *create_shape(const TestMesh &mesh, const ravac_shape_options *optio
                           ravac_status *status = nullptr);
 
 #endif
+
+/* A sphere with `limbs` smooth spikes along fixed directions (a toy body with tips):
+   tip[k] receives the vertex at the end of spike k. */
+TestMesh make_hedgehog(int levels, int limbs, std::vector<uint32_t> *tips, unsigned seed = 1);
+/* x -> R x * scale + t for a rotation R about a fixed axis. */
+void transform_mesh(TestMesh &m, double angle, float scale, const float t[3]);
+/* Renumbers the vertices by a random permutation and shuffles the triangles;
+   new_of_old[v] is the new index of old vertex v. */
+TestMesh renumber(const TestMesh &m, unsigned seed, std::vector<uint32_t> &new_of_old);
+/* A std::thread parallel_for for the hooks (user: the thread count as intptr_t). */
+void thread_parallel_for(size_t count, void (*body)(size_t, void *), void *context, void *user);
