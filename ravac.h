@@ -1065,7 +1065,8 @@ typedef struct ravac__sap {
     double big;
     double *u, *v, *shortest; /* v, shortest: cols + rows (real then dummy columns) */
     size_t *path, *col4row, *row4col, *remaining, *dummy_remaining;
-    unsigned char *row_seen, *col_done;
+    unsigned char *row_seen, *col_done, *row_free, *col_free;
+    size_t small, large;    /* capacity */
 } ravac__sap;
 
 #define RAVAC__NONE ((size_t)-1)
@@ -1213,84 +1214,112 @@ static void ravac__sap_costs(ravac__sap *s, const ravac__matrix *cost, int trans
    allowed entry. row_to_col (rows entries) gets each row's column or RAVAC_NO_MATCH;
    *total the summed cost of the chosen pairs (may be NULL).
    INVALID_ARGUMENT for a bad forced list. */
+/* Arrays for problems of up to `small` x `large` (either orientation), allocated once so
+   that many problems can be solved without allocating (inside parallel_for bodies). */
+static ravac_status ravac__sap_init(ravac__sap *s, size_t small, size_t large, ravac__pool *pool)
+{
+    size_t all = small + large, cells;
+    memset(s, 0, sizeof *s);
+    if (!ravac__mul(small, large, &cells)) return RAVAC_ERROR_OUT_OF_MEMORY;
+    s->c = RAVAC__ALLOC(pool, double, cells + 1);
+    s->u = RAVAC__ALLOC(pool, double, small + 1);
+    s->v = RAVAC__ALLOC(pool, double, all + 1);
+    s->shortest = RAVAC__ALLOC(pool, double, all + 1);
+    s->path = RAVAC__ALLOC(pool, size_t, all + 1);
+    s->row4col = RAVAC__ALLOC(pool, size_t, all + 1);
+    s->remaining = RAVAC__ALLOC(pool, size_t, all + 1);
+    s->dummy_remaining = RAVAC__ALLOC(pool, size_t, small + 1);
+    s->col4row = RAVAC__ALLOC(pool, size_t, small + 1);
+    s->row_seen = RAVAC__ALLOC(pool, unsigned char, small + 1);
+    s->col_done = RAVAC__ALLOC(pool, unsigned char, all + 1);
+    s->row_free = RAVAC__ALLOC(pool, unsigned char, small + 1);
+    s->col_free = RAVAC__ALLOC(pool, unsigned char, large + 1);
+    if (!s->c || !s->u || !s->v || !s->shortest || !s->path || !s->row4col || !s->remaining ||
+        !s->dummy_remaining || !s->col4row || !s->row_seen || !s->col_done || !s->row_free ||
+        !s->col_free)
+        return RAVAC_ERROR_OUT_OF_MEMORY;
+    s->small = small;
+    s->large = large;
+    return RAVAC_OK;
+}
+
+/* Marks the rows and columns of the forced pairs (oriented); 0 for a bad list. */
+static int ravac__sap_force(ravac__sap *s, const ravac__matrix *cost, int transposed,
+                            const ravac__assign_pair *forced, size_t forced_count)
+{
+    size_t i;
+    memset(s->row_free, 1, s->rows + 1);
+    memset(s->col_free, 1, s->cols + 1);
+    for (i = 0; i < forced_count; ++i) {
+        size_t r = forced[i].row, c = forced[i].col, orow, ocol;
+        if (r >= cost->rows || c >= cost->cols || !ravac__finite(*ravac__at(cost, r, c))) return 0;
+        orow = transposed ? c : r;
+        ocol = transposed ? r : c;
+        if (!s->row_free[orow] || !s->col_free[ocol]) return 0;
+        s->row_free[orow] = 0;
+        s->col_free[ocol] = 0;
+    }
+    return 1;
+}
+
+/* Solves cost (which must fit the workspace) without allocating. row_to_col gets each
+   row's column or RAVAC_NO_MATCH; *total (may be NULL) the cost of the chosen pairs.
+   INVALID_ARGUMENT for a bad forced list. */
+static ravac_status ravac__sap_solve(ravac__sap *s, const ravac__matrix *cost,
+                                     const ravac__assign_pair *forced, size_t forced_count,
+                                     uint32_t *row_to_col, double *total)
+{
+    size_t i, j, nr = cost->rows, nc = cost->cols, all;
+    int transposed = nr > nc;
+    double sum = 0.0;
+    for (i = 0; i < nr; ++i) row_to_col[i] = RAVAC_NO_MATCH;
+    s->rows = transposed ? nc : nr;
+    s->cols = transposed ? nr : nc;
+    RAVAC_ASSERT(s->rows <= s->small && s->cols <= s->large);
+    all = s->cols + s->rows;
+    memset(s->row_seen, 0, s->rows + 1);
+    memset(s->col_done, 0, all + 1);
+    if (!ravac__sap_force(s, cost, transposed, forced, forced_count))
+        return RAVAC_ERROR_INVALID_ARGUMENT;
+    ravac__sap_costs(s, cost, transposed, s->col_free);
+    for (i = 0; i < s->rows; ++i) {
+        s->u[i] = 0.0;
+        s->col4row[i] = RAVAC__NONE;
+    }
+    for (j = 0; j < all; ++j) {
+        s->v[j] = 0.0;
+        s->row4col[j] = RAVAC__NONE;
+    }
+    ravac__sap_greedy(s, s->row_free, s->col_free);
+    for (i = 0; i < s->rows; ++i)
+        if (s->row_free[i] && s->col4row[i] == RAVAC__NONE) ravac__sap_augment(s, i, s->col_free);
+    for (i = 0; i < forced_count; ++i) {
+        row_to_col[forced[i].row] = forced[i].col;
+        sum += *ravac__at(cost, forced[i].row, forced[i].col);
+    }
+    for (i = 0; i < s->rows; ++i) {
+        size_t c = s->col4row[i], r = transposed ? c : i, k = transposed ? i : c;
+        if (!s->row_free[i] || c == RAVAC__NONE || c >= s->cols) continue;
+        row_to_col[r] = (uint32_t)k;
+        sum += *ravac__at(cost, r, k);
+    }
+    if (total) *total = sum;
+    return RAVAC_OK;
+}
+
+/* One problem with its own workspace. */
 static ravac_status ravac__assign(const ravac__matrix *cost, const ravac__assign_pair *forced,
                                   size_t forced_count, uint32_t *row_to_col, double *total,
                                   ravac__pool *pool)
 {
     ravac__pool scratch;
     ravac__sap s;
-    size_t i, j, nr = cost->rows, nc = cost->cols, all, cells;
-    int transposed = nr > nc;
-    unsigned char *row_free, *col_free;
-    double sum = 0.0;
-    ravac_status status = RAVAC_ERROR_OUT_OF_MEMORY;
+    size_t small = cost->rows < cost->cols ? cost->rows : cost->cols;
+    size_t large = cost->rows < cost->cols ? cost->cols : cost->rows;
+    ravac_status status;
     ravac__pool_init(&scratch, &pool->allocator);
-    memset(&s, 0, sizeof s);
-    for (i = 0; i < nr; ++i) row_to_col[i] = RAVAC_NO_MATCH;
-    s.rows = transposed ? nc : nr;
-    s.cols = transposed ? nr : nc;
-    all = s.cols + s.rows;
-    cells = s.rows * s.cols; /* no overflow: the caller's matrix has as many */
-    row_free = RAVAC__ALLOC(&scratch, unsigned char, s.rows + 1);
-    col_free = RAVAC__ALLOC(&scratch, unsigned char, s.cols + 1);
-    s.c = RAVAC__ALLOC(&scratch, double, cells + 1);
-    s.u = RAVAC__ALLOC(&scratch, double, s.rows + 1);
-    s.v = RAVAC__ALLOC(&scratch, double, all + 1);
-    s.shortest = RAVAC__ALLOC(&scratch, double, all + 1);
-    s.path = RAVAC__ALLOC(&scratch, size_t, all + 1);
-    s.row4col = RAVAC__ALLOC(&scratch, size_t, all + 1);
-    s.remaining = RAVAC__ALLOC(&scratch, size_t, all + 1);
-    s.dummy_remaining = RAVAC__ALLOC(&scratch, size_t, s.rows + 1);
-    s.col4row = RAVAC__ALLOC(&scratch, size_t, s.rows + 1);
-    s.row_seen = RAVAC__ALLOC(&scratch, unsigned char, s.rows + 1);
-    s.col_done = RAVAC__ALLOC(&scratch, unsigned char, all + 1);
-    if (!row_free || !col_free || !s.c || !s.u || !s.v || !s.shortest || !s.path ||
-        !s.row4col || !s.remaining || !s.dummy_remaining || !s.col4row || !s.row_seen || !s.col_done)
-        goto done;
-    memset(row_free, 1, s.rows + 1);
-    memset(col_free, 1, s.cols + 1);
-    memset(s.row_seen, 0, s.rows + 1);
-    memset(s.col_done, 0, all + 1);
-    status = RAVAC_ERROR_INVALID_ARGUMENT;
-    for (i = 0; i < forced_count; ++i) {
-        size_t r = forced[i].row, c = forced[i].col, orow, ocol;
-        if (r >= nr || c >= nc || !ravac__finite(*ravac__at(cost, r, c))) goto done;
-        orow = transposed ? c : r;
-        ocol = transposed ? r : c;
-        if (!row_free[orow] || !col_free[ocol]) goto done;
-        row_free[orow] = 0;
-        col_free[ocol] = 0;
-    }
-    ravac__sap_costs(&s, cost, transposed, col_free);
-    for (i = 0; i < s.rows; ++i) {
-        s.u[i] = 0.0;
-        s.col4row[i] = RAVAC__NONE;
-    }
-    for (j = 0; j < all; ++j) {
-        s.v[j] = 0.0;
-        s.row4col[j] = RAVAC__NONE;
-    }
-    ravac__sap_greedy(&s, row_free, col_free);
-    for (i = 0; i < s.rows; ++i)
-        if (row_free[i] && s.col4row[i] == RAVAC__NONE) ravac__sap_augment(&s, i, col_free);
-    for (i = 0; i < forced_count; ++i) {
-        row_to_col[forced[i].row] = forced[i].col;
-        sum += *ravac__at(cost, forced[i].row, forced[i].col);
-    }
-    for (i = 0; i < s.rows; ++i) {
-        size_t c = s.col4row[i];
-        if (!row_free[i] || c == RAVAC__NONE || c >= s.cols) continue;
-        if (transposed) {
-            row_to_col[c] = (uint32_t)i;
-            sum += *ravac__at(cost, c, i);
-        } else {
-            row_to_col[i] = (uint32_t)c;
-            sum += *ravac__at(cost, i, c);
-        }
-    }
-    if (total) *total = sum;
-    status = RAVAC_OK;
-done:
+    status = ravac__sap_init(&s, small, large, &scratch);
+    if (status == RAVAC_OK) status = ravac__sap_solve(&s, cost, forced, forced_count, row_to_col, total);
     ravac__pool_release(&scratch);
     return status;
 }
