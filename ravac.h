@@ -286,6 +286,83 @@ RAVAC_API ravac_status ravac_geodesic_errors(const ravac_shape *target, const ra
                                              float *errors, double *mean_error,
                                              size_t *evaluated);
 
+/* ---- matching (sections 4-6) ---------------------------------------------------------- */
+
+/* flags of ravac_match_options */
+#define RAVAC_ABLATE_PRUNING 0x08u /* Table 4 v.2: ranking over all maps, no safe generators */
+#define RAVAC_ABLATE_RANKING 0x10u /* Table 4 v.4: no ranking; every triplet map votes */
+#define RAVAC_VOTE_SUM       0x20u /* vote matrix entries are sums (the paper's pseudo-code)
+                                      instead of means (its text, the default) */
+
+#define RAVAC_DEFAULT_GENERATOR_THRESHOLD 0.15f
+#define RAVAC_DEFAULT_MAX_TUPLE 5
+#define RAVAC_DEFAULT_REGION_AREA_RATIO 2.0f
+#define RAVAC_DEFAULT_DENSE_RADIUS_FACTOR 0.17f
+#define RAVAC_DEFAULT_CONFIDENCE_JUMP 1.5f
+#define RAVAC_DEFAULT_OUTLIER_JUMP 3.0f
+#define RAVAC_DEFAULT_MAX_GENERATORS 524288u
+
+/* Options of ravac_match; zero-initialise, then set what you need. Every zero field is the
+   paper's setting. */
+typedef struct ravac_match_options {
+    float generator_threshold; /* safe generator test: mean normalised pairwise geodesics of
+                                  the two k-tuples differ by less than this (4.2); 0.15 */
+    int max_tuple;             /* largest map size of the ranking, 2..5 (eq. 3); 5 */
+    float region_area_ratio;   /* a map is discarded when the scaled target region is this
+                                  many times larger or smaller than the source's (5.4); 2 */
+    float dense_radius_factor; /* dense sampling radius r = factor * sqrt(A / pi) (5.2); 0.17 */
+    float confidence_jump;     /* high-confidence votes: before the first jump larger than
+                                  this times the mean difference (6); 1.5 */
+    float outlier_jump;        /* matches are dropped while their sorted confidences show a
+                                  jump larger than this times the mean difference (6); 3 */
+    size_t max_generators;     /* cap per G(k): past it the level is rebuilt with a tighter
+                                  threshold; 524288 (only shapes with > ~20 extremities) */
+    unsigned flags;            /* RAVAC_ABLATE_*, RAVAC_VOTE_SUM */
+    ravac_hooks hooks;
+} ravac_match_options;
+
+/* The options with every zero field replaced by its default (flags and hooks untouched). */
+RAVAC_API void ravac_match_options_default(ravac_match_options *options);
+
+/* Figures of one match, for benchmarks and curious users. */
+typedef struct ravac_match_stats {
+    size_t source_extremities, target_extremities; /* taking part (at most 32 each) */
+    size_t generators[6];      /* |G(k)| at index k = 3..5 */
+    size_t qualified_pairs;    /* pairs qualified by the ranking */
+    size_t maps_voted;         /* triplet maps whose dense matching voted */
+    size_t maps_discarded;     /* triplet maps discarded by the region area test */
+    size_t combining_rounds;   /* matchings solved while removing outliers */
+    size_t dense_source_samples, dense_target_samples; /* summed over the maps voted */
+} ravac_match_stats;
+
+/* The result of one match. Immutable; keeps the allocator of the options it was made with. */
+typedef struct ravac_correspondence ravac_correspondence;
+
+/* Matches the extremities of source to those of target (RAVAC, sections 4-6): a one-to-one
+   partial map with a confidence per pair; parts with no counterpart stay unmatched. Shapes
+   may differ in scale. The first 32 extremities of each shape take part (maxima first).
+   Progress stages: "ranking", "voting" (16 steps), "combining". The voting loop runs
+   through parallel_for, with the same result bit for bit.
+     INVALID_ARGUMENT      NULL pointer or an option out of range
+     TOO_FEW_EXTREMITIES   a shape has fewer than 3 extremities
+     OUT_OF_MEMORY, CANCELLED                                                        */
+RAVAC_API ravac_status ravac_match(const ravac_shape *source, const ravac_shape *target,
+                                   const ravac_match_options *options,
+                                   ravac_correspondence **out);
+
+/* Frees the result through its allocator. NULL is a no-op. */
+RAVAC_API void ravac_correspondence_destroy(ravac_correspondence *correspondence);
+
+/* The one-to-one partial map between extremities, most confident first; vertex indices of
+   the caller's meshes. Count 0 / NULL for NULL. */
+RAVAC_API size_t ravac_correspondence_extremity_count(const ravac_correspondence *c);
+RAVAC_API const ravac_pair *ravac_correspondence_extremities(const ravac_correspondence *c);
+
+/* Copies the figures of the match into *stats. */
+RAVAC_API ravac_status ravac_correspondence_stats(const ravac_correspondence *c,
+                                                  ravac_match_stats *stats);
+
+
 #ifdef __cplusplus
 }
 #endif
@@ -1759,7 +1836,54 @@ struct ravac_shape {
     float diameter;
     size_t extremity_count;
     ravac_extremity *extremities;
+    uint32_t *extremity_welded; /* extremity_count welded vertices */
+    float *fields;              /* extremity_count x welded vertex_count: g(extremity, v) */
 };
+
+typedef struct ravac__field_job {
+    ravac_shape *shape;
+    ravac__dijkstra *work;   /* one per task */
+    size_t tasks;
+    int threaded;
+} ravac__field_job;
+
+static void ravac__field_task(size_t task, void *context)
+{
+    ravac__field_job *job = (ravac__field_job *)context;
+    ravac_shape *s = job->shape;
+    size_t e, n = s->mesh.vertex_count;
+    ravac__dijkstra *w = &job->work[job->threaded ? task : 0];
+    for (e = task; e < s->extremity_count; e += job->tasks)
+        ravac__geodesic_field(&s->mesh.graph, w, s->fields + e * n, &s->extremity_welded[e], 1,
+                              s->edges_only);
+}
+
+/* The distance field of every extremity, kept in the shape: every match reads them. */
+static ravac_status ravac__extremity_fields(ravac_shape *s, const ravac_hooks *hooks)
+{
+    ravac__pool scratch;
+    ravac__field_job job;
+    size_t e, t, n = s->mesh.vertex_count, cells;
+    ravac_status status = RAVAC_OK;
+    ravac__pool_init(&scratch, &s->pool.allocator);
+    job.shape = s;
+    job.threaded = hooks->parallel_for != NULL;
+    job.tasks = s->extremity_count < RAVAC__MU_TASKS ? s->extremity_count : RAVAC__MU_TASKS;
+    if (job.tasks == 0) return RAVAC_OK;
+    s->extremity_welded = RAVAC__ALLOC(&s->pool, uint32_t, s->extremity_count);
+    s->fields = ravac__mul(s->extremity_count, n, &cells) ? RAVAC__ALLOC(&s->pool, float, cells) : NULL;
+    job.work = RAVAC__ALLOC(&scratch, ravac__dijkstra, job.threaded ? job.tasks : 1);
+    if (!s->extremity_welded || !s->fields || !job.work) status = RAVAC_ERROR_OUT_OF_MEMORY;
+    for (t = 0; status == RAVAC_OK && t < (job.threaded ? job.tasks : 1); ++t)
+        status = ravac__dijkstra_init(&job.work[t], (uint32_t)n, &scratch);
+    if (status == RAVAC_OK) {
+        for (e = 0; e < s->extremity_count; ++e)
+            s->extremity_welded[e] = s->mesh.weld[s->extremities[e].vertex];
+        ravac__parallel_for(hooks, job.tasks, ravac__field_task, &job);
+    }
+    ravac__pool_release(&scratch);
+    return status;
+}
 
 RAVAC_API void ravac_shape_options_default(ravac_shape_options *options)
 {
@@ -1822,6 +1946,9 @@ static ravac_status ravac__shape_build(ravac_shape *shape, const ravac_mesh_desc
         status = ravac__sample(&shape->mesh, &shape->mesh.graph, shape->edges_only,
                                shape->diameter, o, &shape->extremities,
                                &shape->extremity_count, &shape->pool);
+    if (status == RAVAC_OK) status = ravac__extremity_fields(shape, hooks);
+    if (status == RAVAC_OK && ravac__progress(hooks, 1.0f, "extremity fields"))
+        status = RAVAC_ERROR_CANCELLED;
     return status;
 }
 
@@ -1925,6 +2052,1067 @@ RAVAC_API ravac_status ravac_shape_geodesics(const ravac_shape *shape, const uin
                                              size_t source_count, float *distances)
 {
     return ravac_shape_geodesics_bounded(shape, sources, source_count, INFINITY, distances);
+}
+
+/* >>rank =============================================================================== */
+
+/* Section 4: for every candidate pair (s_i, t_j), a distortion estimate over small maps
+   that avoid both, then per source extremity the pairs before the first jump qualify.
+
+   Notation: an extremity set is a bit mask (at most RAVAC__MAX_MATCH extremities per shape
+   take part), a generator a pair of masks (source, target) of k members each, stored as
+   one 64-bit key. */
+
+#define RAVAC__MAX_MATCH 32u
+#define RAVAC__MAX_K 5
+
+/* One shape as a match sees it. */
+typedef struct ravac__side {
+    const ravac_shape *shape;
+    uint32_t n;                                  /* extremities taking part */
+    uint32_t vertex[RAVAC__MAX_MATCH];           /* welded */
+    int is_max[RAVAC__MAX_MATCH];
+    const float *field[RAVAC__MAX_MATCH];        /* g(extremity, welded vertex) */
+    double g[RAVAC__MAX_MATCH * RAVAC__MAX_MATCH];
+} ravac__side;
+
+static void ravac__side_init(ravac__side *side, const ravac_shape *s)
+{
+    uint32_t i, j, n = s->extremity_count < RAVAC__MAX_MATCH ? (uint32_t)s->extremity_count
+                                                             : RAVAC__MAX_MATCH;
+    size_t v = s->mesh.vertex_count;
+    side->shape = s;
+    side->n = n;
+    for (i = 0; i < n; ++i) {
+        side->vertex[i] = s->extremity_welded[i];
+        side->is_max[i] = s->extremities[i].is_maximum;
+        side->field[i] = s->fields + (size_t)i * v;
+    }
+    for (i = 0; i < n; ++i)
+        for (j = 0; j < n; ++j) side->g[i * RAVAC__MAX_MATCH + j] = side->field[i][side->vertex[j]];
+}
+
+static double ravac__g(const ravac__side *s, uint32_t a, uint32_t b)
+{
+    return s->g[a * RAVAC__MAX_MATCH + b];
+}
+
+static int ravac__members(uint32_t mask, uint32_t *out)
+{
+    int k = 0;
+    uint32_t i;
+    for (i = 0; mask; ++i, mask >>= 1)
+        if (mask & 1u) out[k++] = i;
+    return k;
+}
+
+/* The largest pairwise geodesic of a tuple and the mean of the pairwise geodesics
+   divided by it (its "consistency" value); 0 if the tuple is degenerate (a pair at
+   distance 0 or unreachable). */
+static int ravac__tuple_shape(const ravac__side *s, const uint32_t *m, int k, double *largest,
+                              double *consistency)
+{
+    int a, b, pairs = 0;
+    double big = 0.0, sum = 0.0;
+    for (a = 0; a < k; ++a)
+        for (b = a + 1; b < k; ++b) {
+            double g = ravac__g(s, m[a], m[b]);
+            if (!(g > 0.0) || g == INFINITY) return 0;
+            if (g > big) big = g;
+            sum += g;
+            ++pairs;
+        }
+    *largest = big;
+    *consistency = sum / (pairs * big);
+    return 1;
+}
+
+static double ravac__mask_consistency(const ravac__side *s, uint32_t mask)
+{
+    uint32_t m[RAVAC__MAX_K];
+    int k = ravac__members(mask, m);
+    double big, c;
+    return ravac__tuple_shape(s, m, k, &big, &c) ? c : -1.0;
+}
+
+/* An insert-only hash set of 64-bit keys (0 is never a key) that keeps insertion order. */
+typedef struct ravac__keyset {
+    uint64_t *slots;   /* capacity, 0 = empty */
+    uint64_t *list;    /* count keys in insertion order */
+    size_t capacity, count, list_capacity;
+} ravac__keyset;
+
+static size_t ravac__hash(uint64_t key, size_t mask)
+{
+    key ^= key >> 33;
+    key *= 0xff51afd7ed558ccdull;
+    key ^= key >> 33;
+    return (size_t)key & mask;
+}
+
+static ravac_status ravac__keyset_grow(ravac__keyset *set, ravac__pool *pool)
+{
+    size_t capacity = set->capacity ? set->capacity * 2 : 1024, i;
+    uint64_t *slots = RAVAC__ALLOC(pool, uint64_t, capacity);
+    uint64_t *list = RAVAC__ALLOC(pool, uint64_t, capacity / 2);
+    if (!slots || !list) return RAVAC_ERROR_OUT_OF_MEMORY;
+    memset(slots, 0, capacity * sizeof *slots);
+    for (i = 0; i < set->count; ++i) {
+        size_t h = ravac__hash(set->list[i], capacity - 1);
+        while (slots[h]) h = (h + 1) & (capacity - 1);
+        slots[h] = list[i] = set->list[i];
+    }
+    ravac__free(pool, set->slots);
+    ravac__free(pool, set->list);
+    set->slots = slots;
+    set->list = list;
+    set->capacity = capacity;
+    set->list_capacity = capacity / 2;
+    return RAVAC_OK;
+}
+
+/* Adds key; *added says whether it was new. */
+static ravac_status ravac__keyset_add(ravac__keyset *set, uint64_t key, int *added,
+                                      ravac__pool *pool)
+{
+    size_t h;
+    *added = 0;
+    if (set->count + 1 > set->list_capacity) {
+        ravac_status status = ravac__keyset_grow(set, pool);
+        if (status != RAVAC_OK) return status;
+    }
+    h = ravac__hash(key, set->capacity - 1);
+    while (set->slots[h]) {
+        if (set->slots[h] == key) return RAVAC_OK;
+        h = (h + 1) & (set->capacity - 1);
+    }
+    set->slots[h] = key;
+    set->list[set->count++] = key;
+    *added = 1;
+    return RAVAC_OK;
+}
+
+static void ravac__keyset_free(ravac__keyset *set, ravac__pool *pool)
+{
+    ravac__free(pool, set->slots);
+    ravac__free(pool, set->list);
+    memset(set, 0, sizeof *set);
+}
+
+#define RAVAC__KEY(source_mask, target_mask) (((uint64_t)(target_mask) << 32) | (uint64_t)(source_mask))
+#define RAVAC__SOURCE_MASK(key) ((uint32_t)((key) & 0xFFFFFFFFu))
+#define RAVAC__TARGET_MASK(key) ((uint32_t)((key) >> 32))
+
+/* All k-subsets of n elements as masks, in lexicographic order of their members. */
+static ravac_status ravac__subsets(uint32_t n, int k, uint32_t **out, size_t *count,
+                                   ravac__pool *pool)
+{
+    uint32_t idx[RAVAC__MAX_K];
+    size_t total = 1, i;
+    int j;
+    for (j = 0; j < k; ++j) total = total * (n - (uint32_t)j) / (uint32_t)(j + 1);
+    *count = 0;
+    *out = RAVAC__ALLOC(pool, uint32_t, total + 1);
+    if (!*out) return RAVAC_ERROR_OUT_OF_MEMORY;
+    if ((uint32_t)k > n) return RAVAC_OK;
+    for (j = 0; j < k; ++j) idx[j] = (uint32_t)j;
+    for (i = 0; i < total; ++i) {
+        uint32_t mask = 0;
+        for (j = 0; j < k; ++j) mask |= 1u << idx[j];
+        (*out)[(*count)++] = mask;
+        for (j = k - 1; j >= 0 && idx[j] == n - (uint32_t)(k - j); --j) {}
+        if (j < 0) break;
+        ++idx[j];
+        for (++j; j < k; ++j) idx[j] = idx[j - 1] + 1;
+    }
+    return RAVAC_OK;
+}
+
+/* Resolved options of a match. */
+typedef struct ravac__match_config {
+    double generator_threshold, region_area_ratio, dense_radius_factor;
+    double confidence_jump, outlier_jump;
+    int max_tuple;
+    size_t max_generators;
+    unsigned flags;
+} ravac__match_config;
+
+typedef struct ravac__ranking {
+    ravac__keyset generators[RAVAC__MAX_K + 1]; /* G(k) for k = 3..max_tuple */
+    double estimate[RAVAC__MAX_MATCH * RAVAC__MAX_MATCH];  /* d~(s_i, t_j), INFINITY: none */
+    unsigned char qualified[RAVAC__MAX_MATCH * RAVAC__MAX_MATCH];
+} ravac__ranking;
+
+/* Consistency values of the k-subsets of one side (-1: degenerate tuple). */
+static ravac_status ravac__consistencies(const ravac__side *s, const uint32_t *masks,
+                                         size_t count, double **out, ravac__pool *pool)
+{
+    size_t i;
+    *out = RAVAC__ALLOC(pool, double, count + 1);
+    if (!*out) return RAVAC_ERROR_OUT_OF_MEMORY;
+    for (i = 0; i < count; ++i) (*out)[i] = ravac__mask_consistency(s, masks[i]);
+    return RAVAC_OK;
+}
+
+/* G(3): every pair of triplets whose consistency values differ by less than tau. Sets
+   *full when the cap is reached (the caller then retries with a smaller tau). */
+static ravac_status ravac__generators3(const ravac__side *S, const ravac__side *T, double tau,
+                                       size_t cap, ravac__keyset *out, int *full,
+                                       ravac__pool *pool)
+{
+    uint32_t *sm = NULL, *tm = NULL;
+    double *sc = NULL, *tc = NULL;
+    size_t ns, nt, a, b;
+    int added;
+    ravac_status status = ravac__subsets(S->n, 3, &sm, &ns, pool);
+    if (status == RAVAC_OK) status = ravac__subsets(T->n, 3, &tm, &nt, pool);
+    if (status == RAVAC_OK) status = ravac__consistencies(S, sm, ns, &sc, pool);
+    if (status == RAVAC_OK) status = ravac__consistencies(T, tm, nt, &tc, pool);
+    for (a = 0; status == RAVAC_OK && a < ns && !*full; ++a) {
+        if (sc[a] < 0.0) continue;
+        for (b = 0; b < nt && status == RAVAC_OK; ++b) {
+            if (tc[b] < 0.0 || fabs(sc[a] - tc[b]) >= tau) continue;
+            if (out->count >= cap) {
+                *full = 1;
+                break;
+            }
+            status = ravac__keyset_add(out, RAVAC__KEY(sm[a], tm[b]), &added, pool);
+        }
+    }
+    ravac__free(pool, tc);
+    ravac__free(pool, sc);
+    ravac__free(pool, tm);
+    ravac__free(pool, sm);
+    return status;
+}
+
+/* G(k+1) from G(k): a generator grows by one source and one target extremity and is kept
+   when the grown tuples are consistent; the set removes the many ways to reach one. */
+static ravac_status ravac__generators_grow(const ravac__side *S, const ravac__side *T,
+                                           const ravac__keyset *prev, double tau, size_t cap,
+                                           ravac__keyset *out, int *full, ravac__pool *pool)
+{
+    size_t g;
+    ravac_status status = RAVAC_OK;
+    for (g = 0; g < prev->count && status == RAVAC_OK && !*full; ++g) {
+        uint32_t A = RAVAC__SOURCE_MASK(prev->list[g]), B = RAVAC__TARGET_MASK(prev->list[g]);
+        double ct[RAVAC__MAX_MATCH];
+        uint32_t s, t;
+        int added;
+        for (t = 0; t < T->n; ++t)
+            ct[t] = (B >> t & 1u) ? -1.0 : ravac__mask_consistency(T, B | 1u << t);
+        for (s = 0; s < S->n && status == RAVAC_OK && !*full; ++s) {
+            double cs;
+            if (A >> s & 1u) continue;
+            cs = ravac__mask_consistency(S, A | 1u << s);
+            if (cs < 0.0) continue;
+            for (t = 0; t < T->n; ++t) {
+                if (ct[t] < 0.0 || fabs(cs - ct[t]) >= tau) continue;
+                if (out->count >= cap) {
+                    *full = 1;
+                    break;
+                }
+                status = ravac__keyset_add(out, RAVAC__KEY(A | 1u << s, B | 1u << t), &added, pool);
+                if (status != RAVAC_OK) break;
+            }
+        }
+    }
+    return status;
+}
+
+/* G(3..max_tuple). Without pruning (ablation v.2 and v.4) the threshold admits every
+   pair. When a level would exceed max_generators, it is rebuilt with a threshold 0.7
+   times smaller, so that the most consistent generators are the ones kept. */
+static ravac_status ravac__generators(const ravac__side *S, const ravac__side *T,
+                                      const ravac__match_config *cfg, ravac__ranking *r,
+                                      ravac__pool *pool)
+{
+    int k;
+    int unpruned = (cfg->flags & (RAVAC_ABLATE_PRUNING | RAVAC_ABLATE_RANKING)) != 0;
+    int top = cfg->flags & RAVAC_ABLATE_RANKING ? 3 : cfg->max_tuple;
+    for (k = 3; k <= top; ++k) {
+        double tau = unpruned ? 2.0 : cfg->generator_threshold;
+        for (;;) {
+            int full = 0;
+            ravac_status status =
+                k == 3 ? ravac__generators3(S, T, tau, cfg->max_generators, &r->generators[3], &full, pool)
+                       : ravac__generators_grow(S, T, &r->generators[k - 1], tau, cfg->max_generators,
+                                                &r->generators[k], &full, pool);
+            if (status != RAVAC_OK) return status;
+            if (!full) break;
+            ravac__keyset_free(&r->generators[k], pool);
+            tau *= 0.7;
+        }
+    }
+    return RAVAC_OK;
+}
+
+/* Sorted normalised distances from query q to the members m[0..k) (x[l] = g(q, m_l) / M);
+   0 if one is unreachable. */
+static int ravac__profile(const ravac__side *s, uint32_t q, const uint32_t *m, int k, double M,
+                          double *x)
+{
+    int a, b;
+    for (a = 0; a < k; ++a) {
+        double v = ravac__g(s, q, m[a]);
+        if (v == INFINITY) return 0;
+        v /= M;
+        for (b = a; b > 0 && x[b - 1] > v; --b) x[b] = x[b - 1];
+        x[b] = v;
+    }
+    return 1;
+}
+
+/* For one generator (A, B) of size k: the least distortion of every query (s_i, t_j) with
+   s_i outside A and t_j outside B over the k! maps of the generator, which is reached by
+   pairing the sorted profiles (no permutation loop). */
+static void ravac__estimate_generator(const ravac__side *S, const ravac__side *T, uint32_t A,
+                                      uint32_t B, double *best)
+{
+    uint32_t ma[RAVAC__MAX_K], mb[RAVAC__MAX_K], i, j;
+    double xs[RAVAC__MAX_MATCH][RAVAC__MAX_K], yt[RAVAC__MAX_MATCH][RAVAC__MAX_K], MA, MB, c;
+    unsigned char okx[RAVAC__MAX_MATCH], oky[RAVAC__MAX_MATCH];
+    int k = ravac__members(A, ma), l;
+    ravac__members(B, mb);
+    if (!ravac__tuple_shape(S, ma, k, &MA, &c) || !ravac__tuple_shape(T, mb, k, &MB, &c)) return;
+    for (i = 0; i < S->n; ++i) okx[i] = !(A >> i & 1u) && ravac__profile(S, i, ma, k, MA, xs[i]);
+    for (j = 0; j < T->n; ++j) oky[j] = !(B >> j & 1u) && ravac__profile(T, j, mb, k, MB, yt[j]);
+    for (i = 0; i < S->n; ++i) {
+        if (!okx[i]) continue;
+        for (j = 0; j < T->n; ++j) {
+            double d = 0.0;
+            if (!oky[j]) continue;
+            for (l = 0; l < k; ++l) d += fabs(xs[i][l] - yt[j][l]);
+            d /= k;
+            if (d < best[i * RAVAC__MAX_MATCH + j]) best[i * RAVAC__MAX_MATCH + j] = d;
+        }
+    }
+}
+
+/* Eq. 3: d~(s_i, t_j) = mean over k = 2..K of the least distortion over the maps of size k
+   (k = 2: all maps; k >= 3: the maps of G(k)); sizes with no map are left out. */
+static ravac_status ravac__estimates(const ravac__side *S, const ravac__side *T,
+                                     const ravac__match_config *cfg, ravac__ranking *r,
+                                     ravac__pool *pool)
+{
+    double best[RAVAC__MAX_MATCH * RAVAC__MAX_MATCH], sum[RAVAC__MAX_MATCH * RAVAC__MAX_MATCH];
+    int used[RAVAC__MAX_MATCH * RAVAC__MAX_MATCH], k;
+    size_t x, g;
+    uint32_t *s2 = NULL, *t2 = NULL;
+    size_t n2s, n2t;
+    ravac_status status = ravac__subsets(S->n, 2, &s2, &n2s, pool);
+    if (status == RAVAC_OK) status = ravac__subsets(T->n, 2, &t2, &n2t, pool);
+    if (status != RAVAC_OK) return status;
+    for (x = 0; x < RAVAC__MAX_MATCH * RAVAC__MAX_MATCH; ++x) {
+        sum[x] = 0.0;
+        used[x] = 0;
+    }
+    for (k = 2; k <= cfg->max_tuple; ++k) {
+        for (x = 0; x < RAVAC__MAX_MATCH * RAVAC__MAX_MATCH; ++x) best[x] = INFINITY;
+        if (k == 2) {
+            size_t a, b;
+            for (a = 0; a < n2s; ++a)
+                for (b = 0; b < n2t; ++b) ravac__estimate_generator(S, T, s2[a], t2[b], best);
+        } else {
+            const ravac__keyset *G = &r->generators[k];
+            for (g = 0; g < G->count; ++g)
+                ravac__estimate_generator(S, T, RAVAC__SOURCE_MASK(G->list[g]),
+                                          RAVAC__TARGET_MASK(G->list[g]), best);
+        }
+        for (x = 0; x < RAVAC__MAX_MATCH * RAVAC__MAX_MATCH; ++x)
+            if (best[x] != INFINITY) {
+                sum[x] += best[x];
+                ++used[x];
+            }
+    }
+    for (x = 0; x < RAVAC__MAX_MATCH * RAVAC__MAX_MATCH; ++x)
+        r->estimate[x] = used[x] ? sum[x] / used[x] : INFINITY;
+    ravac__free(pool, t2);
+    ravac__free(pool, s2);
+    return RAVAC_OK;
+}
+
+/* Section 4.2: per source extremity, sort its estimates; the first significant jump is the
+   first consecutive difference larger than (d2 - d1) + (d3 - d2); the pairs before it
+   qualify. Rows with fewer than three finite estimates qualify them all. */
+static void ravac__qualify(const ravac__side *S, const ravac__side *T, ravac__ranking *r,
+                           int everything)
+{
+    uint32_t i, j;
+    for (i = 0; i < S->n; ++i) {
+        double d[RAVAC__MAX_MATCH];
+        uint32_t idx[RAVAC__MAX_MATCH], n = 0, a, b, keep;
+        for (j = 0; j < T->n; ++j) {
+            double e = r->estimate[i * RAVAC__MAX_MATCH + j];
+            r->qualified[i * RAVAC__MAX_MATCH + j] = (unsigned char)everything;
+            if (e == INFINITY) continue;
+            for (b = n; b > 0 && d[b - 1] > e; --b) { /* stable: lower j first on ties */
+                d[b] = d[b - 1];
+                idx[b] = idx[b - 1];
+            }
+            d[b] = e;
+            idx[b] = j;
+            ++n;
+        }
+        if (everything) continue;
+        keep = n;
+        if (n >= 3)
+            for (a = 2; a + 1 < n; ++a)
+                if (d[a + 1] - d[a] > d[2] - d[0]) {
+                    keep = a + 1;
+                    break;
+                }
+        for (a = 0; a < keep; ++a) r->qualified[i * RAVAC__MAX_MATCH + idx[a]] = 1;
+    }
+}
+
+/* >>vote =============================================================================== */
+
+/* Section 5: every qualified triplet map votes for its three pairs with the distortion of
+   a dense matching of the regions the triplets define.
+
+   What is shared instead of recomputed: the regions and dense samples of a source triplet
+   (they depend on it alone), the region of a target triplet (it does not depend on the
+   scale kappa either: the region test compares geodesics on one shape), and every
+   distance the dense cost and the votes need (distances to the map's extremities, read
+   from the shapes' extremity fields). The bounded Dijkstra runs only inside the dense
+   sampling. */
+
+#define RAVAC__MAX_DENSE 384u  /* dense samples per region at most */
+
+/* The region of interest of a triplet (members m[0..3)) as a per-vertex byte mask:
+   closer than g_lmax to all three, and not within g(s, s') / 2 of a tip s' outside the
+   triplet (s: the member closest to s'). Returns the area; *g_lmax the triplet's largest
+   geodesic. */
+static double ravac__region(const ravac__side *side, const uint32_t *m, unsigned char *mask,
+                            double *g_lmax)
+{
+    const ravac__mesh *mesh = &side->shape->mesh;
+    uint32_t v, e, n = mesh->vertex_count;
+    double area = 0.0, big = 0.0;
+    int a, b;
+    for (a = 0; a < 3; ++a)
+        for (b = a + 1; b < 3; ++b)
+            if (ravac__g(side, m[a], m[b]) > big) big = ravac__g(side, m[a], m[b]);
+    *g_lmax = big;
+    for (v = 0; v < n; ++v)
+        mask[v] = side->field[m[0]][v] < big && side->field[m[1]][v] < big &&
+                  side->field[m[2]][v] < big;
+    for (e = 0; e < side->n; ++e) {
+        double near = INFINITY;
+        const float *f = side->field[e];
+        if (!side->is_max[e] || e == m[0] || e == m[1] || e == m[2]) continue;
+        for (a = 0; a < 3; ++a)
+            if (ravac__g(side, m[a], e) < near) near = ravac__g(side, m[a], e);
+        if (near == INFINITY) continue;
+        near *= 0.5;
+        for (v = 0; v < n; ++v)
+            if (mask[v] && f[v] <= near) mask[v] = 0;
+    }
+    for (v = 0; v < n; ++v)
+        if (mask[v]) area += mesh->vertex_areas[v];
+    return area;
+}
+
+/* Per-task buffers for one shape: a Dijkstra workspace and the arrays of sampling. */
+typedef struct ravac__sampling_work {
+    ravac__dijkstra dijkstra;
+    float *nearest;         /* distance to the nearest sample within the radius, else INFINITY */
+    uint32_t *dirty, dirty_count; /* vertices whose nearest is finite */
+    unsigned char *mask;    /* region */
+} ravac__sampling_work;
+
+static ravac_status ravac__sampling_work_init(ravac__sampling_work *w, uint32_t n,
+                                              ravac__pool *pool)
+{
+    ravac_status status = ravac__dijkstra_init(&w->dijkstra, n, pool);
+    w->nearest = RAVAC__ALLOC(pool, float, n);
+    w->dirty = RAVAC__ALLOC(pool, uint32_t, (size_t)n * 2); /* one run adds at most n */
+    w->mask = RAVAC__ALLOC(pool, unsigned char, n);
+    if (status != RAVAC_OK || !w->nearest || !w->dirty || !w->mask) return RAVAC_ERROR_OUT_OF_MEMORY;
+    ravac__fill(w->nearest, n, INFINITY);
+    w->dirty_count = 0;
+    return RAVAC_OK;
+}
+
+/* Adds sample v: an incremental multi-source Dijkstra that only enters vertices closer to
+   v than to every earlier sample, and within radius. A vertex is covered when its nearest
+   sample is within radius: the same cover as a ball around every sample, for a fraction
+   of the work (each vertex is settled again only when a nearer sample arrives). */
+static void ravac__cover(const ravac_shape *shape, ravac__sampling_work *w, uint32_t v, float radius)
+{
+    uint32_t i;
+    ravac__dijkstra *d = &w->dijkstra;
+    ravac__dijkstra_run(&shape->mesh.graph, d, w->nearest, &v, 1, radius, shape->edges_only,
+                        RAVAC_NO_MATCH);
+    for (i = 0; i < d->touched_count; ++i) w->dirty[w->dirty_count++] = d->touched[i];
+    ravac__dijkstra_clear(d, NULL);
+    if (w->dirty_count > shape->mesh.vertex_count) {
+        /* compact: keep each vertex once (a vertex is listed once per improvement) */
+        uint32_t keep = 0;
+        for (i = 0; i < w->dirty_count; ++i) {
+            uint32_t x = w->dirty[i];
+            if (d->slot[x] == RAVAC__POPPED) continue;
+            d->slot[x] = RAVAC__POPPED;
+            w->dirty[keep++] = x;
+        }
+        for (i = 0; i < keep; ++i) d->slot[w->dirty[i]] = RAVAC__UNSEEN;
+        w->dirty_count = keep;
+    }
+}
+
+/* Section 5.2: the first samples (the map's extremities), then repeatedly the lowest
+   uncovered region vertex, each covering the region within radius. At most
+   RAVAC__MAX_DENSE samples. Returns the count. */
+static uint32_t ravac__dense_samples(const ravac_shape *shape, ravac__sampling_work *w,
+                                     const uint32_t *first, uint32_t first_count, float radius,
+                                     uint32_t *samples)
+{
+    uint32_t v, i, count = 0, n = shape->mesh.vertex_count;
+    for (count = 0; count < first_count; ++count) {
+        samples[count] = first[count];
+        ravac__cover(shape, w, first[count], radius);
+    }
+    for (v = 0; v < n && count < RAVAC__MAX_DENSE; ++v) {
+        if (!w->mask[v] || w->nearest[v] <= radius) continue;
+        samples[count++] = v;
+        ravac__cover(shape, w, v, radius);
+    }
+    for (i = 0; i < w->dirty_count; ++i) w->nearest[w->dirty[i]] = INFINITY;
+    w->dirty_count = 0;
+    return count;
+}
+
+/* A source triplet's region, shared by every map that uses it. */
+typedef struct ravac__source_region {
+    uint32_t mask;          /* the triplet */
+    double area, g_lmax;
+    uint32_t *samples, count;
+} ravac__source_region;
+
+/* A vote of one triplet map for its three pairs. */
+typedef struct ravac__map_vote {
+    uint8_t source[3], target[3];
+    float gamma[3];
+    int state;              /* 0 not a map, 1 voted, 2 discarded by the area ratio */
+    uint32_t source_samples, target_samples;
+} ravac__map_vote;
+
+typedef struct ravac__voting {
+    const ravac__side *S, *T;
+    const ravac__match_config *cfg;
+    const ravac__ranking *ranking;
+    int all_maps;                       /* v.4: every map votes, no qualification */
+    const uint64_t *generators;
+    size_t generator_count, begin, end; /* the current round */
+    ravac__source_region *regions;      /* by the rank of the source triplet */
+    uint32_t *region_list;              /* ranks of the source triplets in use */
+    size_t region_count;
+    ravac__map_vote *votes;             /* 6 per generator */
+    size_t tasks;
+    int threaded;
+    ravac__sampling_work *source_work, *target_work; /* per task */
+    uint32_t **target_samples;          /* per task */
+    float **costs;                      /* per task: RAVAC__MAX_DENSE^2 */
+    ravac__sap *sap;                    /* per task */
+    uint32_t **row_to_col;              /* per task */
+} ravac__voting;
+
+/* The rank of a 3-subset in the combinatorial number system: C(a,1) + C(b,2) + C(c,3). */
+static size_t ravac__triplet_rank(uint32_t mask)
+{
+    uint32_t m[3];
+    ravac__members(mask, m);
+    return m[0] + (size_t)m[1] * (m[1] - 1) / 2 + (size_t)m[2] * (m[2] - 1) * (m[2] - 2) / 6;
+}
+
+static const int ravac__permutations[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2},
+                                              {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+
+/* Does the map (A in order, B permuted by p) have three qualified pairs? */
+static int ravac__map_allowed(const ravac__voting *V, const uint32_t *a, const uint32_t *b,
+                              const int *p)
+{
+    int l;
+    if (V->all_maps) return 1;
+    for (l = 0; l < 3; ++l)
+        if (!V->ranking->qualified[a[l] * RAVAC__MAX_MATCH + b[p[l]]]) return 0;
+    return 1;
+}
+
+static void ravac__source_region_task(size_t task, void *context)
+{
+    ravac__voting *V = (ravac__voting *)context;
+    ravac__sampling_work *w = &V->source_work[V->threaded ? task : 0];
+    size_t r;
+    for (r = task; r < V->region_count; r += V->tasks) {
+        ravac__source_region *R = &V->regions[V->region_list[r]];
+        uint32_t m[3], first[3];
+        int l;
+        float radius;
+        ravac__members(R->mask, m);
+        R->area = ravac__region(V->S, m, w->mask, &R->g_lmax);
+        radius = (float)(V->cfg->dense_radius_factor * sqrt(R->area / 3.14159265358979323846));
+        for (l = 0; l < 3; ++l) first[l] = V->S->vertex[m[l]];
+        R->count = ravac__dense_samples(V->S->shape, w, first, 3, radius, R->samples);
+    }
+}
+
+/* The dense matching of one map and its three votes (sections 5.3, 5.4). The cost of a
+   pair of samples is the distortion over the map's three pairs, target distances scaled
+   by kappa; the three extremity pairs are forced. Votes are exp(-distortion of the pair
+   over the dense map), distances divided by the source triplet's g_lmax. */
+static void ravac__vote_map(ravac__voting *V, size_t task, const ravac__source_region *R,
+                            const uint32_t *a, const uint32_t *b, double kappa, uint32_t nt,
+                            ravac__map_vote *out)
+{
+    const uint32_t *ts = V->target_samples[task];
+    uint32_t p, q, l, ns = R->count, *r2c = V->row_to_col[task];
+    float *c = V->costs[task];
+    const float *fs[3], *ft[3];
+    ravac__matrix cost;
+    ravac__assign_pair forced[3];
+    for (l = 0; l < 3; ++l) {
+        fs[l] = V->S->field[a[l]];
+        ft[l] = V->T->field[b[l]];
+        forced[l].row = forced[l].col = l;
+    }
+    for (p = 0; p < ns; ++p)
+        for (q = 0; q < nt; ++q) {
+            double d = 0.0;
+            for (l = 0; l < 3; ++l) d += fabs(fs[l][R->samples[p]] - kappa * ft[l][ts[q]]);
+            c[(size_t)p * nt + q] = (float)(d / 3.0);
+        }
+    cost.data = c;
+    cost.rows = ns;
+    cost.cols = nt;
+    if (ravac__sap_solve(&V->sap[task], &cost, forced, 3, r2c, NULL) != RAVAC_OK) return;
+    for (l = 0; l < 3; ++l) {
+        double sum = 0.0;
+        uint32_t used = 0;
+        for (p = 0; p < ns; ++p) {
+            if (r2c[p] == RAVAC_NO_MATCH || p == l) continue;
+            sum += fabs(fs[l][R->samples[p]] - kappa * ft[l][ts[r2c[p]]]);
+            ++used;
+        }
+        out->source[l] = (uint8_t)a[l];
+        out->target[l] = (uint8_t)b[l];
+        out->gamma[l] = (float)exp(-(used ? sum / used : 0.0) / R->g_lmax);
+    }
+    out->state = 1;
+    out->source_samples = ns;
+    out->target_samples = nt;
+}
+
+/* All maps of one generator: the target region once, then per allowed permutation the
+   scale, the area test, the target samples and the vote. */
+static void ravac__vote_generator(ravac__voting *V, size_t task, size_t g)
+{
+    size_t slot = V->threaded ? task : 0;
+    ravac__sampling_work *w = &V->target_work[slot];
+    uint32_t A = RAVAC__SOURCE_MASK(V->generators[g]), B = RAVAC__TARGET_MASK(V->generators[g]);
+    uint32_t a[3], b[3];
+    const ravac__source_region *R = &V->regions[ravac__triplet_rank(A)];
+    double t_area = -1.0, t_lmax;
+    int p;
+    ravac__members(A, a);
+    ravac__members(B, b);
+    for (p = 0; p < 6; ++p) {
+        const int *perm = ravac__permutations[p];
+        ravac__map_vote *out = &V->votes[g * 6 + (size_t)p];
+        uint32_t bp[3], first[3], nt, l;
+        double kappa = 0.0, ratio;
+        out->state = 0;
+        if (!ravac__map_allowed(V, a, b, perm)) continue;
+        for (l = 0; l < 3; ++l) bp[l] = b[perm[l]];
+        for (l = 0; l < 3; ++l) {
+            uint32_t m = (l + 1) % 3;
+            kappa += ravac__g(V->S, a[l], a[m]) / ravac__g(V->T, bp[l], bp[m]);
+        }
+        kappa /= 3.0;
+        if (!(kappa > 0.0) || kappa == INFINITY || !(R->area > 0.0)) continue;
+        if (t_area < 0.0) t_area = ravac__region(V->T, b, w->mask, &t_lmax);
+        ratio = t_area * kappa * kappa / R->area;
+        if (ratio > V->cfg->region_area_ratio || ratio * V->cfg->region_area_ratio < 1.0) {
+            out->state = 2;
+            continue;
+        }
+        for (l = 0; l < 3; ++l) first[l] = V->T->vertex[bp[l]];
+        nt = ravac__dense_samples(V->T->shape, w, first, 3,
+                                  (float)(V->cfg->dense_radius_factor * sqrt(R->area / 3.14159265358979323846) / kappa),
+                                  V->target_samples[slot]);
+        ravac__vote_map(V, slot, R, a, bp, kappa, nt, out);
+    }
+}
+
+static void ravac__vote_task(size_t task, void *context)
+{
+    ravac__voting *V = (ravac__voting *)context;
+    size_t g;
+    for (g = V->begin + task; g < V->end; g += V->tasks) ravac__vote_generator(V, task, g);
+}
+
+/* Per-task buffers of the voting loop (one set without threads). */
+static ravac_status ravac__voting_buffers(ravac__voting *V, ravac__pool *pool)
+{
+    size_t t, slots = V->threaded ? V->tasks : 1;
+    uint32_t ns = V->S->shape->mesh.vertex_count, nt = V->T->shape->mesh.vertex_count;
+    V->source_work = RAVAC__ALLOC(pool, ravac__sampling_work, slots);
+    V->target_work = RAVAC__ALLOC(pool, ravac__sampling_work, slots);
+    V->target_samples = RAVAC__ALLOC(pool, uint32_t *, slots);
+    V->costs = RAVAC__ALLOC(pool, float *, slots);
+    V->sap = RAVAC__ALLOC(pool, ravac__sap, slots);
+    V->row_to_col = RAVAC__ALLOC(pool, uint32_t *, slots);
+    if (!V->source_work || !V->target_work || !V->target_samples || !V->costs || !V->sap ||
+        !V->row_to_col)
+        return RAVAC_ERROR_OUT_OF_MEMORY;
+    for (t = 0; t < slots; ++t) {
+        if (ravac__sampling_work_init(&V->source_work[t], ns, pool) != RAVAC_OK ||
+            ravac__sampling_work_init(&V->target_work[t], nt, pool) != RAVAC_OK ||
+            ravac__sap_init(&V->sap[t], RAVAC__MAX_DENSE, RAVAC__MAX_DENSE, pool) != RAVAC_OK)
+            return RAVAC_ERROR_OUT_OF_MEMORY;
+        V->target_samples[t] = RAVAC__ALLOC(pool, uint32_t, RAVAC__MAX_DENSE);
+        V->costs[t] = RAVAC__ALLOC(pool, float, (size_t)RAVAC__MAX_DENSE * RAVAC__MAX_DENSE);
+        V->row_to_col[t] = RAVAC__ALLOC(pool, uint32_t, RAVAC__MAX_DENSE);
+        if (!V->target_samples[t] || !V->costs[t] || !V->row_to_col[t])
+            return RAVAC_ERROR_OUT_OF_MEMORY;
+    }
+    return RAVAC_OK;
+}
+
+/* The generators with at least one allowed map, and the source triplets they use. */
+static ravac_status ravac__voting_plan(ravac__voting *V, const ravac__keyset *G3,
+                                       uint64_t **list, ravac__pool *pool)
+{
+    size_t g, ranks = (size_t)V->S->n * V->S->n * V->S->n / 6 + V->S->n * V->S->n + 1;
+    *list = RAVAC__ALLOC(pool, uint64_t, G3->count + 1);
+    V->regions = RAVAC__ALLOC(pool, ravac__source_region, ranks);
+    V->region_list = RAVAC__ALLOC(pool, uint32_t, ranks);
+    if (!*list || !V->regions || !V->region_list) return RAVAC_ERROR_OUT_OF_MEMORY;
+    memset(V->regions, 0, ranks * sizeof *V->regions);
+    V->generator_count = V->region_count = 0;
+    for (g = 0; g < G3->count; ++g) {
+        uint32_t a[3], b[3], A = RAVAC__SOURCE_MASK(G3->list[g]);
+        int p, any = 0;
+        size_t rank;
+        ravac__members(A, a);
+        ravac__members(RAVAC__TARGET_MASK(G3->list[g]), b);
+        for (p = 0; p < 6 && !any; ++p) any = ravac__map_allowed(V, a, b, ravac__permutations[p]);
+        if (!any) continue;
+        (*list)[V->generator_count++] = G3->list[g];
+        rank = ravac__triplet_rank(A);
+        if (V->regions[rank].mask) continue;
+        V->regions[rank].mask = A;
+        V->regions[rank].samples = RAVAC__ALLOC(pool, uint32_t, RAVAC__MAX_DENSE);
+        if (!V->regions[rank].samples) return RAVAC_ERROR_OUT_OF_MEMORY;
+        V->region_list[V->region_count++] = (uint32_t)rank;
+    }
+    V->generators = *list;
+    return RAVAC_OK;
+}
+
+/* Runs the voting and accumulates the vote matrix: gamma_ij = the mean (or, with
+   RAVAC_VOTE_SUM, the sum) of the votes of pair (i, j). Votes are merged in generator
+   order, so the result does not depend on threads. */
+static ravac_status ravac__vote(ravac__voting *V, const ravac__keyset *G3, const ravac_hooks *hooks,
+                                double *gamma, ravac_match_stats *stats, ravac__pool *pool)
+{
+    uint64_t *list = NULL;
+    double count[RAVAC__MAX_MATCH * RAVAC__MAX_MATCH];
+    size_t g, x, rounds = 16, r;
+    ravac_status status = ravac__voting_plan(V, G3, &list, pool);
+    if (status != RAVAC_OK) return status;
+    V->tasks = V->generator_count < RAVAC__MU_TASKS ? V->generator_count : RAVAC__MU_TASKS;
+    if (V->tasks == 0) V->tasks = 1;
+    V->threaded = hooks->parallel_for != NULL;
+    V->votes = RAVAC__ALLOC(pool, ravac__map_vote, V->generator_count * 6 + 1);
+    if (!V->votes) return RAVAC_ERROR_OUT_OF_MEMORY;
+    status = ravac__voting_buffers(V, pool);
+    if (status != RAVAC_OK) return status;
+    ravac__parallel_for(hooks, V->region_count < V->tasks ? V->region_count : V->tasks,
+                        ravac__source_region_task, V);
+    for (r = 0; r < rounds; ++r) {
+        V->begin = V->generator_count * r / rounds;
+        V->end = V->generator_count * (r + 1) / rounds;
+        if (V->end > V->begin) ravac__parallel_for(hooks, V->tasks, ravac__vote_task, V);
+        if (ravac__progress(hooks, (float)(r + 1) / (float)rounds, "voting"))
+            return RAVAC_ERROR_CANCELLED;
+    }
+    for (x = 0; x < RAVAC__MAX_MATCH * RAVAC__MAX_MATCH; ++x) gamma[x] = count[x] = 0.0;
+    for (g = 0; g < V->generator_count * 6; ++g) {
+        const ravac__map_vote *m = &V->votes[g];
+        int l;
+        if (m->state == 2) ++stats->maps_discarded;
+        if (m->state != 1) continue;
+        ++stats->maps_voted;
+        stats->dense_source_samples += m->source_samples;
+        stats->dense_target_samples += m->target_samples;
+        for (l = 0; l < 3; ++l) {
+            x = (size_t)m->source[l] * RAVAC__MAX_MATCH + m->target[l];
+            gamma[x] += m->gamma[l];
+            count[x] += 1.0;
+        }
+    }
+    if (!(V->cfg->flags & RAVAC_VOTE_SUM))
+        for (x = 0; x < RAVAC__MAX_MATCH * RAVAC__MAX_MATCH; ++x)
+            if (count[x] > 0.0) gamma[x] /= count[x];
+    return RAVAC_OK;
+}
+
+/* >>combine ============================================================================ */
+
+/* Section 6: per source extremity, the votes before the first jump larger than
+   confidence_jump times the mean consecutive difference are high-confidence; a largest
+   one-to-one matching of those at cost 1 - gamma; then, while the sorted confidences of
+   the matches show a jump larger than outlier_jump times their mean difference, the least
+   confident match is forbidden and the matching solved again. */
+
+static void ravac__high_confidence(const double *gamma, uint32_t ns, uint32_t nt, double jump,
+                                   float *cost)
+{
+    uint32_t i, j, a, b;
+    for (i = 0; i < ns; ++i) {
+        double d[RAVAC__MAX_MATCH], zeta;
+        uint32_t idx[RAVAC__MAX_MATCH], keep = nt;
+        for (j = 0; j < nt; ++j) { /* descending, lower j first on ties */
+            double x = gamma[i * RAVAC__MAX_MATCH + j];
+            for (b = j; b > 0 && d[b - 1] < x; --b) {
+                d[b] = d[b - 1];
+                idx[b] = idx[b - 1];
+            }
+            d[b] = x;
+            idx[b] = j;
+            cost[i * nt + j] = INFINITY;
+        }
+        zeta = nt > 1 ? (d[0] - d[nt - 1]) / (nt - 1) : 0.0;
+        for (a = 0; a + 1 < nt; ++a)
+            if (d[a] - d[a + 1] > jump * zeta) {
+                keep = a + 1;
+                break;
+            }
+        for (a = 0; a < keep; ++a)
+            if (d[a] > 0.0) cost[i * nt + idx[a]] = (float)(1.0 - d[a]);
+    }
+}
+
+typedef struct ravac__match_pair {
+    uint32_t source, target; /* extremity indices */
+    double confidence;
+} ravac__match_pair;
+
+/* Matches sorted by confidence, descending (ties: lower source first). */
+static void ravac__sort_matches(ravac__match_pair *m, uint32_t n)
+{
+    uint32_t a, b;
+    for (a = 1; a < n; ++a) {
+        ravac__match_pair x = m[a];
+        for (b = a; b > 0 && (m[b - 1].confidence < x.confidence ||
+                              (m[b - 1].confidence == x.confidence && m[b - 1].source > x.source));
+             --b)
+            m[b] = m[b - 1];
+        m[b] = x;
+    }
+}
+
+/* Is there a consecutive difference larger than jump times the mean difference? */
+static int ravac__has_outlier(const ravac__match_pair *m, uint32_t n, double jump)
+{
+    uint32_t a;
+    double zeta;
+    if (n < 3) return 0;
+    zeta = (m[0].confidence - m[n - 1].confidence) / (n - 1);
+    for (a = 0; a + 1 < n; ++a)
+        if (m[a].confidence - m[a + 1].confidence > jump * zeta) return 1;
+    return 0;
+}
+
+static ravac_status ravac__combine(const double *gamma, uint32_t ns, uint32_t nt,
+                                   const ravac__match_config *cfg, ravac__match_pair *out,
+                                   uint32_t *out_count, size_t *rounds, ravac__pool *pool)
+{
+    float cost[RAVAC__MAX_MATCH * RAVAC__MAX_MATCH];
+    uint32_t r2c[RAVAC__MAX_MATCH], i, n;
+    ravac__matrix C;
+    double top = 0.0;
+    ravac__high_confidence(gamma, ns, nt, cfg->confidence_jump, cost);
+    for (i = 0; i < RAVAC__MAX_MATCH * RAVAC__MAX_MATCH; ++i)
+        if (gamma[i] > top) top = gamma[i];
+    C.data = cost;
+    C.rows = ns;
+    C.cols = nt;
+    for (*rounds = 1;; ++*rounds) {
+        ravac_status status = ravac__assign(&C, NULL, 0, r2c, NULL, pool);
+        if (status != RAVAC_OK) return status;
+        for (i = 0, n = 0; i < ns; ++i) {
+            if (r2c[i] == RAVAC_NO_MATCH) continue;
+            out[n].source = i;
+            out[n].target = r2c[i];
+            out[n].confidence = gamma[i * RAVAC__MAX_MATCH + r2c[i]];
+            ++n;
+        }
+        ravac__sort_matches(out, n);
+        if (!ravac__has_outlier(out, n, cfg->outlier_jump)) break;
+        cost[out[n - 1].source * nt + out[n - 1].target] = INFINITY;
+    }
+    /* with summed votes, confidences are scaled to [0,1] by the largest entry */
+    if ((cfg->flags & RAVAC_VOTE_SUM) && top > 0.0)
+        for (i = 0; i < n; ++i) out[i].confidence /= top;
+    *out_count = n;
+    return RAVAC_OK;
+}
+
+/* >>match ============================================================================== */
+
+struct ravac_correspondence {
+    ravac__pool pool;
+    size_t pair_count;
+    ravac_pair *pairs;
+    ravac_match_stats stats;
+};
+
+RAVAC_API void ravac_match_options_default(ravac_match_options *o)
+{
+    if (!o) return;
+    if (o->generator_threshold == 0.0f) o->generator_threshold = RAVAC_DEFAULT_GENERATOR_THRESHOLD;
+    if (o->max_tuple == 0) o->max_tuple = RAVAC_DEFAULT_MAX_TUPLE;
+    if (o->region_area_ratio == 0.0f) o->region_area_ratio = RAVAC_DEFAULT_REGION_AREA_RATIO;
+    if (o->dense_radius_factor == 0.0f) o->dense_radius_factor = RAVAC_DEFAULT_DENSE_RADIUS_FACTOR;
+    if (o->confidence_jump == 0.0f) o->confidence_jump = RAVAC_DEFAULT_CONFIDENCE_JUMP;
+    if (o->outlier_jump == 0.0f) o->outlier_jump = RAVAC_DEFAULT_OUTLIER_JUMP;
+    if (o->max_generators == 0) o->max_generators = RAVAC_DEFAULT_MAX_GENERATORS;
+}
+
+static int ravac__positive(float x) { return x > 0.0f && ravac__finite(x); }
+
+static ravac_status ravac__resolve_match_options(const ravac_match_options *in,
+                                                 ravac_match_options *o, ravac__match_config *c)
+{
+    if (in) *o = *in;
+    else memset(o, 0, sizeof *o);
+    ravac_match_options_default(o);
+    if (!ravac__valid_allocator(&o->hooks.allocator) || !ravac__positive(o->generator_threshold) ||
+        !ravac__positive(o->region_area_ratio) || o->region_area_ratio < 1.0f ||
+        !ravac__positive(o->dense_radius_factor) || !ravac__positive(o->confidence_jump) ||
+        !ravac__positive(o->outlier_jump) || o->max_tuple < 2 || o->max_tuple > RAVAC__MAX_K)
+        return RAVAC_ERROR_INVALID_ARGUMENT;
+    c->generator_threshold = o->generator_threshold;
+    c->region_area_ratio = o->region_area_ratio;
+    c->dense_radius_factor = o->dense_radius_factor;
+    c->confidence_jump = o->confidence_jump;
+    c->outlier_jump = o->outlier_jump;
+    c->max_tuple = o->max_tuple;
+    c->max_generators = o->max_generators;
+    c->flags = o->flags;
+    return RAVAC_OK;
+}
+
+/* Ranking, voting and combining into c (the scratch pool holds every temporary). */
+static ravac_status ravac__match_run(const ravac_shape *source, const ravac_shape *target,
+                                     const ravac_match_options *o, const ravac__match_config *cfg,
+                                     ravac_correspondence *c, ravac__pool *scratch)
+{
+    const ravac_hooks *hooks = &o->hooks;
+    ravac__side *S = RAVAC__ALLOC(scratch, ravac__side, 2), *T;
+    ravac__ranking *rank = RAVAC__ALLOC(scratch, ravac__ranking, 1);
+    double *gamma = RAVAC__ALLOC(scratch, double, RAVAC__MAX_MATCH * RAVAC__MAX_MATCH);
+    ravac__match_pair *matches = RAVAC__ALLOC(scratch, ravac__match_pair, RAVAC__MAX_MATCH);
+    ravac__voting V;
+    uint32_t count = 0, i;
+    int k;
+    ravac_status status;
+    if (!S || !rank || !gamma || !matches) return RAVAC_ERROR_OUT_OF_MEMORY;
+    T = S + 1;
+    ravac__side_init(S, source);
+    ravac__side_init(T, target);
+    if (S->n < 3 || T->n < 3) return RAVAC_ERROR_TOO_FEW_EXTREMITIES;
+    memset(rank, 0, sizeof *rank);
+    c->stats.source_extremities = S->n;
+    c->stats.target_extremities = T->n;
+    if (ravac__progress(hooks, 0.0f, "ranking")) return RAVAC_ERROR_CANCELLED;
+    status = ravac__generators(S, T, cfg, rank, scratch);
+    if (status == RAVAC_OK && !(cfg->flags & RAVAC_ABLATE_RANKING))
+        status = ravac__estimates(S, T, cfg, rank, scratch);
+    if (status != RAVAC_OK) return status;
+    ravac__qualify(S, T, rank, (cfg->flags & RAVAC_ABLATE_RANKING) != 0);
+    for (k = 3; k <= RAVAC__MAX_K; ++k) c->stats.generators[k] = rank->generators[k].count;
+    for (i = 0; i < RAVAC__MAX_MATCH * RAVAC__MAX_MATCH; ++i) c->stats.qualified_pairs += rank->qualified[i];
+    if (ravac__progress(hooks, 1.0f, "ranking") || ravac__progress(hooks, 0.0f, "voting"))
+        return RAVAC_ERROR_CANCELLED;
+    memset(&V, 0, sizeof V);
+    V.S = S;
+    V.T = T;
+    V.cfg = cfg;
+    V.ranking = rank;
+    V.all_maps = (cfg->flags & RAVAC_ABLATE_RANKING) != 0;
+    status = ravac__vote(&V, &rank->generators[3], hooks, gamma, &c->stats, scratch);
+    if (status != RAVAC_OK) return status;
+    if (ravac__progress(hooks, 0.0f, "combining")) return RAVAC_ERROR_CANCELLED;
+    status = ravac__combine(gamma, S->n, T->n, cfg, matches, &count, &c->stats.combining_rounds, scratch);
+    if (status != RAVAC_OK) return status;
+    c->pairs = RAVAC__ALLOC(&c->pool, ravac_pair, count ? count : 1);
+    if (!c->pairs) return RAVAC_ERROR_OUT_OF_MEMORY;
+    for (i = 0; i < count; ++i) {
+        c->pairs[i].source = source->extremities[matches[i].source].vertex;
+        c->pairs[i].target = target->extremities[matches[i].target].vertex;
+        c->pairs[i].confidence = (float)matches[i].confidence;
+    }
+    c->pair_count = count;
+    return ravac__progress(hooks, 1.0f, "combining") ? RAVAC_ERROR_CANCELLED : RAVAC_OK;
+}
+
+RAVAC_API ravac_status ravac_match(const ravac_shape *source, const ravac_shape *target,
+                                   const ravac_match_options *options, ravac_correspondence **out)
+{
+    ravac_match_options o;
+    ravac__match_config cfg;
+    ravac__pool scratch;
+    ravac_correspondence *c;
+    ravac_status status;
+    if (!out) return RAVAC_ERROR_INVALID_ARGUMENT;
+    *out = NULL;
+    if (!source || !target) return RAVAC_ERROR_INVALID_ARGUMENT;
+    status = ravac__resolve_match_options(options, &o, &cfg);
+    if (status != RAVAC_OK) return status;
+    c = (ravac_correspondence *)ravac__raw_alloc(&o.hooks.allocator, sizeof *c);
+    if (!c) return RAVAC_ERROR_OUT_OF_MEMORY;
+    memset(c, 0, sizeof *c);
+    ravac__pool_init(&c->pool, &o.hooks.allocator);
+    ravac__pool_init(&scratch, &o.hooks.allocator);
+    status = ravac__match_run(source, target, &o, &cfg, c, &scratch);
+    ravac__pool_release(&scratch);
+    if (status != RAVAC_OK) {
+        ravac_correspondence_destroy(c);
+        return status;
+    }
+    *out = c;
+    return RAVAC_OK;
+}
+
+RAVAC_API void ravac_correspondence_destroy(ravac_correspondence *c)
+{
+    ravac_allocator a;
+    if (!c) return;
+    a = c->pool.allocator;
+    ravac__pool_release(&c->pool);
+    ravac__raw_free(&a, c);
+}
+
+RAVAC_API size_t ravac_correspondence_extremity_count(const ravac_correspondence *c)
+{
+    return c ? c->pair_count : 0;
+}
+
+RAVAC_API const ravac_pair *ravac_correspondence_extremities(const ravac_correspondence *c)
+{
+    return c ? c->pairs : NULL;
+}
+
+RAVAC_API ravac_status ravac_correspondence_stats(const ravac_correspondence *c,
+                                                  ravac_match_stats *stats)
+{
+    if (!c || !stats) return RAVAC_ERROR_INVALID_ARGUMENT;
+    *stats = c->stats;
+    return RAVAC_OK;
 }
 
 /* >>eval =============================================================================== */

@@ -1,0 +1,1143 @@
+// ravac_bench.cpp - the evaluation harness build/ravac-bench: runs the suites of the
+// evaluation corpus (<data>/pairs/<suite>.tsv, described in the corpus README) through the
+// stages ravac implements so far and reports what each achieves against ground truth.
+//
+// Build and run from the project root:
+//   make build/ravac.o build/ravac-bench
+//   build/ravac-bench [--data DIR] [--suite NAME]... [--all] [--limit N] [--report FILE.md]
+//                     [--tsv FILE] [--threads N] [--scale H] [--tolerance T] [--quiet]
+//
+// Per pair (source -> target, truth[source vertex] = target vertex or RAVAC_NO_MATCH):
+//   identity: truth[i] = i. .map: one integer per line, -1 = no match. .pairs: sparse
+//   landmarks "a b [name]"; a source vertex takes the image b of its geodesically nearest
+//   landmark a if that is within tolerance * diameter(source), else no match (the first
+//   line wins when an a repeats). none: no truth, truth figures are "-" / NaN.
+//   The figures are listed (with their meaning) in kPairColumns and kShapeColumns below.
+//
+// Outputs:
+//   stdout  the table header, each suite's row as soon as the suite is done, then the
+//           whole table again, the failures and the slowest shapes.
+//   stderr  a progress line (only when stderr is a terminal and without --quiet).
+//   --tsv FILE        one row per pair after a header line: suite, source, target, truth,
+//                     every pair figure, error (empty if the pair succeeded). The per-shape
+//                     figures go to a second file, FILE with ".shapes.tsv" appended: suite,
+//                     mesh, every shape figure, error. Missing values are written as NaN.
+//   --report FILE.md  Markdown: command line, date, options, the suite table, the column
+//                     legend, notes about the truth kinds, failures, slowest shapes.
+// Exit status: 0; 1 if any suite or pair failed (a mesh that does not load, a shape that is
+// not created, a bad truth file: reported, and the run goes on); 2 on bad arguments. A
+// missing data directory is not an error: a message and exit 0.
+//
+// Adding a figure: a field in PairFigures (or ShapeFigures), set it in evaluate_pair() (or
+// fill_shape_figures()), and one descriptor line in kPairColumns (or kShapeColumns); the table, the
+// report and the TSV files take their columns from those lists.
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <system_error>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include <unistd.h>
+
+#include "mesh_io.h"
+#include "ravac.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+const char *const kDefaultSuites[] = {
+    "tosca-lowres-horse", "tosca-lowres-cat", "tosca-lowres-centaur", "tosca-lowres-michael",
+    "tosca-hires-horse", "tosca-hires-centaur", "tosca-hires-cat", "tosca-hires-part",
+    "scape", "faust", "faust-scaled", "kids", "bcicp-faust", "bcicp-tosca-iso"};
+
+const char *const kUsage =
+    "usage: build/ravac-bench [--data DIR] [--suite NAME]... [--all] [--limit N]\n"
+    "                         [--report FILE.md] [--tsv FILE] [--threads N] [--scale H]\n"
+    "                         [--tolerance T] [--quiet]\n"
+    "  --data DIR       evaluation corpus (default ../shared/data; suites in DIR/pairs)\n"
+    "  --suite NAME     run this suite (repeatable; default: a fixed list of 14 suites)\n"
+    "  --all            run every suite file\n"
+    "  --limit N        at most N pairs per suite (the first N)\n"
+    "  --report FILE    write a Markdown report\n"
+    "  --tsv FILE       write per-pair figures to FILE, per-shape figures to FILE.shapes.tsv\n"
+    "  --threads N      threads for ravac_shape_create (default 1)\n"
+    "  --scale H        ravac_shape_options.sampling_scale (default 0 = library default)\n"
+    "  --tolerance T    repeatability and landmark-truth radius, fraction of the diameter\n"
+    "                   (default 0.05)\n"
+    "  --quiet          no progress line\n";
+
+double seconds_since(Clock::time_point t0)
+{
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+#if defined(__GNUC__) || defined(__clang__)
+__attribute__((format(printf, 1, 2)))
+#endif
+std::string strf(const char *format, ...)
+{
+    char buffer[1024];
+    va_list ap;
+    va_start(ap, format);
+    vsnprintf(buffer, sizeof buffer, format, ap);
+    va_end(ap);
+    return buffer;
+}
+
+// One table/TSV cell: NaN becomes "-" (table) or "NaN" (TSV).
+std::string cell(const char *format, double value, const char *missing = "-")
+{
+    if (std::isnan(value)) return missing;
+    char buffer[64];
+    snprintf(buffer, sizeof buffer, format, value);
+    return buffer;
+}
+
+// ---- figures and their column descriptors ------------------------------------------------
+
+// The figures of one pair; NaN = not available (no truth, failed pair).
+struct PairFigures {
+    double n_src = NAN, n_tgt = NAN;
+    double cover = NAN;
+    double evaluated = NAN, repeat = NAN;
+    double eval_max = NAN, repeat_max = NAN;
+    double oracle_dgrd = NAN, oracle_gap = NAN;
+    double eval_s = NAN;
+};
+
+// The figures of one shape.
+struct ShapeFigures {
+    double vertices = NAN, extremities = NAN, maxima = NAN, diameter = NAN, create_s = NAN;
+};
+
+enum class Agg { Mean, Min, Max, Median, Sum };
+
+template <class T> struct Column {
+    const char *name;       // TSV header; table header, with ".min" etc. for other than Mean
+    double T::*field;
+    const char *format;     // printf format of a table cell
+    std::vector<Agg> table; // aggregates over a suite shown in the table; {} = TSV only
+    const char *help;       // legend in the report
+};
+
+const std::vector<Column<PairFigures>> kPairColumns = {
+    {"n_src", &PairFigures::n_src, "%.1f", {Agg::Mean}, "extremities of the source shape"},
+    {"n_tgt", &PairFigures::n_tgt, "%.1f", {Agg::Mean}, "extremities of the target shape"},
+    {"cover", &PairFigures::cover, "%.3f", {Agg::Mean},
+     "fraction of source vertices with a defined truth image"},
+    {"evaluated", &PairFigures::evaluated, "%.1f", {Agg::Mean},
+     "source extremities with a defined truth image (the repeat denominator)"},
+    {"repeat", &PairFigures::repeat, "%.3f", {Agg::Mean, Agg::Min},
+     "repeatability: fraction of evaluated source extremities whose truth image lies within "
+     "tolerance * diameter(target) of some target extremity (geodesic on the target)"},
+    {"eval_max", &PairFigures::eval_max, "%.1f", {},
+     "source maxima (tips) with a defined truth image"},
+    {"repeat_max", &PairFigures::repeat_max, "%.3f", {Agg::Mean},
+     "repeat with source and target extremities restricted to maxima (tips)"},
+    {"oracle_dgrd", &PairFigures::oracle_dgrd, "%.4f", {Agg::Mean},
+     "ravac_geodesic_error (D_grd) of pairing every evaluated source extremity with the "
+     "target extremity nearest its truth image: what an ideal extremity matcher reaches"},
+    {"oracle_gap", &PairFigures::oracle_gap, "%.2g", {},
+     "|oracle_dgrd - the same mean computed here from full geodesic fields| (sanity check "
+     "of ravac_geodesic_error, should be ~0)"},
+    {"eval_s", &PairFigures::eval_s, "%.3f", {},
+     "seconds to compute the pair's figures (shapes and truth excluded)"},
+};
+
+const std::vector<Column<ShapeFigures>> kShapeColumns = {
+    {"vertices", &ShapeFigures::vertices, "%.0f", {Agg::Max}, "vertex count of the mesh"},
+    {"extremities", &ShapeFigures::extremities, "%.0f", {}, "ravac_shape_extremity_count"},
+    {"maxima", &ShapeFigures::maxima, "%.0f", {}, "extremities with is_maximum (tips)"},
+    {"diameter", &ShapeFigures::diameter, "%.4g", {}, "ravac_shape_diameter (g_max)"},
+    {"create_s", &ShapeFigures::create_s, "%.3f", {Agg::Median},
+     "seconds in ravac_shape_create (weld, geodesic graph, sampling)"},
+};
+
+const char *agg_suffix(Agg agg)
+{
+    switch (agg) {
+    case Agg::Mean: return "";
+    case Agg::Min: return ".min";
+    case Agg::Max: return ".max";
+    case Agg::Median: return ".med";
+    case Agg::Sum: return ".sum";
+    }
+    return "";
+}
+
+const char *agg_name(Agg agg)
+{
+    switch (agg) {
+    case Agg::Mean: return "mean";
+    case Agg::Min: return "min";
+    case Agg::Max: return "max";
+    case Agg::Median: return "median";
+    case Agg::Sum: return "sum";
+    }
+    return "";
+}
+
+// Aggregate of the non-NaN values; NaN if there are none.
+double aggregate(std::vector<double> values, Agg agg)
+{
+    auto missing = [](double v) { return std::isnan(v); };
+    values.erase(std::remove_if(values.begin(), values.end(), missing), values.end());
+    if (values.empty()) return NAN;
+    double sum = 0;
+    for (double v : values) sum += v;
+    switch (agg) {
+    case Agg::Mean: return sum / (double)values.size();
+    case Agg::Sum: return sum;
+    case Agg::Min: return *std::min_element(values.begin(), values.end());
+    case Agg::Max: return *std::max_element(values.begin(), values.end());
+    case Agg::Median: break;
+    }
+    std::sort(values.begin(), values.end());
+    size_t n = values.size();
+    return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+// ---- options -------------------------------------------------------------------------------
+
+struct Options {
+    std::string data = "../shared/data";
+    std::vector<std::string> suites;
+    bool all = false, quiet = false, help = false;
+    size_t limit = (size_t)-1;
+    std::string report, tsv;
+    unsigned threads = 1;
+    float scale = 0;
+    double tolerance = 0.05;
+    std::string command_line;
+};
+
+bool parse_count(const char *text, size_t max, size_t &out)
+{
+    char *end = nullptr;
+    errno = 0;
+    unsigned long long v = std::strtoull(text, &end, 10);
+    if (errno || end == text || *end || text[0] == '-' || v < 1 || v > max) return false;
+    out = (size_t)v;
+    return true;
+}
+
+bool parse_real(const char *text, double lo, double hi, double &out)
+{
+    char *end = nullptr;
+    errno = 0;
+    double v = std::strtod(text, &end);
+    if (errno || end == text || *end || !(v >= lo && v <= hi)) return false;
+    out = v;
+    return true;
+}
+
+std::string quote_arg(const std::string &arg)
+{
+    if (!arg.empty() && arg.find_first_of(" \t\"'\\$`") == std::string::npos) return arg;
+    std::string q = "'";
+    for (char c : arg) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+}
+
+// One option with a value at argv[i + 1]; false (and error set) if it is bad.
+bool parse_value(const std::string &flag, const char *value, Options &o, std::string &error)
+{
+    size_t n = 0;
+    double x = 0;
+    bool ok = true;
+    if (flag == "--data") o.data = value;
+    else if (flag == "--suite") o.suites.push_back(value);
+    else if (flag == "--report") o.report = value;
+    else if (flag == "--tsv") o.tsv = value;
+    else if (flag == "--limit") ok = parse_count(value, (size_t)-1, o.limit);
+    else if (flag == "--threads") {
+        ok = parse_count(value, 1024, n);
+        o.threads = (unsigned)n;
+    } else if (flag == "--scale") {
+        ok = parse_real(value, 0, 1e6, x);
+        o.scale = (float)x;
+    } else if (flag == "--tolerance") {
+        ok = parse_real(value, 1e-6, 1, x);
+        o.tolerance = x;
+    } else {
+        error = "unknown option " + flag;
+        return false;
+    }
+    if (!ok) error = "bad value for " + flag + ": '" + value + "'";
+    return ok;
+}
+
+bool is_value_flag(const std::string &a)
+{
+    for (const char *f : {"--data", "--suite", "--report", "--tsv", "--limit", "--threads",
+                          "--scale", "--tolerance"})
+        if (a == f) return true;
+    return false;
+}
+
+bool parse_args(int argc, char **argv, Options &o, std::string &error)
+{
+    o.command_line = "build/ravac-bench";
+    for (int i = 1; i < argc; ++i) o.command_line += " " + quote_arg(argv[i]);
+    for (int i = 1; i < argc; ++i) {
+        std::string a = argv[i];
+        if (a == "--all") o.all = true;
+        else if (a == "--quiet") o.quiet = true;
+        else if (a == "--help" || a == "-h") o.help = true;
+        else if (!is_value_flag(a)) {
+            error = (a.rfind("-", 0) == 0 ? "unknown option " : "unexpected argument ") + a;
+            return false;
+        } else if (i + 1 >= argc) {
+            error = "missing value for " + a;
+            return false;
+        } else if (!parse_value(a, argv[++i], o, error)) return false;
+    }
+    return true;
+}
+
+// ---- progress line and parallel_for hook -----------------------------------------------
+
+class Progress {
+public:
+    Progress(bool enabled) : enabled_(enabled), start_(Clock::now()) {}
+    void pair(const std::string &suite, size_t index, size_t count)
+    {
+        suite_ = suite, index_ = index, count_ = count;
+        draw("", true);
+    }
+    void stage(const char *stage) { draw(stage, false); }
+    void clear()
+    {
+        if (enabled_ && drawn_) fputs("\r\033[K", stderr), fflush(stderr);
+        drawn_ = false;
+    }
+
+private:
+    void draw(const char *stage, bool force)
+    {
+        if (!enabled_ || (!force && seconds_since(last_) < 0.1)) return;
+        last_ = Clock::now();
+        const int width = 20;
+        int done = count_ ? (int)(width * index_ / count_) : 0;
+        std::string bar = std::string((size_t)done, '#') + std::string((size_t)(width - done), '.');
+        fprintf(stderr, "\r\033[K%s [%s] pair %zu/%zu %-10s %6.1fs", suite_.c_str(), bar.c_str(),
+                index_ + 1, count_, stage, seconds_since(start_));
+        fflush(stderr);
+        drawn_ = true;
+    }
+    bool enabled_, drawn_ = false;
+    Clock::time_point start_, last_;
+    std::string suite_;
+    size_t index_ = 0, count_ = 0;
+};
+
+struct HookContext {
+    unsigned threads;
+    Progress *progress;
+};
+
+void thread_parallel_for(size_t count, void (*body)(size_t, void *), void *context, void *user)
+{
+    const HookContext *hooks = static_cast<const HookContext *>(user);
+    size_t n = std::min<size_t>(hooks->threads, count);
+    std::atomic<size_t> next{0};
+    auto work = [&] {
+        for (size_t i; (i = next.fetch_add(1)) < count;) body(i, context);
+    };
+    std::vector<std::thread> pool;
+    for (size_t k = 1; k < n; ++k) {
+        try {
+            pool.emplace_back(work);
+        } catch (const std::system_error &) {
+            break; // fewer threads; the calling thread does the rest
+        }
+    }
+    work();
+    for (std::thread &t : pool) t.join();
+}
+
+int on_progress(float, const char *stage, void *user)
+{
+    static_cast<HookContext *>(user)->progress->stage(stage ? stage : "");
+    return 0;
+}
+
+// ---- shapes ----------------------------------------------------------------------------
+
+struct ShapeDeleter {
+    void operator()(ravac_shape *shape) const { ravac_shape_destroy(shape); }
+};
+
+struct ShapeEntry {
+    std::string path; // relative to the data directory
+    std::unique_ptr<ravac_shape, ShapeDeleter> shape;
+    ShapeFigures fig;
+    std::string error; // empty when the shape exists
+};
+
+struct ShapeRecord {
+    std::string suite, path;
+    ShapeFigures fig;
+    std::string error;
+};
+
+void fill_shape_figures(const ravac_shape *shape, double seconds, ShapeFigures &fig)
+{
+    size_t count = ravac_shape_extremity_count(shape), maxima = 0;
+    const ravac_extremity *e = ravac_shape_extremities(shape);
+    for (size_t i = 0; i < count; ++i) maxima += e[i].is_maximum ? 1 : 0;
+    fig.vertices = (double)ravac_shape_vertex_count(shape);
+    fig.extremities = (double)count;
+    fig.maxima = (double)maxima;
+    fig.diameter = ravac_shape_diameter(shape);
+    fig.create_s = seconds;
+}
+
+ShapeEntry make_shape(const std::string &full, const std::string &rel,
+                      const ravac_shape_options &options)
+{
+    ShapeEntry e;
+    e.path = rel;
+    mesh_io_mesh mesh;
+    char error[1024];
+    if (mesh_io_read(full.c_str(), &mesh, error, sizeof error)) {
+        e.error = error;
+        return e;
+    }
+    ravac_mesh_desc desc = {};
+    desc.positions = mesh.positions;
+    desc.vertex_count = mesh.vertex_count;
+    desc.indices = mesh.indices;
+    desc.triangle_count = mesh.triangle_count;
+    ravac_shape *shape = nullptr;
+    Clock::time_point t0 = Clock::now();
+    ravac_status status = ravac_shape_create(&desc, &options, &shape);
+    double seconds = seconds_since(t0);
+    mesh_io_free(&mesh);
+    if (status != RAVAC_OK) {
+        e.error = full + ": ravac_shape_create: " + ravac_status_string(status);
+        return e;
+    }
+    e.shape.reset(shape);
+    fill_shape_figures(shape, seconds, e.fig);
+    return e;
+}
+
+// The shapes of one suite, each mesh loaded once; all freed with the cache.
+class ShapeCache {
+public:
+    ShapeCache(const Options &o, HookContext *hooks) : data_(o.data)
+    {
+        options_ = ravac_shape_options{};
+        options_.sampling_scale = o.scale;
+        if (o.threads > 1) options_.hooks.parallel_for = thread_parallel_for;
+        options_.hooks.progress = on_progress;
+        options_.hooks.user = hooks;
+    }
+    const ShapeEntry &get(const std::string &rel)
+    {
+        auto it = map_.find(rel);
+        if (it != map_.end()) return it->second;
+        std::string full = (fs::path(data_) / rel).string();
+        it = map_.emplace(rel, make_shape(full, rel, options_)).first;
+        order_.push_back(&it->second);
+        return it->second;
+    }
+    std::vector<ShapeRecord> records(const std::string &suite) const
+    {
+        std::vector<ShapeRecord> out;
+        for (const ShapeEntry *e : order_) out.push_back({suite, e->path, e->fig, e->error});
+        return out;
+    }
+
+private:
+    std::string data_;
+    ravac_shape_options options_;
+    std::map<std::string, ShapeEntry> map_;
+    std::vector<const ShapeEntry *> order_;
+};
+
+// ---- truth -------------------------------------------------------------------------------
+
+const char *truth_kind(const std::string &spec)
+{
+    auto ends = [&](const char *s) {
+        size_t n = strlen(s);
+        return spec.size() >= n && spec.compare(spec.size() - n, n, s) == 0;
+    };
+    if (spec == "identity" || spec == "none") return spec == "none" ? "none" : "identity";
+    if (ends(".map")) return "map";
+    if (ends(".pairs")) return "pairs";
+    return "unknown";
+}
+
+bool read_text(const std::string &path, std::string &text)
+{
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return false;
+    std::ostringstream s;
+    s << in.rdbuf();
+    text = s.str();
+    return !in.bad();
+}
+
+// Integers from the start of a line; returns how many were read (at most max).
+size_t line_integers(const std::string &line, long *values, size_t max)
+{
+    const char *p = line.c_str();
+    size_t n = 0;
+    while (n < max) {
+        char *end = nullptr;
+        long v = std::strtol(p, &end, 10);
+        if (end == p) break;
+        values[n++] = v, p = end;
+    }
+    return n;
+}
+
+std::string read_map(const std::string &path, size_t ns, size_t nt, std::vector<uint32_t> &truth)
+{
+    std::string text, line;
+    if (!read_text(path, text)) return path + ": cannot read";
+    std::istringstream in(text);
+    for (size_t number = 1; std::getline(in, line); ++number) {
+        long v = 0;
+        if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+        if (line_integers(line, &v, 1) != 1 || v < -1 || v >= (long)nt)
+            return strf("%s: line %zu: bad target vertex", path.c_str(), number);
+        truth.push_back(v < 0 ? RAVAC_NO_MATCH : (uint32_t)v);
+    }
+    if (truth.size() != ns)
+        return strf("%s: %zu entries, the source has %zu vertices", path.c_str(), truth.size(), ns);
+    return "";
+}
+
+using Landmarks = std::vector<std::pair<uint32_t, uint32_t>>;
+
+std::string read_landmarks(const std::string &path, size_t ns, size_t nt, Landmarks &marks)
+{
+    std::string text, line;
+    if (!read_text(path, text)) return path + ": cannot read";
+    std::istringstream in(text);
+    std::vector<char> seen(ns, 0);
+    for (size_t number = 1; std::getline(in, line); ++number) {
+        long v[2] = {0, 0};
+        if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+        if (line_integers(line, v, 2) != 2 || v[0] < 0 || v[0] >= (long)ns || v[1] < 0 ||
+            v[1] >= (long)nt)
+            return strf("%s: line %zu: bad landmark pair", path.c_str(), number);
+        if (!seen[(size_t)v[0]]) marks.push_back({(uint32_t)v[0], (uint32_t)v[1]});
+        seen[(size_t)v[0]] = 1;
+    }
+    return "";
+}
+
+// Every source vertex takes the image of its nearest landmark within radius.
+ravac_status spread_landmarks(const ravac_shape *source, const Landmarks &marks, float radius,
+                              std::vector<uint32_t> &truth)
+{
+    size_t n = ravac_shape_vertex_count(source);
+    std::vector<float> best(n, INFINITY), field(n);
+    truth.assign(n, RAVAC_NO_MATCH);
+    for (const auto &m : marks) {
+        ravac_status status =
+            ravac_shape_geodesics_bounded(source, &m.first, 1, radius, field.data());
+        if (status != RAVAC_OK) return status;
+        for (size_t v = 0; v < n; ++v)
+            if (field[v] <= radius && field[v] < best[v]) best[v] = field[v], truth[v] = m.second;
+    }
+    return RAVAC_OK;
+}
+
+// truth[source vertex] for a spec that is not "none"; the error message, empty on success.
+std::string load_truth(const std::string &data, const std::string &spec, const ravac_shape *source,
+                       const ravac_shape *target, double tolerance, std::vector<uint32_t> &truth)
+{
+    size_t ns = ravac_shape_vertex_count(source), nt = ravac_shape_vertex_count(target);
+    std::string kind = truth_kind(spec), path = (fs::path(data) / spec).string();
+    if (kind == "identity") {
+        if (ns != nt) return strf("identity truth, but %zu and %zu vertices", ns, nt);
+        for (size_t i = 0; i < ns; ++i) truth.push_back((uint32_t)i);
+        return "";
+    }
+    if (kind == "map") return read_map(path, ns, nt, truth);
+    if (kind != "pairs") return "unknown truth kind '" + spec + "'";
+    Landmarks marks;
+    std::string error = read_landmarks(path, ns, nt, marks);
+    if (!error.empty()) return error;
+    float radius = (float)(tolerance * ravac_shape_diameter(source));
+    ravac_status status = spread_landmarks(source, marks, radius, truth);
+    return status == RAVAC_OK ? "" : path + ": landmark geodesics: " + ravac_status_string(status);
+}
+
+// ---- per-pair figures ----------------------------------------------------------------
+
+struct PairInput {
+    const ravac_shape *source, *target;
+    const std::vector<uint32_t> *truth; // nullptr: no ground truth
+    double tolerance;
+};
+
+std::vector<uint32_t> extremity_vertices(const ravac_shape *shape, bool maxima_only)
+{
+    std::vector<uint32_t> out;
+    const ravac_extremity *e = ravac_shape_extremities(shape);
+    for (size_t i = 0; i < ravac_shape_extremity_count(shape); ++i)
+        if (!maxima_only || e[i].is_maximum) out.push_back(e[i].vertex);
+    return out;
+}
+
+// Fraction of source extremities (with a truth image) whose image is within tolerance *
+// diameter of some target extremity; evaluated = how many had an image.
+ravac_status repeatability(const PairInput &in, bool maxima_only, double &fraction,
+                           double &evaluated)
+{
+    std::vector<uint32_t> targets = extremity_vertices(in.target, maxima_only);
+    std::vector<float> field(ravac_shape_vertex_count(in.target), INFINITY);
+    if (!targets.empty()) {
+        ravac_status status =
+            ravac_shape_geodesics(in.target, targets.data(), targets.size(), field.data());
+        if (status != RAVAC_OK) return status;
+    }
+    float radius = (float)(in.tolerance * ravac_shape_diameter(in.target));
+    size_t hits = 0, count = 0;
+    for (uint32_t v : extremity_vertices(in.source, maxima_only)) {
+        uint32_t image = (*in.truth)[v];
+        if (image == RAVAC_NO_MATCH) continue;
+        ++count;
+        hits += field[image] <= radius ? 1 : 0;
+    }
+    evaluated = (double)count;
+    fraction = count ? (double)hits / (double)count : NAN;
+    return RAVAC_OK;
+}
+
+// D_grd of the ideal extremity matcher, via ravac_geodesic_error, and its gap to the same
+// mean computed from the geodesic fields here.
+ravac_status oracle_dgrd(const PairInput &in, double &dgrd, double &gap)
+{
+    std::vector<uint32_t> targets = extremity_vertices(in.target, false);
+    std::vector<float> field(ravac_shape_vertex_count(in.target));
+    std::vector<ravac_pair> pairs;
+    double diameter = ravac_shape_diameter(in.target), own = 0;
+    for (uint32_t v : extremity_vertices(in.source, false)) {
+        uint32_t image = (*in.truth)[v];
+        if (image == RAVAC_NO_MATCH || targets.empty()) continue;
+        ravac_status status = ravac_shape_geodesics(in.target, &image, 1, field.data());
+        if (status != RAVAC_OK) return status;
+        size_t best = 0;
+        for (size_t k = 1; k < targets.size(); ++k)
+            if (field[targets[k]] < field[targets[best]]) best = k;
+        float d = field[targets[best]];
+        own += !std::isfinite(d) ? 1.0 : diameter > 0 ? d / diameter : 0.0; // as eq. 6
+        pairs.push_back({v, targets[best], 1.0f});
+    }
+    dgrd = gap = NAN;
+    if (pairs.empty()) return RAVAC_OK;
+    size_t evaluated = 0;
+    ravac_status status = ravac_geodesic_error(in.target, pairs.data(), pairs.size(),
+                                               in.truth->data(), &dgrd, &evaluated);
+    if (status == RAVAC_OK) gap = std::fabs(dgrd - own / (double)pairs.size());
+    return status;
+}
+
+double truth_cover(const std::vector<uint32_t> &truth)
+{
+    size_t defined = 0;
+    for (uint32_t t : truth) defined += t != RAVAC_NO_MATCH ? 1 : 0;
+    return truth.empty() ? NAN : (double)defined / (double)truth.size();
+}
+
+// Every figure of one pair. On failure *status is set and the figures are all NaN.
+PairFigures evaluate_pair(const PairInput &in, ravac_status *status)
+{
+    Clock::time_point t0 = Clock::now();
+    PairFigures f;
+    *status = RAVAC_OK;
+    f.n_src = (double)ravac_shape_extremity_count(in.source);
+    f.n_tgt = (double)ravac_shape_extremity_count(in.target);
+    if (in.truth) {
+        f.cover = truth_cover(*in.truth);
+        if ((*status = repeatability(in, false, f.repeat, f.evaluated)) != RAVAC_OK ||
+            (*status = repeatability(in, true, f.repeat_max, f.eval_max)) != RAVAC_OK ||
+            (*status = oracle_dgrd(in, f.oracle_dgrd, f.oracle_gap)) != RAVAC_OK)
+            return PairFigures{};
+    }
+    f.eval_s = seconds_since(t0);
+    return f;
+}
+
+// ---- suites --------------------------------------------------------------------------------
+
+struct PairSpec {
+    std::string source, target, truth;
+};
+
+struct PairRecord {
+    PairSpec spec;
+    PairFigures fig;
+    std::string error; // empty when the pair succeeded
+};
+
+struct SuiteResult {
+    std::string name, kinds;
+    std::vector<PairRecord> pairs;
+    std::vector<ShapeRecord> shapes;
+    std::vector<std::string> errors; // suite-level problems (unreadable suite file)
+    double seconds = 0;
+    size_t failed() const
+    {
+        size_t n = errors.size();
+        for (const PairRecord &p : pairs) n += p.error.empty() ? 0 : 1;
+        return n;
+    }
+};
+
+std::vector<std::string> split_tabs(const std::string &line)
+{
+    std::vector<std::string> out;
+    std::string field;
+    std::istringstream s(line);
+    while (std::getline(s, field, '\t')) out.push_back(field);
+    return out;
+}
+
+// The first `limit` pairs of a suite file; the error message, empty on success.
+std::string read_suite(const std::string &path, size_t limit, std::vector<PairSpec> &pairs)
+{
+    std::ifstream in(path);
+    if (!in) return path + ": cannot read";
+    std::string line;
+    bool header = false;
+    for (size_t number = 1; std::getline(in, line) && pairs.size() < limit; ++number) {
+        if (!line.empty() && line.back() == '\r') line.pop_back();
+        if (line.empty() || line[0] == '#') continue;
+        std::vector<std::string> f = split_tabs(line);
+        if (!header) {
+            if (f != std::vector<std::string>{"source", "target", "truth"})
+                return strf("%s: line %zu: expected the header source<TAB>target<TAB>truth",
+                            path.c_str(), number);
+            header = true;
+        } else if (f.size() != 3) {
+            return strf("%s: line %zu: expected 3 tab-separated fields", path.c_str(), number);
+        } else {
+            pairs.push_back({f[0], f[1], f[2]});
+        }
+    }
+    return "";
+}
+
+std::string one_line(std::string s)
+{
+    for (char &c : s)
+        if (c == '\t' || c == '\n' || c == '\r') c = ' ';
+    return s;
+}
+
+PairRecord run_pair(const Options &o, const PairSpec &spec, ShapeCache &cache)
+{
+    PairRecord r{spec, PairFigures{}, ""};
+    const ShapeEntry &source = cache.get(spec.source);
+    const ShapeEntry &target = cache.get(spec.target);
+    if (!source.error.empty() || !target.error.empty()) {
+        r.error = !source.error.empty() ? source.error : target.error;
+        return r;
+    }
+    std::vector<uint32_t> truth;
+    bool has_truth = spec.truth != "none";
+    if (has_truth) {
+        r.error = load_truth(o.data, spec.truth, source.shape.get(), target.shape.get(),
+                             o.tolerance, truth);
+        if (!r.error.empty()) return r;
+    }
+    PairInput in{source.shape.get(), target.shape.get(), has_truth ? &truth : nullptr, o.tolerance};
+    ravac_status status = RAVAC_OK;
+    r.fig = evaluate_pair(in, &status);
+    if (status != RAVAC_OK)
+        r.error = spec.source + " -> " + spec.target + ": " + ravac_status_string(status);
+    if (r.fig.oracle_gap > 1e-4)
+        fprintf(stderr, "ravac-bench: warning: %s -> %s: ravac_geodesic_error differs from the "
+                "own computation by %.3g\n", spec.source.c_str(), spec.target.c_str(),
+                r.fig.oracle_gap);
+    return r;
+}
+
+std::string join_kinds(const std::vector<PairSpec> &pairs)
+{
+    std::vector<std::string> kinds;
+    for (const PairSpec &p : pairs)
+        if (std::find(kinds.begin(), kinds.end(), truth_kind(p.truth)) == kinds.end())
+            kinds.push_back(truth_kind(p.truth));
+    std::string out;
+    for (const std::string &k : kinds) out += (out.empty() ? "" : "+") + k;
+    if (out.size() > 9) out = "mixed"; // keeps the table column narrow
+    return out.empty() ? "-" : out;
+}
+
+SuiteResult run_suite(const Options &o, const std::string &name, HookContext &hooks)
+{
+    Clock::time_point t0 = Clock::now();
+    SuiteResult r;
+    r.name = name;
+    std::vector<PairSpec> specs;
+    std::string path = (fs::path(o.data) / "pairs" / (name + ".tsv")).string();
+    std::string error = read_suite(path, o.limit, specs);
+    if (!error.empty()) r.errors.push_back(error);
+    r.kinds = join_kinds(specs);
+    ShapeCache cache(o, &hooks);
+    for (size_t i = 0; i < specs.size(); ++i) {
+        hooks.progress->pair(name, i, specs.size());
+        r.pairs.push_back(run_pair(o, specs[i], cache));
+    }
+    r.shapes = cache.records(name);
+    r.seconds = seconds_since(t0);
+    return r;
+}
+
+// ---- tables --------------------------------------------------------------------------------
+
+template <class T, class R>
+void add_aggregates(const std::vector<Column<T>> &columns, const std::vector<R> &records,
+                    std::vector<std::string> &cells)
+{
+    for (const Column<T> &c : columns) {
+        std::vector<double> values;
+        for (const R &r : records) values.push_back(r.error.empty() ? r.fig.*(c.field) : NAN);
+        for (Agg agg : c.table) cells.push_back(cell(c.format, aggregate(values, agg)));
+    }
+}
+
+template <class T>
+void add_headers(const std::vector<Column<T>> &columns, std::vector<std::string> &cells)
+{
+    for (const Column<T> &c : columns)
+        for (Agg agg : c.table) cells.push_back(std::string(c.name) + agg_suffix(agg));
+}
+
+std::vector<std::string> table_header()
+{
+    std::vector<std::string> h = {"suite", "pairs", "failed", "truth"};
+    add_headers(kPairColumns, h);
+    add_headers(kShapeColumns, h);
+    h.push_back("suite_s");
+    return h;
+}
+
+std::vector<std::string> table_row(const SuiteResult &r)
+{
+    std::vector<std::string> c = {r.name, std::to_string(r.pairs.size()),
+                                  std::to_string(r.failed()), r.kinds};
+    add_aggregates(kPairColumns, r.pairs, c);
+    add_aggregates(kShapeColumns, r.shapes, c);
+    c.push_back(strf("%.1f", r.seconds));
+    return c;
+}
+
+bool left_aligned(size_t column) { return column == 0 || column == 3; }
+
+std::vector<size_t> column_widths(const std::vector<std::string> &suites)
+{
+    std::vector<size_t> w;
+    for (const std::string &h : table_header()) w.push_back(std::max<size_t>(h.size(), 6));
+    for (const std::string &s : suites) w[0] = std::max(w[0], s.size());
+    w[3] = std::max<size_t>(w[3], 9);
+    return w;
+}
+
+void print_row(FILE *out, const std::vector<std::string> &cells, const std::vector<size_t> &widths)
+{
+    for (size_t i = 0; i < cells.size(); ++i) {
+        int w = (int)(i < widths.size() ? widths[i] : 0);
+        if (i) fputs("  ", out);
+        fprintf(out, left_aligned(i) ? "%-*s" : "%*s", w, cells[i].c_str());
+    }
+    fputc('\n', out);
+}
+
+void print_markdown_row(FILE *out, const std::vector<std::string> &cells)
+{
+    for (const std::string &c : cells) fprintf(out, "| %s ", c.c_str());
+    fputs("|\n", out);
+}
+
+std::vector<std::string> failure_lines(const SuiteResult &r)
+{
+    std::vector<std::string> out = r.errors;
+    for (size_t i = 0; i < r.pairs.size(); ++i)
+        if (!r.pairs[i].error.empty())
+            out.push_back(strf("pair %zu (%s -> %s): ", i + 1, r.pairs[i].spec.source.c_str(),
+                               r.pairs[i].spec.target.c_str()) + r.pairs[i].error);
+    return out;
+}
+
+// Successfully created shapes over all suites, slowest first, each mesh once.
+std::vector<ShapeRecord> slowest_shapes(const std::vector<SuiteResult> &results, size_t count)
+{
+    std::vector<ShapeRecord> all;
+    for (const SuiteResult &r : results)
+        for (const ShapeRecord &s : r.shapes)
+            if (s.error.empty()) all.push_back(s);
+    std::stable_sort(all.begin(), all.end(), [](const ShapeRecord &a, const ShapeRecord &b) {
+        return a.fig.create_s > b.fig.create_s;
+    });
+    std::vector<ShapeRecord> out;
+    for (const ShapeRecord &s : all) {
+        auto same = [&](const ShapeRecord &o) { return o.path == s.path; };
+        if (out.size() < count && std::none_of(out.begin(), out.end(), same)) out.push_back(s);
+    }
+    return out;
+}
+
+std::string shape_line(const ShapeRecord &s)
+{
+    return strf("%8.3f s  %8.0f vertices  %3.0f extremities (%2.0f maxima)  %s", s.fig.create_s,
+                s.fig.vertices, s.fig.extremities, s.fig.maxima, s.path.c_str());
+}
+
+void print_summary(const std::vector<SuiteResult> &results, const std::vector<size_t> &widths,
+                   double total_s)
+{
+    printf("\nSummary (%zu suites, %.1f s)\n", results.size(), total_s);
+    print_row(stdout, table_header(), widths);
+    for (const SuiteResult &r : results) print_row(stdout, table_row(r), widths);
+    for (const SuiteResult &r : results)
+        for (const std::string &f : failure_lines(r))
+            printf("FAILED %s: %s\n", r.name.c_str(), f.c_str());
+    printf("Slowest shapes (ravac_shape_create):\n");
+    for (const ShapeRecord &s : slowest_shapes(results, 5)) printf("  %s\n", shape_line(s).c_str());
+}
+
+// ---- TSV and report ------------------------------------------------------------------------
+
+template <class T>
+void tsv_header(FILE *out, const char *lead, const std::vector<Column<T>> &columns)
+{
+    fputs(lead, out);
+    for (const Column<T> &c : columns) fprintf(out, "\t%s", c.name);
+    fputs("\terror\n", out);
+}
+
+template <class T> void tsv_figures(FILE *out, const T &fig, const std::vector<Column<T>> &columns)
+{
+    for (const Column<T> &c : columns)
+        fprintf(out, "\t%s", cell("%.10g", fig.*(c.field), "NaN").c_str());
+}
+
+struct TsvFiles {
+    FILE *pairs = nullptr, *shapes = nullptr;
+    bool open(const std::string &path)
+    {
+        if (path.empty()) return true;
+        pairs = fopen(path.c_str(), "w");
+        shapes = fopen((path + ".shapes.tsv").c_str(), "w");
+        if (!pairs || !shapes) return false;
+        tsv_header(pairs, "suite\tsource\ttarget\ttruth", kPairColumns);
+        tsv_header(shapes, "suite\tmesh", kShapeColumns);
+        return true;
+    }
+    void write(const SuiteResult &r)
+    {
+        if (!pairs) return;
+        for (const PairRecord &p : r.pairs) {
+            fprintf(pairs, "%s\t%s\t%s\t%s", r.name.c_str(), p.spec.source.c_str(),
+                    p.spec.target.c_str(), p.spec.truth.c_str());
+            tsv_figures(pairs, p.fig, kPairColumns);
+            fprintf(pairs, "\t%s\n", one_line(p.error).c_str());
+        }
+        for (const ShapeRecord &s : r.shapes) {
+            fprintf(shapes, "%s\t%s", r.name.c_str(), s.path.c_str());
+            tsv_figures(shapes, s.fig, kShapeColumns);
+            fprintf(shapes, "\t%s\n", one_line(s.error).c_str());
+        }
+        fflush(pairs), fflush(shapes);
+    }
+    bool close()
+    {
+        bool ok = !pairs || fclose(pairs) == 0;
+        ok = (!shapes || fclose(shapes) == 0) && ok;
+        pairs = shapes = nullptr;
+        return ok;
+    }
+};
+
+template <class T>
+void report_legend(FILE *out, const std::vector<Column<T>> &columns, const char *over)
+{
+    for (const Column<T> &c : columns) {
+        std::string where = "TSV only.";
+        for (size_t i = 0; i < c.table.size(); ++i)
+            where = (i ? where + ", " : "Table: ") + agg_name(c.table[i]);
+        if (!c.table.empty()) where += std::string(" over the ") + over + ".";
+        fprintf(out, "* `%s`: %s. %s\n", c.name, c.help, where.c_str());
+    }
+}
+
+const char *const kTruthNotes =
+    "* `identity`: source and target share vertex ids (same template), truth[i] = i.\n"
+    "* `map`: a dense map file, one target vertex per source vertex (-1 = no counterpart). "
+    "The tosca-lowres maps are approximate (nearest-vertex composition through the hi-res "
+    "poses, error up to ~0.03 of the bounding-box diagonal).\n"
+    "* `pairs`: sparse landmarks `a b`. A source vertex takes the image b of its "
+    "geodesically nearest landmark a if it lies within tolerance * diameter(source), "
+    "otherwise it has no truth; so an image can be off by up to that radius, and only "
+    "extremities near a landmark are evaluated (`cover`, `evaluated`).\n"
+    "* `none`: no truth; truth figures are `-`.\n"
+    "* Figures aggregate over the successful pairs (and created shapes) that have a value; "
+    "`-` means none had one.\n";
+
+void report_table(FILE *out, const std::vector<SuiteResult> &results)
+{
+    std::vector<std::string> header = table_header();
+    print_markdown_row(out, header);
+    for (size_t i = 0; i < header.size(); ++i) fputs(left_aligned(i) ? "|---" : "|---:", out);
+    fputs("|\n", out);
+    for (const SuiteResult &r : results) print_markdown_row(out, table_row(r));
+}
+
+bool write_report(const Options &o, const std::vector<SuiteResult> &results,
+                  const std::string &date, double total_s)
+{
+    FILE *out = fopen(o.report.c_str(), "w");
+    if (!out) return false;
+    fprintf(out, "# ravac-bench report\n\n* Command: `%s`\n* Date: %s\n", o.command_line.c_str(),
+            date.c_str());
+    uint32_t v = ravac_version();
+    fprintf(out, "* ravac %u.%u.%u, data `%s`, tolerance %g, sampling scale %g%s, threads %u\n",
+            v / 10000, v / 100 % 100, v % 100, o.data.c_str(), o.tolerance, (double)o.scale,
+            o.scale == 0 ? " (library default)" : "", o.threads);
+    fprintf(out, "* Run time: %.1f s\n\n## Suites\n\n", total_s);
+    report_table(out, results);
+    fputs("\nColumns: `pairs` pairs run, `failed` failed pairs, `truth` truth kinds, `suite_s` "
+          "wall seconds of the suite; column suffixes `.min`, `.max`, `.med` name the aggregate "
+          "(none = mean).\n\n", out);
+    report_legend(out, kPairColumns, "pairs");
+    report_legend(out, kShapeColumns, "shapes of the suite");
+    fprintf(out, "\n## Truth kinds\n\n%s\n## Failures\n\n", kTruthNotes);
+    size_t failures = 0;
+    for (const SuiteResult &r : results)
+        for (const std::string &f : failure_lines(r)) {
+            fprintf(out, "* %s: %s\n", r.name.c_str(), f.c_str());
+            ++failures;
+        }
+    if (!failures) fputs("None.\n", out);
+    fputs("\n## Slowest shapes\n\n", out);
+    for (const ShapeRecord &s : slowest_shapes(results, 10))
+        fprintf(out, "    %s\n", shape_line(s).c_str());
+    return fclose(out) == 0;
+}
+
+// ---- main ------------------------------------------------------------------------------
+
+std::vector<std::string> suite_files(const fs::path &dir)
+{
+    std::vector<std::string> out;
+    std::error_code ec;
+    for (const fs::directory_entry &e : fs::directory_iterator(dir, ec))
+        if (e.path().extension() == ".tsv") out.push_back(e.path().stem().string());
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+// The suites to run; false (error set) if a requested one does not exist.
+bool select_suites(const Options &o, const fs::path &dir, std::vector<std::string> &out,
+                   std::string &error)
+{
+    std::vector<std::string> files = suite_files(dir);
+    if (o.all) out = files;
+    else if (o.suites.empty()) out.assign(std::begin(kDefaultSuites), std::end(kDefaultSuites));
+    else out = o.suites;
+    for (const std::string &s : o.all ? std::vector<std::string>{} : o.suites) {
+        if (std::find(files.begin(), files.end(), s) == files.end()) {
+            error = "no suite '" + s + "' in " + dir.string() + " (see the *.tsv files there)";
+            return false;
+        }
+    }
+    return true;
+}
+
+std::string utc_date()
+{
+    std::time_t now = std::time(nullptr);
+    char buffer[64];
+    std::strftime(buffer, sizeof buffer, "%Y-%m-%d %H:%M:%S UTC", std::gmtime(&now));
+    return buffer;
+}
+
+int run(const Options &o, const std::vector<std::string> &suites)
+{
+    Clock::time_point t0 = Clock::now();
+    std::string date = utc_date();
+    TsvFiles tsv;
+    if (!tsv.open(o.tsv)) {
+        fprintf(stderr, "ravac-bench: cannot write %s or %s.shapes.tsv\n", o.tsv.c_str(),
+                o.tsv.c_str());
+        return 2;
+    }
+    Progress progress(!o.quiet && isatty(fileno(stderr)));
+    HookContext hooks{o.threads, &progress};
+    std::vector<size_t> widths = column_widths(suites);
+    std::vector<SuiteResult> results;
+    print_row(stdout, table_header(), widths);
+    fflush(stdout);
+    for (const std::string &name : suites) {
+        results.push_back(run_suite(o, name, hooks));
+        progress.clear();
+        print_row(stdout, table_row(results.back()), widths);
+        for (const std::string &f : failure_lines(results.back()))
+            printf("    FAILED %s\n", f.c_str());
+        fflush(stdout);
+        tsv.write(results.back());
+    }
+    double total_s = seconds_since(t0);
+    print_summary(results, widths, total_s);
+    bool failed = !tsv.close();
+    if (!o.report.empty() && !write_report(o, results, date, total_s)) {
+        fprintf(stderr, "ravac-bench: cannot write %s\n", o.report.c_str());
+        failed = true;
+    }
+    for (const SuiteResult &r : results) failed = failed || r.failed() > 0;
+    return failed ? 1 : 0;
+}
+
+} // namespace
+
+int main(int argc, char **argv)
+{
+    Options o;
+    std::string error;
+    if (!parse_args(argc, argv, o, error)) {
+        fprintf(stderr, "ravac-bench: %s\n%s", error.c_str(), kUsage);
+        return 2;
+    }
+    if (o.help) return fputs(kUsage, stdout), 0;
+    fs::path dir = fs::path(o.data) / "pairs";
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) {
+        printf("ravac-bench: no evaluation data: %s is not a directory (the corpus is optional; "
+               "use --data DIR to point at it). Nothing to do.\n", dir.string().c_str());
+        return 0;
+    }
+    std::vector<std::string> suites;
+    if (!select_suites(o, dir, suites, error)) {
+        fprintf(stderr, "ravac-bench: %s\n%s", error.c_str(), kUsage);
+        return 2;
+    }
+    return run(o, suites);
+}
