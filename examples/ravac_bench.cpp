@@ -79,6 +79,11 @@ const char *const kUsage =
     "  --tsv FILE       write per-pair figures to FILE, per-shape figures to FILE.shapes.tsv\n"
     "  --threads N      threads for ravac_shape_create (default 1)\n"
     "  --scale H        ravac_shape_options.sampling_scale (default 0 = library default)\n"
+    "  --no-match       sampling figures only (no ravac_match)\n"
+    "  --ablate WHAT    pruning (Table 4 v.2) or ranking (v.4); repeatable\n"
+    "  --flags N        extra ravac_match_options.flags bits (e.g. 32 = RAVAC_VOTE_SUM)\n"
+    "  --minima N       ravac_shape_options.minima (1 all, 2 central, 3 none; 0 = default)\n"
+    "  --extremum-radius R  ravac_shape_options.extremum_radius (0 = default, <0 = 1-ring)\n"
     "  --tolerance T    repeatability and landmark-truth radius, fraction of the diameter\n"
     "                   (default 0.05)\n"
     "  --quiet          no progress line\n";
@@ -120,6 +125,10 @@ struct PairFigures {
     double eval_max = NAN, repeat_max = NAN;
     double oracle_dgrd = NAN, oracle_gap = NAN;
     double eval_s = NAN;
+    // matching (ravac_match)
+    double m_pairs = NAN, m_evaluated = NAN, m_dgrd = NAN, m_within = NAN, m_top5 = NAN;
+    double m_generators3 = NAN, m_maps = NAN;
+    double rank_s = NAN, vote_s = NAN, combine_s = NAN, match_s = NAN;
 };
 
 // The figures of one shape.
@@ -159,6 +168,23 @@ const std::vector<Column<PairFigures>> kPairColumns = {
      "of ravac_geodesic_error, should be ~0)"},
     {"eval_s", &PairFigures::eval_s, "%.3f", {},
      "seconds to compute the pair's figures (shapes and truth excluded)"},
+    {"pairs", &PairFigures::m_pairs, "%.1f", {Agg::Mean},
+     "extremity pairs returned by ravac_match"},
+    {"m_evaluated", &PairFigures::m_evaluated, "%.1f", {},
+     "matched pairs whose source has a truth image"},
+    {"dgrd", &PairFigures::m_dgrd, "%.4f", {Agg::Mean, Agg::Max},
+     "D_grd (eq. 6) of all extremity pairs of ravac_match"},
+    {"top5", &PairFigures::m_top5, "%.4f", {Agg::Mean},
+     "D_grd of the 5 most confident pairs (the paper's Table 1 protocol)"},
+    {"within", &PairFigures::m_within, "%.3f", {Agg::Mean},
+     "fraction of the evaluated pairs within the tolerance of their truth"},
+    {"G3", &PairFigures::m_generators3, "%.0f", {},
+     "safe triplet generators |G(3)|"},
+    {"maps", &PairFigures::m_maps, "%.0f", {Agg::Mean}, "triplet maps that voted"},
+    {"rank_s", &PairFigures::rank_s, "%.3f", {Agg::Median}, "seconds of the ranking stage"},
+    {"vote_s", &PairFigures::vote_s, "%.3f", {Agg::Median}, "seconds of the voting stage"},
+    {"comb_s", &PairFigures::combine_s, "%.4f", {Agg::Median}, "seconds of the combining stage"},
+    {"match_s", &PairFigures::match_s, "%.3f", {Agg::Median}, "seconds of ravac_match"},
 };
 
 const std::vector<Column<ShapeFigures>> kShapeColumns = {
@@ -224,6 +250,10 @@ struct Options {
     std::string report, tsv;
     unsigned threads = 1;
     float scale = 0;
+    int minima = 0;            // ravac_shape_options.minima
+    bool match = true;         // run ravac_match
+    unsigned match_flags = 0;  // ravac_match_options.flags (--ablate, --vote-sum)
+    float extremum_radius = 0; // ravac_shape_options.extremum_radius
     double tolerance = 0.05;
     std::string command_line;
 };
@@ -273,6 +303,20 @@ bool parse_value(const std::string &flag, const char *value, Options &o, std::st
     } else if (flag == "--scale") {
         ok = parse_real(value, 0, 1e6, x);
         o.scale = (float)x;
+    } else if (flag == "--ablate") {
+        std::string v = value;
+        if (v == "pruning" || v == "v2") o.match_flags |= RAVAC_ABLATE_PRUNING;
+        else if (v == "ranking" || v == "v4") o.match_flags |= RAVAC_ABLATE_RANKING;
+        else ok = false;
+    } else if (flag == "--flags") {
+        ok = parse_real(value, 0, 1 << 30, x);
+        o.match_flags |= (unsigned)x;
+    } else if (flag == "--minima") {
+        ok = parse_real(value, 0, 3, x);
+        o.minima = (int)x;
+    } else if (flag == "--extremum-radius") {
+        ok = parse_real(value, -1, 0.5, x);
+        o.extremum_radius = (float)x;
     } else if (flag == "--tolerance") {
         ok = parse_real(value, 1e-6, 1, x);
         o.tolerance = x;
@@ -287,7 +331,7 @@ bool parse_value(const std::string &flag, const char *value, Options &o, std::st
 bool is_value_flag(const std::string &a)
 {
     for (const char *f : {"--data", "--suite", "--report", "--tsv", "--limit", "--threads",
-                          "--scale", "--tolerance"})
+                          "--scale", "--ablate", "--flags", "--minima", "--extremum-radius", "--tolerance"})
         if (a == f) return true;
     return false;
 }
@@ -300,6 +344,7 @@ bool parse_args(int argc, char **argv, Options &o, std::string &error)
         std::string a = argv[i];
         if (a == "--all") o.all = true;
         else if (a == "--quiet") o.quiet = true;
+        else if (a == "--no-match") o.match = false;
         else if (a == "--help" || a == "-h") o.help = true;
         else if (!is_value_flag(a)) {
             error = (a.rfind("-", 0) == 0 ? "unknown option " : "unexpected argument ") + a;
@@ -371,6 +416,18 @@ void thread_parallel_for(size_t count, void (*body)(size_t, void *), void *conte
     }
     work();
     for (std::thread &t : pool) t.join();
+}
+
+// A parallel_for on 2 threads for ravac_match (its user pointer is the stage clock).
+void thread_parallel_for_plain(size_t count, void (*body)(size_t, void *), void *context, void *)
+{
+    std::atomic<size_t> next{0};
+    auto work = [&] {
+        for (size_t i; (i = next.fetch_add(1)) < count;) body(i, context);
+    };
+    std::thread helper(work);
+    work();
+    helper.join();
 }
 
 int on_progress(float, const char *stage, void *user)
@@ -447,6 +504,8 @@ public:
     {
         options_ = ravac_shape_options{};
         options_.sampling_scale = o.scale;
+        options_.minima = o.minima;
+        options_.extremum_radius = o.extremum_radius;
         if (o.threads > 1) options_.hooks.parallel_for = thread_parallel_for;
         options_.hooks.progress = on_progress;
         options_.hooks.user = hooks;
@@ -593,6 +652,7 @@ struct PairInput {
     const ravac_shape *source, *target;
     const std::vector<uint32_t> *truth; // nullptr: no ground truth
     double tolerance;
+    const Options *options;
 };
 
 std::vector<uint32_t> extremity_vertices(const ravac_shape *shape, bool maxima_only)
@@ -666,6 +726,72 @@ double truth_cover(const std::vector<uint32_t> &truth)
 }
 
 // Every figure of one pair. On failure *status is set and the figures are all NaN.
+
+// Stage seconds of one ravac_match, from the progress callback's stage transitions.
+struct StageClock {
+    std::string stage;
+    Clock::time_point since = Clock::now();
+    std::map<std::string, double> seconds;
+};
+
+int on_match_progress(float, const char *stage, void *user)
+{
+    StageClock *c = static_cast<StageClock *>(user);
+    std::string now = stage ? stage : "";
+    if (now != c->stage) {
+        if (!c->stage.empty()) c->seconds[c->stage] += seconds_since(c->since);
+        c->stage = now;
+        c->since = Clock::now();
+    }
+    return 0;
+}
+
+// Runs ravac_match and measures its extremity pairs against the truth.
+ravac_status match_figures(const PairInput &in, PairFigures &f)
+{
+    ravac_match_options mo{};
+    StageClock clock;
+    mo.flags = in.options->match_flags;
+    mo.hooks.progress = on_match_progress;
+    mo.hooks.user = &clock;
+    if (in.options->threads > 1) mo.hooks.parallel_for = thread_parallel_for_plain;
+    ravac_correspondence *c = nullptr;
+    Clock::time_point t0 = Clock::now();
+    ravac_status st = ravac_match(in.source, in.target, &mo, &c);
+    f.match_s = seconds_since(t0);
+    on_match_progress(1.0f, "", &clock);
+    if (st != RAVAC_OK) return st;
+    std::unique_ptr<ravac_correspondence, void (*)(ravac_correspondence *)> owner(c, ravac_correspondence_destroy);
+    size_t n = ravac_correspondence_extremity_count(c);
+    const ravac_pair *pairs = ravac_correspondence_extremities(c);
+    ravac_match_stats ms;
+    ravac_correspondence_stats(c, &ms);
+    f.m_pairs = (double)n;
+    f.m_generators3 = (double)ms.generators[3];
+    f.m_maps = (double)ms.maps_voted;
+    f.rank_s = clock.seconds["ranking"];
+    f.vote_s = clock.seconds["voting"];
+    f.combine_s = clock.seconds["combining"];
+    if (!in.truth) return RAVAC_OK;
+    std::vector<float> errors(n);
+    double mean = 0;
+    size_t used = 0, within = 0;
+    st = ravac_geodesic_errors(in.target, pairs, n, in.truth->data(), errors.data(), &mean, &used);
+    if (st != RAVAC_OK) return st;
+    f.m_evaluated = (double)used;
+    f.m_dgrd = used ? mean : NAN;
+    double top = 0;
+    size_t top_n = 0;
+    for (size_t i = 0; i < n; ++i) {
+        if (std::isnan(errors[i])) continue;
+        within += errors[i] <= in.tolerance;
+        if (top_n < 5) top += errors[i], ++top_n;
+    }
+    f.m_within = used ? (double)within / (double)used : NAN;
+    f.m_top5 = top_n ? top / (double)top_n : NAN;
+    return RAVAC_OK;
+}
+
 PairFigures evaluate_pair(const PairInput &in, ravac_status *status)
 {
     Clock::time_point t0 = Clock::now();
@@ -681,6 +807,7 @@ PairFigures evaluate_pair(const PairInput &in, ravac_status *status)
             return PairFigures{};
     }
     f.eval_s = seconds_since(t0);
+    if (in.options->match && (*status = match_figures(in, f)) != RAVAC_OK) return PairFigures{};
     return f;
 }
 
@@ -767,7 +894,7 @@ PairRecord run_pair(const Options &o, const PairSpec &spec, ShapeCache &cache)
                              o.tolerance, truth);
         if (!r.error.empty()) return r;
     }
-    PairInput in{source.shape.get(), target.shape.get(), has_truth ? &truth : nullptr, o.tolerance};
+    PairInput in{source.shape.get(), target.shape.get(), has_truth ? &truth : nullptr, o.tolerance, &o};
     ravac_status status = RAVAC_OK;
     r.fig = evaluate_pair(in, &status);
     if (status != RAVAC_OK)
