@@ -293,6 +293,8 @@ RAVAC_API ravac_status ravac_geodesic_errors(const ravac_shape *target, const ra
 #define RAVAC_ABLATE_RANKING 0x10u /* Table 4 v.4: no ranking; every triplet map votes */
 #define RAVAC_VOTE_SUM       0x20u /* vote matrix entries are sums (the paper's pseudo-code)
                                       instead of means (its text, the default) */
+#define RAVAC_INTRINSIC_ONLY 0x40u /* skip the choice between near-equal mirror twins by the
+                                      handedness of the extremity layout (not in the paper) */
 
 #define RAVAC_DEFAULT_GENERATOR_THRESHOLD 0.15f
 #define RAVAC_DEFAULT_MAX_TUPLE 5
@@ -301,6 +303,8 @@ RAVAC_API ravac_status ravac_geodesic_errors(const ravac_shape *target, const ra
 #define RAVAC_DEFAULT_CONFIDENCE_JUMP 1.5f
 #define RAVAC_DEFAULT_OUTLIER_JUMP 3.0f
 #define RAVAC_DEFAULT_MAX_GENERATORS 524288u
+#define RAVAC_DEFAULT_VOTE_SCALE 1.0f
+#define RAVAC_DEFAULT_FLIP_TOLERANCE 0.15f
 
 /* Options of ravac_match; zero-initialise, then set what you need. Every zero field is the
    paper's setting. */
@@ -317,6 +321,13 @@ typedef struct ravac_match_options {
                                   jump larger than this times the mean difference (6); 3 */
     size_t max_generators;     /* cap per G(k): past it the level is rebuilt with a tighter
                                   threshold; 524288 (only shapes with > ~20 extremities) */
+    float vote_scale;          /* votes are exp(-d / (vote_scale * g_lmax)), d the pair's
+                                  distortion over the dense map, g_lmax the largest geodesic
+                                  of the source triplet (the paper is silent);
+                                  RAVAC_DEFAULT_VOTE_SCALE */
+    float flip_tolerance;      /* alternatives whose vote is within this fraction of the
+                                  chosen pair's compete on handedness (see
+                                  RAVAC_INTRINSIC_ONLY); RAVAC_DEFAULT_FLIP_TOLERANCE */
     unsigned flags;            /* RAVAC_ABLATE_*, RAVAC_VOTE_SUM */
     ravac_hooks hooks;
 } ravac_match_options;
@@ -2231,7 +2242,7 @@ static ravac_status ravac__subsets(uint32_t n, int k, uint32_t **out, size_t *co
 /* Resolved options of a match. */
 typedef struct ravac__match_config {
     double generator_threshold, region_area_ratio, dense_radius_factor;
-    double confidence_jump, outlier_jump;
+    double confidence_jump, outlier_jump, vote_scale, flip_tolerance;
     int max_tuple;
     size_t max_generators;
     unsigned flags;
@@ -2629,14 +2640,17 @@ static size_t ravac__triplet_rank(uint32_t mask)
 static const int ravac__permutations[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2},
                                               {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
 
-/* Does the map (A in order, B permuted by p) have three qualified pairs? */
-static int ravac__map_allowed(const ravac__voting *V, const uint32_t *a, const uint32_t *b,
-                              const int *p)
+/* Does map p of generator (A, B) (B permuted by permutation p) vote? Its three pairs must
+   be qualified (all maps vote in ablation v.4). */
+static int ravac__map_allowed(const ravac__voting *V, uint32_t A, uint32_t B, int p)
 {
+    uint32_t a[3], b[3];
     int l;
+    ravac__members(A, a);
+    ravac__members(B, b);
     if (V->all_maps) return 1;
     for (l = 0; l < 3; ++l)
-        if (!V->ranking->qualified[a[l] * RAVAC__MAX_MATCH + b[p[l]]]) return 0;
+        if (!V->ranking->qualified[a[l] * RAVAC__MAX_MATCH + b[ravac__permutations[p][l]]]) return 0;
     return 1;
 }
 
@@ -2697,7 +2711,7 @@ static void ravac__vote_map(ravac__voting *V, size_t task, const ravac__source_r
         }
         out->source[l] = (uint8_t)a[l];
         out->target[l] = (uint8_t)b[l];
-        out->gamma[l] = (float)exp(-(used ? sum / used : 0.0) / R->g_lmax);
+        out->gamma[l] = (float)exp(-(used ? sum / used : 0.0) / (V->cfg->vote_scale * R->g_lmax));
     }
     out->state = 1;
     out->source_samples = ns;
@@ -2723,7 +2737,7 @@ static void ravac__vote_generator(ravac__voting *V, size_t task, size_t g)
         uint32_t bp[3], first[3], nt, l;
         double kappa = 0.0, ratio;
         out->state = 0;
-        if (!ravac__map_allowed(V, a, b, perm)) continue;
+        if (!ravac__map_allowed(V, A, B, p)) continue;
         for (l = 0; l < 3; ++l) bp[l] = b[perm[l]];
         for (l = 0; l < 3; ++l) {
             uint32_t m = (l + 1) % 3;
@@ -2792,12 +2806,10 @@ static ravac_status ravac__voting_plan(ravac__voting *V, const ravac__keyset *G3
     memset(V->regions, 0, ranks * sizeof *V->regions);
     V->generator_count = V->region_count = 0;
     for (g = 0; g < G3->count; ++g) {
-        uint32_t a[3], b[3], A = RAVAC__SOURCE_MASK(G3->list[g]);
+        uint32_t A = RAVAC__SOURCE_MASK(G3->list[g]);
         int p, any = 0;
         size_t rank;
-        ravac__members(A, a);
-        ravac__members(RAVAC__TARGET_MASK(G3->list[g]), b);
-        for (p = 0; p < 6 && !any; ++p) any = ravac__map_allowed(V, a, b, ravac__permutations[p]);
+        for (p = 0; p < 6 && !any; ++p) any = ravac__map_allowed(V, A, RAVAC__TARGET_MASK(G3->list[g]), p);
         if (!any) continue;
         (*list)[V->generator_count++] = G3->list[g];
         rank = ravac__triplet_rank(A);
@@ -2926,6 +2938,164 @@ static int ravac__has_outlier(const ravac__match_pair *m, uint32_t n, double jum
     return 0;
 }
 
+/* Beyond the paper: intrinsic symmetries (left and right limbs) give near-equal votes to a
+   pair and its mirror twin, and combining may mix them. Among the assignments that replace
+   matches by near-equal alternatives (votes within flip_tolerance of the chosen one), the
+   one whose extremity positions fit by a similarity transform with a proper rotation
+   (no reflection) is kept: an orientation-preserving match, whatever the pose. */
+
+/* Eigenvalues of a symmetric 3x3 matrix (Jacobi rotations), any order. */
+static void ravac__eigen3(double a[3][3], double *out)
+{
+    int sweep, p, q, k;
+    for (sweep = 0; sweep < 32; ++sweep) {
+        double off = a[0][1] * a[0][1] + a[0][2] * a[0][2] + a[1][2] * a[1][2];
+        if (off < 1e-30) break;
+        for (p = 0; p < 2; ++p)
+            for (q = p + 1; q < 3; ++q) {
+                double theta, t, c, s;
+                if (fabs(a[p][q]) < 1e-300) continue;
+                theta = (a[q][q] - a[p][p]) / (2.0 * a[p][q]);
+                t = (theta >= 0 ? 1.0 : -1.0) / (fabs(theta) + sqrt(theta * theta + 1.0));
+                c = 1.0 / sqrt(t * t + 1.0);
+                s = t * c;
+                for (k = 0; k < 3; ++k) { /* A <- J^T A J */
+                    double akp = a[k][p], akq = a[k][q];
+                    a[k][p] = c * akp - s * akq;
+                    a[k][q] = s * akp + c * akq;
+                }
+                for (k = 0; k < 3; ++k) {
+                    double apk = a[p][k], aqk = a[q][k];
+                    a[p][k] = c * apk - s * aqk;
+                    a[q][k] = s * apk + c * aqk;
+                }
+            }
+    }
+    for (k = 0; k < 3; ++k) out[k] = a[k][k];
+}
+
+/* Relative residual of the best y ~ s R x + t with R a proper rotation, in [0, 1]: the
+   singular values of the cross-covariance H give it without a full SVD (Kabsch, Umeyama). */
+static double ravac__proper_fit(const double *x, const double *y, uint32_t n)
+{
+    double cx[3] = {0, 0, 0}, cy[3] = {0, 0, 0}, H[3][3], A[3][3], ev[3], sx = 0, sy = 0, det, fit;
+    double sv[3], t;
+    uint32_t i;
+    int r, c, k;
+    for (i = 0; i < n; ++i)
+        for (k = 0; k < 3; ++k) {
+            cx[k] += x[3 * i + k] / n;
+            cy[k] += y[3 * i + k] / n;
+        }
+    memset(H, 0, sizeof H);
+    for (i = 0; i < n; ++i)
+        for (r = 0; r < 3; ++r) {
+            double xr = x[3 * i + r] - cx[r];
+            sx += xr * xr;
+            sy += (y[3 * i + r] - cy[r]) * (y[3 * i + r] - cy[r]);
+            for (c = 0; c < 3; ++c) H[r][c] += xr * (y[3 * i + c] - cy[c]);
+        }
+    if (!(sx > 0.0) || !(sy > 0.0)) return 1.0;
+    for (r = 0; r < 3; ++r)
+        for (c = 0; c < 3; ++c) A[r][c] = H[0][r] * H[0][c] + H[1][r] * H[1][c] + H[2][r] * H[2][c];
+    ravac__eigen3(A, ev);
+    for (k = 0; k < 3; ++k) sv[k] = ev[k] > 0.0 ? sqrt(ev[k]) : 0.0;
+    for (r = 0; r < 3; ++r) /* descending */
+        for (c = r + 1; c < 3; ++c)
+            if (sv[c] > sv[r]) { t = sv[r]; sv[r] = sv[c]; sv[c] = t; }
+    det = H[0][0] * (H[1][1] * H[2][2] - H[1][2] * H[2][1]) -
+          H[0][1] * (H[1][0] * H[2][2] - H[1][2] * H[2][0]) +
+          H[0][2] * (H[1][0] * H[2][1] - H[1][1] * H[2][0]);
+    fit = sv[0] + sv[1] + (det < 0.0 ? -sv[2] : sv[2]);
+    t = 1.0 - fit * fit / (sx * sy);
+    return t < 0.0 ? 0.0 : t;
+}
+
+typedef struct ravac__flip_search {
+    const ravac__side *S, *T;
+    const double *gamma;
+    const ravac__match_pair *matches;
+    uint32_t n;
+    uint32_t options[RAVAC__MAX_MATCH][RAVAC__MAX_MATCH], option_count[RAVAC__MAX_MATCH];
+    uint32_t current[RAVAC__MAX_MATCH], best[RAVAC__MAX_MATCH];
+    unsigned char used[RAVAC__MAX_MATCH];
+    double best_fit, best_votes, x[3 * RAVAC__MAX_MATCH];
+    size_t evaluations;
+} ravac__flip_search;
+
+static void ravac__extremity_position(const ravac__side *side, uint32_t e, double *p)
+{
+    const float *q = side->shape->mesh.positions + 3 * (size_t)side->vertex[e];
+    p[0] = q[0];
+    p[1] = q[1];
+    p[2] = q[2];
+}
+
+/* Depth-first over the matches: each keeps its target or takes a free alternative. */
+static void ravac__flip_visit(ravac__flip_search *f, uint32_t i)
+{
+    uint32_t k;
+    if (f->evaluations >= 4096) return;
+    if (i == f->n) {
+        double y[3 * RAVAC__MAX_MATCH], votes = 0.0, fit;
+        for (k = 0; k < f->n; ++k) {
+            ravac__extremity_position(f->T, f->current[k], y + 3 * k);
+            votes += f->gamma[f->matches[k].source * RAVAC__MAX_MATCH + f->current[k]];
+        }
+        fit = ravac__proper_fit(f->x, y, f->n);
+        ++f->evaluations;
+        if (fit < f->best_fit - 1e-12 || (fit <= f->best_fit + 1e-12 && votes > f->best_votes)) {
+            f->best_fit = fit;
+            f->best_votes = votes;
+            memcpy(f->best, f->current, f->n * sizeof *f->best);
+        }
+        return;
+    }
+    for (k = 0; k < f->option_count[i]; ++k) {
+        uint32_t t = f->options[i][k];
+        if (f->used[t]) continue;
+        f->used[t] = 1;
+        f->current[i] = t;
+        ravac__flip_visit(f, i + 1);
+        f->used[t] = 0;
+    }
+}
+
+/* Replaces the targets of the matches by the best proper-fitting near-equal choice. */
+static void ravac__resolve_flips(const ravac__side *S, const ravac__side *T, const double *gamma,
+                                 double tolerance, ravac__match_pair *m, uint32_t n,
+                                 ravac__pool *pool)
+{
+    ravac__flip_search *f;
+    uint32_t i, j;
+    if (n < 3) return;
+    f = RAVAC__ALLOC(pool, ravac__flip_search, 1);
+    if (!f) return; /* an optional refinement: without memory the paper's result stands */
+    memset(f, 0, sizeof *f);
+    f->S = S;
+    f->T = T;
+    f->gamma = gamma;
+    f->matches = m;
+    f->n = n;
+    f->best_fit = INFINITY;
+    f->best_votes = -1.0;
+    for (i = 0; i < n; ++i) {
+        double g = gamma[m[i].source * RAVAC__MAX_MATCH + m[i].target];
+        ravac__extremity_position(S, m[i].source, f->x + 3 * i);
+        f->options[i][f->option_count[i]++] = m[i].target;
+        for (j = 0; j < T->n; ++j)
+            if (j != m[i].target && gamma[m[i].source * RAVAC__MAX_MATCH + j] >= g * (1.0 - tolerance))
+                f->options[i][f->option_count[i]++] = j;
+    }
+    ravac__flip_visit(f, 0);
+    for (i = 0; i < n; ++i) {
+        m[i].target = f->best[i];
+        m[i].confidence = gamma[m[i].source * RAVAC__MAX_MATCH + f->best[i]];
+    }
+    ravac__sort_matches(m, n);
+    ravac__free(pool, f);
+}
+
 static ravac_status ravac__combine(const double *gamma, uint32_t ns, uint32_t nt,
                                    const ravac__match_config *cfg, ravac__match_pair *out,
                                    uint32_t *out_count, size_t *rounds, ravac__pool *pool)
@@ -2980,6 +3150,8 @@ RAVAC_API void ravac_match_options_default(ravac_match_options *o)
     if (o->confidence_jump == 0.0f) o->confidence_jump = RAVAC_DEFAULT_CONFIDENCE_JUMP;
     if (o->outlier_jump == 0.0f) o->outlier_jump = RAVAC_DEFAULT_OUTLIER_JUMP;
     if (o->max_generators == 0) o->max_generators = RAVAC_DEFAULT_MAX_GENERATORS;
+    if (o->vote_scale == 0.0f) o->vote_scale = RAVAC_DEFAULT_VOTE_SCALE;
+    if (o->flip_tolerance == 0.0f) o->flip_tolerance = RAVAC_DEFAULT_FLIP_TOLERANCE;
 }
 
 static int ravac__positive(float x) { return x > 0.0f && ravac__finite(x); }
@@ -2993,7 +3165,8 @@ static ravac_status ravac__resolve_match_options(const ravac_match_options *in,
     if (!ravac__valid_allocator(&o->hooks.allocator) || !ravac__positive(o->generator_threshold) ||
         !ravac__positive(o->region_area_ratio) || o->region_area_ratio < 1.0f ||
         !ravac__positive(o->dense_radius_factor) || !ravac__positive(o->confidence_jump) ||
-        !ravac__positive(o->outlier_jump) || o->max_tuple < 2 || o->max_tuple > RAVAC__MAX_K)
+        !ravac__positive(o->outlier_jump) || !ravac__positive(o->vote_scale) || !ravac__positive(o->flip_tolerance) ||
+        o->flip_tolerance >= 1.0f || o->max_tuple < 2 || o->max_tuple > RAVAC__MAX_K)
         return RAVAC_ERROR_INVALID_ARGUMENT;
     c->generator_threshold = o->generator_threshold;
     c->region_area_ratio = o->region_area_ratio;
@@ -3002,6 +3175,8 @@ static ravac_status ravac__resolve_match_options(const ravac_match_options *in,
     c->outlier_jump = o->outlier_jump;
     c->max_tuple = o->max_tuple;
     c->max_generators = o->max_generators;
+    c->vote_scale = o->vote_scale;
+    c->flip_tolerance = o->flip_tolerance;
     c->flags = o->flags;
     return RAVAC_OK;
 }
@@ -3049,6 +3224,8 @@ static ravac_status ravac__match_run(const ravac_shape *source, const ravac_shap
     if (ravac__progress(hooks, 0.0f, "combining")) return RAVAC_ERROR_CANCELLED;
     status = ravac__combine(gamma, S->n, T->n, cfg, matches, &count, &c->stats.combining_rounds, scratch);
     if (status != RAVAC_OK) return status;
+    if (!(cfg->flags & RAVAC_INTRINSIC_ONLY))
+        ravac__resolve_flips(S, T, gamma, cfg->flip_tolerance, matches, count, scratch);
     c->pairs = RAVAC__ALLOC(&c->pool, ravac_pair, count ? count : 1);
     if (!c->pairs) return RAVAC_ERROR_OUT_OF_MEMORY;
     for (i = 0; i < count; ++i) {

@@ -81,6 +81,8 @@ const char *const kUsage =
     "  --scale H        ravac_shape_options.sampling_scale (default 0 = library default)\n"
     "  --no-match       sampling figures only (no ravac_match)\n"
     "  --ablate WHAT    pruning (Table 4 v.2) or ranking (v.4); repeatable\n"
+    "  --vote-scale S   ravac_match_options.vote_scale (0 = default)\n"
+    "  --flip-tolerance F  ravac_match_options.flip_tolerance (0 = default)\n"
     "  --flags N        extra ravac_match_options.flags bits (e.g. 32 = RAVAC_VOTE_SUM)\n"
     "  --minima N       ravac_shape_options.minima (1 all, 2 central, 3 none; 0 = default)\n"
     "  --extremum-radius R  ravac_shape_options.extremum_radius (0 = default, <0 = 1-ring)\n"
@@ -253,6 +255,8 @@ struct Options {
     int minima = 0;            // ravac_shape_options.minima
     bool match = true;         // run ravac_match
     unsigned match_flags = 0;  // ravac_match_options.flags (--ablate, --vote-sum)
+    float vote_scale = 0;      // ravac_match_options.vote_scale
+    float flip_tolerance = 0;  // ravac_match_options.flip_tolerance
     float extremum_radius = 0; // ravac_shape_options.extremum_radius
     double tolerance = 0.05;
     std::string command_line;
@@ -311,6 +315,12 @@ bool parse_value(const std::string &flag, const char *value, Options &o, std::st
     } else if (flag == "--flags") {
         ok = parse_real(value, 0, 1 << 30, x);
         o.match_flags |= (unsigned)x;
+    } else if (flag == "--vote-scale") {
+        ok = parse_real(value, 1e-6, 100, x);
+        o.vote_scale = (float)x;
+    } else if (flag == "--flip-tolerance") {
+        ok = parse_real(value, 1e-6, 0.99, x);
+        o.flip_tolerance = (float)x;
     } else if (flag == "--minima") {
         ok = parse_real(value, 0, 3, x);
         o.minima = (int)x;
@@ -331,7 +341,7 @@ bool parse_value(const std::string &flag, const char *value, Options &o, std::st
 bool is_value_flag(const std::string &a)
 {
     for (const char *f : {"--data", "--suite", "--report", "--tsv", "--limit", "--threads",
-                          "--scale", "--ablate", "--flags", "--minima", "--extremum-radius", "--tolerance"})
+                          "--scale", "--ablate", "--flags", "--vote-scale", "--flip-tolerance", "--minima", "--extremum-radius", "--tolerance"})
         if (a == f) return true;
     return false;
 }
@@ -752,6 +762,8 @@ ravac_status match_figures(const PairInput &in, PairFigures &f)
     ravac_match_options mo{};
     StageClock clock;
     mo.flags = in.options->match_flags;
+    mo.vote_scale = in.options->vote_scale;
+    mo.flip_tolerance = in.options->flip_tolerance;
     mo.hooks.progress = on_match_progress;
     mo.hooks.user = &clock;
     if (in.options->threads > 1) mo.hooks.parallel_for = thread_parallel_for_plain;
