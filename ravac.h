@@ -2554,7 +2554,7 @@ static void ravac__cover(const ravac_shape *shape, ravac__sampling_work *w, uint
 {
     uint32_t i;
     ravac__dijkstra *d = &w->dijkstra;
-    ravac__dijkstra_run(&shape->mesh.graph, d, w->nearest, &v, 1, radius, shape->edges_only,
+    ravac__dijkstra_run(&shape->mesh.graph, d, w->nearest, &v, 1, radius, 1,
                         RAVAC_NO_MATCH);
     for (i = 0; i < d->touched_count; ++i) w->dirty[w->dirty_count++] = d->touched[i];
     ravac__dijkstra_clear(d, NULL);
@@ -2865,9 +2865,15 @@ static ravac_status ravac__vote(ravac__voting *V, const ravac__keyset *G3, const
             count[x] += 1.0;
         }
     }
-    if (!(V->cfg->flags & RAVAC_VOTE_SUM))
+    if (!(V->cfg->flags & RAVAC_VOTE_SUM)) {
         for (x = 0; x < RAVAC__MAX_MATCH * RAVAC__MAX_MATCH; ++x)
             if (count[x] > 0.0) gamma[x] /= count[x];
+    } else { /* sums, scaled to [0,1] by the largest: the jump tests do not change */
+        double top = 0.0;
+        for (x = 0; x < RAVAC__MAX_MATCH * RAVAC__MAX_MATCH; ++x)
+            if (gamma[x] > top) top = gamma[x];
+        for (x = 0; top > 0.0 && x < RAVAC__MAX_MATCH * RAVAC__MAX_MATCH; ++x) gamma[x] /= top;
+    }
     return RAVAC_OK;
 }
 
@@ -3062,15 +3068,15 @@ static void ravac__flip_visit(ravac__flip_search *f, uint32_t i)
 }
 
 /* Replaces the targets of the matches by the best proper-fitting near-equal choice. */
-static void ravac__resolve_flips(const ravac__side *S, const ravac__side *T, const double *gamma,
-                                 double tolerance, ravac__match_pair *m, uint32_t n,
-                                 ravac__pool *pool)
+static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side *T,
+                                         const double *gamma, double tolerance,
+                                         ravac__match_pair *m, uint32_t n, ravac__pool *pool)
 {
     ravac__flip_search *f;
     uint32_t i, j;
-    if (n < 3) return;
+    if (n < 3) return RAVAC_OK;
     f = RAVAC__ALLOC(pool, ravac__flip_search, 1);
-    if (!f) return; /* an optional refinement: without memory the paper's result stands */
+    if (!f) return RAVAC_ERROR_OUT_OF_MEMORY;
     memset(f, 0, sizeof *f);
     f->S = S;
     f->T = T;
@@ -3094,6 +3100,7 @@ static void ravac__resolve_flips(const ravac__side *S, const ravac__side *T, con
     }
     ravac__sort_matches(m, n);
     ravac__free(pool, f);
+    return RAVAC_OK;
 }
 
 static ravac_status ravac__combine(const double *gamma, uint32_t ns, uint32_t nt,
@@ -3103,10 +3110,7 @@ static ravac_status ravac__combine(const double *gamma, uint32_t ns, uint32_t nt
     float cost[RAVAC__MAX_MATCH * RAVAC__MAX_MATCH];
     uint32_t r2c[RAVAC__MAX_MATCH], i, n;
     ravac__matrix C;
-    double top = 0.0;
     ravac__high_confidence(gamma, ns, nt, cfg->confidence_jump, cost);
-    for (i = 0; i < RAVAC__MAX_MATCH * RAVAC__MAX_MATCH; ++i)
-        if (gamma[i] > top) top = gamma[i];
     C.data = cost;
     C.rows = ns;
     C.cols = nt;
@@ -3124,9 +3128,6 @@ static ravac_status ravac__combine(const double *gamma, uint32_t ns, uint32_t nt
         if (!ravac__has_outlier(out, n, cfg->outlier_jump)) break;
         cost[out[n - 1].source * nt + out[n - 1].target] = INFINITY;
     }
-    /* with summed votes, confidences are scaled to [0,1] by the largest entry */
-    if ((cfg->flags & RAVAC_VOTE_SUM) && top > 0.0)
-        for (i = 0; i < n; ++i) out[i].confidence /= top;
     *out_count = n;
     return RAVAC_OK;
 }
@@ -3225,7 +3226,8 @@ static ravac_status ravac__match_run(const ravac_shape *source, const ravac_shap
     status = ravac__combine(gamma, S->n, T->n, cfg, matches, &count, &c->stats.combining_rounds, scratch);
     if (status != RAVAC_OK) return status;
     if (!(cfg->flags & RAVAC_INTRINSIC_ONLY))
-        ravac__resolve_flips(S, T, gamma, cfg->flip_tolerance, matches, count, scratch);
+        status = ravac__resolve_flips(S, T, gamma, cfg->flip_tolerance, matches, count, scratch);
+    if (status != RAVAC_OK) return status;
     c->pairs = RAVAC__ALLOC(&c->pool, ravac_pair, count ? count : 1);
     if (!c->pairs) return RAVAC_ERROR_OUT_OF_MEMORY;
     for (i = 0; i < count; ++i) {

@@ -1,0 +1,552 @@
+/* ravac_match.c - the command-line tool build/ravac-match: reads two meshes, matches their
+   extremities with ravac_match and writes the pairs as TSV.
+
+   Build (from the project root):
+     make build/ravac.o
+     cc -std=c99 -Wall -Wextra -Wpedantic -Werror -O2 -I. -Iexamples examples/ravac_match.c \
+        build/ravac.o -lm -lpthread -o build/ravac-match
+
+   Usage: see kUsage below. Exit status: 0 on success; 1 on bad input (a mesh that does not
+   load, a shape ravac refuses, too few extremities, a file that cannot be written, a
+   feature this build lacks); 2 on bad arguments.
+
+   Output: a TSV with the header "kind\tsource\ttarget\tconfidence" and one row per pair
+   (kind "extremity"), to --out FILE or to stdout. stderr gets a progress line (only when
+   it is a terminal and without --quiet) and a one-line summary (unless --quiet). */
+#define _POSIX_C_SOURCE 200809L
+
+#include <errno.h>
+#include <float.h>
+#include <inttypes.h>
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "mesh_io.h"
+#include "ravac.h"
+
+#define PROG "ravac-match"
+#define MAX_THREADS 256
+#define BAR_WIDTH 24   /* cells of the progress bar */
+#define LINE_WIDTH 72  /* characters cleared when the progress line goes away */
+
+static const char kUsage[] =
+    "usage: " PROG " SOURCE TARGET [--out PAIRS.tsv] [--vertex-map MAP.txt]\n"
+    "                   [--source-scale H] [--target-scale H] [--ablate voting|pruning|ranking]\n"
+    "                   [--threads N] [--quiet] [--help]\n"
+    "  SOURCE, TARGET    meshes (.obj, .off, .ply); output indices follow their vertex order\n"
+    "  --out FILE        write the pairs TSV to FILE (default: stdout; '-' is stdout)\n"
+    "  --vertex-map FILE write the full vertex map (not available in this build)\n"
+    "  --source-scale H  sampling scale h of the source (default 0 = library default)\n"
+    "  --target-scale H  sampling scale h of the target (default 0 = library default)\n"
+    "  --ablate WHAT     switch off a stage: pruning or ranking (repeatable); voting is\n"
+    "                    not available in this build\n"
+    "  --threads N       worker threads (default 1); the result does not depend on N\n"
+    "  --quiet           no progress line, no summary\n"
+    "  --help            this text\n";
+
+/* The parsed command line. */
+typedef struct cli_args {
+    const char *source_path, *target_path;
+    const char *out_path;         /* NULL or "-": stdout */
+    const char *vertex_map_path;  /* NULL: not asked for */
+    float source_scale, target_scale;
+    unsigned flags;               /* RAVAC_ABLATE_* */
+    int ablate_voting;
+    int threads;
+    int quiet;
+} cli_args;
+
+enum { PARSE_OK = 0, PARSE_HELP, PARSE_BAD };
+
+/* Everything the library hooks see (hooks.user): threads, progress line, stage clocks. */
+typedef struct app_state {
+    int threads;
+    int show_bar;                 /* stderr is a terminal and not --quiet */
+    int bar_drawn;                /* a progress line is on the screen */
+    const char *label;            /* "source", "target" or "match" */
+    const char *drawn_stage;      /* what the line on the screen shows */
+    int drawn_percent;
+    const char *stage;            /* current stage of the match, NULL before the first */
+    double stage_start;
+    double sampling_seconds;      /* the two ravac_shape_create calls */
+    double stage_seconds[3];      /* ranking, voting, combining */
+} app_state;
+
+static const char *const kMatchStages[3] = {"ranking", "voting", "combining"};
+
+/* ---- small helpers ----------------------------------------------------------------------- */
+
+/* Seconds on the monotonic clock. */
+static double now_seconds(void)
+{
+    struct timespec ts;
+    if (clock_gettime(CLOCK_MONOTONIC, &ts) != 0) return 0.0;
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+/* Prints a one-line reason and the usage on stderr; returns PARSE_BAD. */
+static int bad_usage(const char *what, const char *arg)
+{
+    fprintf(stderr, PROG ": %s%s%s\n%s", what, arg ? ": " : "", arg ? arg : "", kUsage);
+    return PARSE_BAD;
+}
+
+/* Parses a sampling scale: a finite float >= 0 (0 = default). Returns 0 on success. */
+static int parse_scale(const char *s, float *out)
+{
+    char *end;
+    double v;
+    errno = 0;
+    v = strtod(s, &end);
+    if (end == s || *end || errno == ERANGE || !(v >= 0.0 && v <= (double)FLT_MAX)) return 1;
+    *out = (float)v;
+    return 0;
+}
+
+/* Parses a thread count in 1..MAX_THREADS. Returns 0 on success. */
+static int parse_threads(const char *s, int *out)
+{
+    char *end;
+    long v;
+    errno = 0;
+    v = strtol(s, &end, 10);
+    if (end == s || *end || errno == ERANGE || v < 1 || v > MAX_THREADS) return 1;
+    *out = (int)v;
+    return 0;
+}
+
+/* ---- command line ------------------------------------------------------------------------ */
+
+/* Applies one --ablate value. Returns 0, or 1 for an unknown value. */
+static int parse_ablate(const char *s, cli_args *a)
+{
+    if (strcmp(s, "voting") == 0) a->ablate_voting = 1;
+    else if (strcmp(s, "pruning") == 0) a->flags |= RAVAC_ABLATE_PRUNING;
+    else if (strcmp(s, "ranking") == 0) a->flags |= RAVAC_ABLATE_RANKING;
+    else return 1;
+    return 0;
+}
+
+/* Applies one option that takes a value (name without "--"). Returns PARSE_OK or PARSE_BAD. */
+static int parse_valued(const char *name, const char *value, cli_args *a)
+{
+    if (strcmp(name, "out") == 0) a->out_path = value;
+    else if (strcmp(name, "vertex-map") == 0) a->vertex_map_path = value;
+    else if (strcmp(name, "source-scale") == 0) {
+        if (parse_scale(value, &a->source_scale))
+            return bad_usage("--source-scale needs a number >= 0, got", value);
+    } else if (strcmp(name, "target-scale") == 0) {
+        if (parse_scale(value, &a->target_scale))
+            return bad_usage("--target-scale needs a number >= 0, got", value);
+    } else if (strcmp(name, "threads") == 0) {
+        if (parse_threads(value, &a->threads))
+            return bad_usage("--threads needs an integer in 1..256, got", value);
+    } else if (strcmp(name, "ablate") == 0) {
+        if (parse_ablate(value, a))
+            return bad_usage("--ablate needs voting, pruning or ranking, got", value);
+    }
+    return PARSE_OK;
+}
+
+/* 1 if name (without "--") is an option that takes a value. */
+static int takes_value(const char *name)
+{
+    static const char *const names[] = {"out", "vertex-map", "source-scale", "target-scale",
+                                        "ablate", "threads"};
+    size_t i;
+    for (i = 0; i < sizeof names / sizeof names[0]; i++)
+        if (strcmp(name, names[i]) == 0) return 1;
+    return 0;
+}
+
+/* Handles argv[*i], an option ("--name", "--name VALUE" or "--name=VALUE"); may consume
+   the next argument. Returns PARSE_OK, PARSE_HELP or PARSE_BAD. */
+static int parse_option(int argc, char **argv, int *i, cli_args *a)
+{
+    char name[32];
+    const char *arg = argv[*i] + 2, *eq = strchr(arg, '=');
+    size_t n = eq ? (size_t)(eq - arg) : strlen(arg);
+    if (argv[*i][1] != '-' || n == 0 || n >= sizeof name) return bad_usage("unknown option", argv[*i]);
+    memcpy(name, arg, n);
+    name[n] = 0;
+    if (!takes_value(name)) {
+        if (eq) return bad_usage("option takes no value", argv[*i]);
+        if (strcmp(name, "help") == 0) return PARSE_HELP;
+        if (strcmp(name, "quiet") == 0) a->quiet = 1;
+        else return bad_usage("unknown option", argv[*i]);
+        return PARSE_OK;
+    }
+    if (eq) return parse_valued(name, eq + 1, a);
+    if (*i + 1 >= argc) return bad_usage("missing value for", argv[*i]);
+    *i += 1;
+    return parse_valued(name, argv[*i], a);
+}
+
+/* Parses the whole command line into a. Returns PARSE_OK, PARSE_HELP or PARSE_BAD. */
+static int parse_args(int argc, char **argv, cli_args *a)
+{
+    int i, positional = 0, options_done = 0, rc;
+    memset(a, 0, sizeof *a);
+    a->threads = 1;
+    for (i = 1; i < argc; i++) {
+        const char *s = argv[i];
+        if (!options_done && strcmp(s, "--") == 0) {
+            options_done = 1;
+        } else if (!options_done && s[0] == '-' && s[1] != 0) {
+            rc = parse_option(argc, argv, &i, a);
+            if (rc != PARSE_OK) return rc;
+        } else if (positional < 2) {
+            if (positional++ == 0) a->source_path = s;
+            else a->target_path = s;
+        } else {
+            return bad_usage("unexpected argument", s);
+        }
+    }
+    if (positional < 2) return bad_usage("SOURCE and TARGET are required", NULL);
+    return PARSE_OK;
+}
+
+/* ==== full vertex map: PLACEHOLDER ==========================================================
+   ravac.h does not declare ravac_correspondence_vertex_map yet, so this build cannot write
+   --vertex-map. Called twice: with c == NULL before any work, as a check that the map can
+   be written at all (0 = yes); then with the correspondence, to write it. When the library
+   gets the map, replace the body: return 0 for c == NULL; else write one line per source
+   vertex (source_vertices of them), its target vertex or -1 (API.md), report errors as
+   "ravac-match: PATH: ..." and return 1 on failure. */
+static int write_vertex_map(const char *path, const ravac_correspondence *c,
+                            size_t source_vertices)
+{
+    (void)path;
+    (void)c;
+    (void)source_vertices;
+    fprintf(stderr, PROG ": --vertex-map: this build of ravac has no full vertex map\n");
+    return 1;
+}
+/* ==== end of the placeholder ================================================================ */
+
+/* Refuses, before any work, what the arguments ask for but this build cannot do. Returns 0
+   if everything is available, else 1 (message printed). */
+static int check_available(const cli_args *a)
+{
+    if (a->ablate_voting) {
+        fprintf(stderr, PROG ": --ablate voting: this build of ravac has no voting ablation\n");
+        return 1;
+    }
+    if (a->vertex_map_path && write_vertex_map(a->vertex_map_path, NULL, 0)) return 1;
+    return 0;
+}
+
+/* ---- threads: the parallel_for hook ------------------------------------------------------ */
+
+/* One parallel_for call: workers pull indices from next under the mutex. */
+typedef struct pool_job {
+    pthread_mutex_t lock;
+    size_t next, count;
+    void (*body)(size_t index, void *context);
+    void *context;
+} pool_job;
+
+/* A worker: runs body on indices taken from the shared counter until none are left. */
+static void *pool_worker(void *arg)
+{
+    pool_job *job = (pool_job *)arg;
+    for (;;) {
+        size_t i;
+        pthread_mutex_lock(&job->lock);
+        i = job->next;
+        if (i < job->count) job->next++;
+        pthread_mutex_unlock(&job->lock);
+        if (i >= job->count) return NULL;
+        job->body(i, job->context);
+    }
+}
+
+/* ravac_parallel_for_fn with POSIX threads: the calling thread plus up to threads - 1
+   helpers. If a thread (or the mutex) cannot be made, fewer threads do the same work. */
+static void threads_parallel_for(size_t count, void (*body)(size_t index, void *context),
+                                 void *context, void *user)
+{
+    const app_state *st = (const app_state *)user;
+    pthread_t helpers[MAX_THREADS];
+    pool_job job;
+    size_t i, want = (size_t)st->threads < count ? (size_t)st->threads : count, started = 0;
+    job.next = 0;
+    job.count = count;
+    job.body = body;
+    job.context = context;
+    if (want <= 1 || pthread_mutex_init(&job.lock, NULL) != 0) {
+        for (i = 0; i < count; i++) body(i, context);
+        return;
+    }
+    while (started + 1 < want && pthread_create(&helpers[started], NULL, pool_worker, &job) == 0)
+        started++;
+    pool_worker(&job);
+    for (i = 0; i < started; i++) pthread_join(helpers[i], NULL);
+    pthread_mutex_destroy(&job.lock);
+}
+
+/* ---- progress line and stage clocks -------------------------------------------------------- */
+
+/* Removes the progress line from the terminal, if one is drawn. */
+static void bar_clear(app_state *st)
+{
+    if (!st->bar_drawn) return;
+    fprintf(stderr, "\r%*s\r", LINE_WIDTH, "");
+    fflush(stderr);
+    st->bar_drawn = 0;
+    st->drawn_stage = NULL;
+}
+
+/* Redraws the progress line "label  stage  [####    ]  42%" when stage or percent changed. */
+static void bar_draw(app_state *st, float fraction, const char *stage)
+{
+    char cells[BAR_WIDTH + 1];
+    int percent, filled, k;
+    if (!(fraction >= 0.0f)) fraction = 0.0f;
+    if (fraction > 1.0f) fraction = 1.0f;
+    percent = (int)(fraction * 100.0f + 0.5f);
+    if (st->bar_drawn && st->drawn_stage == stage && st->drawn_percent == percent) return;
+    filled = (int)(fraction * BAR_WIDTH + 0.5f);
+    for (k = 0; k < BAR_WIDTH; k++) cells[k] = k < filled ? '#' : ' ';
+    cells[BAR_WIDTH] = 0;
+    fprintf(stderr, "\r%-6.6s  %-18.18s  [%s] %3d%%", st->label, stage, cells, percent);
+    fflush(stderr);
+    st->bar_drawn = 1;
+    st->drawn_stage = stage;
+    st->drawn_percent = percent;
+}
+
+/* Ends the current match stage at time t: its seconds go to stage_seconds. */
+static void stage_close(app_state *st, double t)
+{
+    int k;
+    if (!st->stage) return;
+    for (k = 0; k < 3; k++)
+        if (strcmp(st->stage, kMatchStages[k]) == 0) st->stage_seconds[k] += t - st->stage_start;
+    st->stage = NULL;
+}
+
+/* ravac_progress_fn: times the match stages at their transitions and draws the line. */
+static int on_progress(float fraction, const char *stage, void *user)
+{
+    app_state *st = (app_state *)user;
+    if (!stage) stage = "";
+    if (strcmp(st->label, "match") == 0 && (!st->stage || strcmp(st->stage, stage) != 0)) {
+        double t = now_seconds();
+        stage_close(st, t);
+        st->stage = stage;
+        st->stage_start = t;
+    }
+    if (st->show_bar) bar_draw(st, fraction, stage);
+    return 0;
+}
+
+/* Fills the hooks every options struct carries: progress always, threads if N > 1. */
+static void set_hooks(ravac_hooks *hooks, app_state *st)
+{
+    memset(hooks, 0, sizeof *hooks);
+    hooks->progress = on_progress;
+    hooks->parallel_for = st->threads > 1 ? threads_parallel_for : NULL;
+    hooks->user = st;
+}
+
+/* ---- the work ------------------------------------------------------------------------------- */
+
+/* Reads one mesh and analyses it into *out (label "source" or "target"). Returns 0, or 1
+   with a one-line message naming the file. */
+static int load_shape(const char *path, float scale, const char *label, app_state *st,
+                      ravac_shape **out)
+{
+    char error[512];
+    mesh_io_mesh mesh;
+    ravac_mesh_desc desc;
+    ravac_shape_options options;
+    ravac_status status;
+    double t0;
+    if (mesh_io_read(path, &mesh, error, sizeof error) != 0) {
+        fprintf(stderr, PROG ": %s\n", error);
+        return 1;
+    }
+    memset(&desc, 0, sizeof desc);
+    desc.positions = mesh.positions;
+    desc.vertex_count = mesh.vertex_count;
+    desc.indices = mesh.indices;
+    desc.triangle_count = mesh.triangle_count;
+    memset(&options, 0, sizeof options);
+    options.sampling_scale = scale;
+    set_hooks(&options.hooks, st);
+    st->label = label;
+    t0 = now_seconds();
+    status = ravac_shape_create(&desc, &options, out);
+    st->sampling_seconds += now_seconds() - t0;
+    bar_clear(st);
+    mesh_io_free(&mesh);
+    if (status == RAVAC_OK) return 0;
+    fprintf(stderr, PROG ": %s: %s\n", path, ravac_status_string(status));
+    return 1;
+}
+
+/* Explains RAVAC_ERROR_TOO_FEW_EXTREMITIES: which shape has fewer than 3 and what to try. */
+static void report_too_few(const cli_args *a, const ravac_shape *src, const ravac_shape *tgt)
+{
+    size_t ns = ravac_shape_extremity_count(src), nt = ravac_shape_extremity_count(tgt);
+    if (ns < 3)
+        fprintf(stderr, PROG ": %s: only %zu extremities found, matching needs at least 3 "
+                        "(try a larger --source-scale)\n", a->source_path, ns);
+    else if (nt < 3)
+        fprintf(stderr, PROG ": %s: only %zu extremities found, matching needs at least 3 "
+                        "(try a larger --target-scale)\n", a->target_path, nt);
+    else
+        fprintf(stderr, PROG ": %s\n", ravac_status_string(RAVAC_ERROR_TOO_FEW_EXTREMITIES));
+}
+
+/* Runs ravac_match with the flags and hooks of the command line, timing its stages.
+   Returns 0, or 1 with a message. */
+static int match_shapes(const cli_args *a, app_state *st, const ravac_shape *src,
+                        const ravac_shape *tgt, ravac_correspondence **out)
+{
+    ravac_match_options options;
+    ravac_status status;
+    memset(&options, 0, sizeof options);
+    options.flags = a->flags;
+    set_hooks(&options.hooks, st);
+    st->label = "match";
+    st->stage = NULL;
+    status = ravac_match(src, tgt, &options, out);
+    stage_close(st, now_seconds());
+    bar_clear(st);
+    if (status == RAVAC_OK) return 0;
+    if (status == RAVAC_ERROR_TOO_FEW_EXTREMITIES) report_too_few(a, src, tgt);
+    else fprintf(stderr, PROG ": matching failed: %s\n", ravac_status_string(status));
+    return 1;
+}
+
+/* ---- output ----------------------------------------------------------------------------------- */
+
+/* One block of TSV rows: pairs of one kind. */
+typedef struct pair_section {
+    const char *kind;
+    const ravac_pair *pairs;
+    size_t count;
+} pair_section;
+
+/* Writes the header and one row per pair of every section to f. Returns 0 or 1 (error). */
+static int write_tsv(FILE *f, const ravac_correspondence *c)
+{
+    const pair_section sections[] = {
+        {"extremity", ravac_correspondence_extremities(c), ravac_correspondence_extremity_count(c)},
+        /* dense rows, once the library has them:
+        {"dense", ravac_correspondence_dense(c), ravac_correspondence_dense_count(c)}, */
+    };
+    size_t s, i;
+    fputs("kind\tsource\ttarget\tconfidence\n", f);
+    for (s = 0; s < sizeof sections / sizeof sections[0]; s++)
+        for (i = 0; i < sections[s].count; i++) {
+            const ravac_pair *p = &sections[s].pairs[i];
+            fprintf(f, "%s\t%" PRIu32 "\t%" PRIu32 "\t%.6f\n", sections[s].kind, p->source,
+                    p->target, (double)p->confidence);
+        }
+    return ferror(f) != 0;
+}
+
+/* 1 if path a and path b name the same existing file. */
+static int same_file(const char *a, const char *b)
+{
+    struct stat sa, sb;
+    return stat(a, &sa) == 0 && stat(b, &sb) == 0 && sa.st_dev == sb.st_dev &&
+           sa.st_ino == sb.st_ino;
+}
+
+/* Opens the output before any work, so a bad --out path fails at once: stdout for NULL or
+   "-", else the file is created (never over an input mesh). Returns NULL with a message. */
+static FILE *open_output(const cli_args *a)
+{
+    FILE *f;
+    if (!a->out_path || strcmp(a->out_path, "-") == 0) return stdout;
+    if (same_file(a->out_path, a->source_path) || same_file(a->out_path, a->target_path)) {
+        fprintf(stderr, PROG ": %s: --out would overwrite an input mesh\n", a->out_path);
+        return NULL;
+    }
+    f = fopen(a->out_path, "w");
+    if (!f) fprintf(stderr, PROG ": %s: cannot create: %s\n", a->out_path, strerror(errno));
+    return f;
+}
+
+/* Writes the pairs TSV to the output and closes it (stdout is only flushed). With c NULL
+   (the work failed) nothing is written; a file is removed again then, or on a write error.
+   Returns 0, or 1 (a write error is reported). */
+static int close_output(FILE *f, const char *path, const ravac_correspondence *c)
+{
+    int to_stdout = f == stdout, failed;
+    if (!c) {
+        if (!to_stdout) {
+            fclose(f);
+            remove(path);
+        }
+        return 1;
+    }
+    failed = write_tsv(f, c);
+    failed |= (to_stdout ? fflush(f) : fclose(f)) != 0;
+    if (!failed) return 0;
+    fprintf(stderr, PROG ": %s: write error: %s\n", to_stdout ? "stdout" : path, strerror(errno));
+    if (!to_stdout) remove(path);
+    return 1;
+}
+
+/* The one-line summary on stderr. */
+static void print_summary(const app_state *st, const ravac_shape *src, const ravac_shape *tgt,
+                          const ravac_correspondence *c)
+{
+    fprintf(stderr,
+            "source: %zu vertices, %zu extremities; target: %zu vertices, %zu extremities; "
+            "%zu pairs; sampling %.2fs, ranking %.2fs, voting %.2fs, combining %.2fs\n",
+            ravac_shape_vertex_count(src), ravac_shape_extremity_count(src),
+            ravac_shape_vertex_count(tgt), ravac_shape_extremity_count(tgt),
+            ravac_correspondence_extremity_count(c), st->sampling_seconds,
+            st->stage_seconds[0], st->stage_seconds[1], st->stage_seconds[2]);
+}
+
+/* Loads, matches, writes. Frees everything on every path. Returns the exit status. */
+static int run(const cli_args *a)
+{
+    app_state st;
+    ravac_shape *src = NULL, *tgt = NULL;
+    ravac_correspondence *c = NULL;
+    FILE *out = open_output(a);
+    int ok;
+    if (!out) return 1;
+    memset(&st, 0, sizeof st);
+    st.threads = a->threads;
+    st.show_bar = !a->quiet && isatty(2);
+    st.label = "";
+    ok = load_shape(a->source_path, a->source_scale, "source", &st, &src) == 0 &&
+         load_shape(a->target_path, a->target_scale, "target", &st, &tgt) == 0 &&
+         match_shapes(a, &st, src, tgt, &c) == 0;
+    ok = close_output(out, a->out_path, ok ? c : NULL) == 0 &&
+         (!a->vertex_map_path ||
+          write_vertex_map(a->vertex_map_path, c, ravac_shape_vertex_count(src)) == 0);
+    if (ok && !a->quiet) print_summary(&st, src, tgt, c);
+    ravac_correspondence_destroy(c);
+    ravac_shape_destroy(tgt);
+    ravac_shape_destroy(src);
+    return ok ? 0 : 1;
+}
+
+/* Parses the arguments, refuses what this build lacks, then runs. */
+int main(int argc, char **argv)
+{
+    cli_args args;
+    int rc = parse_args(argc, argv, &args);
+    if (rc == PARSE_HELP) {
+        fputs(kUsage, stdout);
+        return 0;
+    }
+    if (rc != PARSE_OK) return 2;
+    if (check_available(&args)) return 1;
+    return run(&args);
+}

@@ -1,0 +1,133 @@
+#!/bin/sh
+# test_cli.sh - checks the command-line tool ravac-match.
+#
+#   sh tests/test_cli.sh build/ravac-match
+#
+# Runs the tool on the corpus pair horse0/horse5 (if the corpus is there: $RAVAC_DATA, default
+# ../shared/data; otherwise prints "SKIPPED corpus pair") and on small files generated in a
+# temporary directory for the error cases. Prints one line per check ("ok NAME" or
+# "FAIL NAME: why") and a last line "N passed, N failed"; exits 1 if any check failed.
+
+bin=$1
+if [ -z "$bin" ] || [ ! -x "$bin" ]; then
+    echo "usage: sh tests/test_cli.sh PATH/TO/ravac-match (got '$bin', not an executable)" >&2
+    exit 2
+fi
+data=${RAVAC_DATA:-../shared/data}
+horses=$data/meshes/tosca-lowres
+
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/ravac-cli.XXXXXX") || exit 2
+trap 'rm -rf "$tmp"' EXIT
+trap 'exit 2' HUP INT TERM
+passed=0
+failed=0
+
+# pass NAME / fail NAME WHY: one line per check.
+pass() { passed=$((passed + 1)); echo "ok $1"; }
+fail() { failed=$((failed + 1)); echo "FAIL $1: $2"; }
+
+# run ARGS...: runs the tool; exit status in $rc, output in $tmp/out and $tmp/err.
+run() {
+    "$bin" "$@" >"$tmp/out" 2>"$tmp/err"
+    rc=$?
+}
+
+# first_err: the first line of stderr, for failure messages.
+first_err() { head -n 1 "$tmp/err"; }
+
+# expect NAME STATUS TEXT ARGS...: the tool exits with STATUS, stderr contains TEXT (a fixed
+# string; empty: anything), and for STATUS 1 stderr is exactly one line.
+expect() {
+    name=$1 status=$2 text=$3
+    shift 3
+    run "$@"
+    if [ "$rc" -ne "$status" ]; then
+        fail "$name" "exit status $rc, expected $status ($(first_err))"
+    elif [ -n "$text" ] && ! grep -qF -- "$text" "$tmp/err"; then
+        fail "$name" "stderr does not contain '$text' ($(first_err))"
+    elif [ "$status" -eq 1 ] && [ "$(wc -l <"$tmp/err")" -ne 1 ]; then
+        fail "$name" "stderr has $(wc -l <"$tmp/err") lines, expected one"
+    else
+        pass "$name"
+    fi
+}
+
+# check_tsv NAME FILE: FILE has the header line and at least 3 extremity rows.
+check_tsv() {
+    header=$(head -n 1 "$2")
+    rows=$(awk -F '\t' 'NR > 1 && $1 == "extremity" && NF == 4 && $2 ~ /^[0-9]+$/ &&
+                        $3 ~ /^[0-9]+$/ && $4 ~ /^[0-9]+\.[0-9][0-9][0-9][0-9][0-9][0-9]$/' "$2" |
+           wc -l)
+    if [ "$header" != "$(printf 'kind\tsource\ttarget\tconfidence')" ]; then
+        fail "$1" "bad header line '$header'"
+    elif [ "$rows" -lt 3 ]; then
+        fail "$1" "$rows well-formed extremity rows, expected at least 3"
+    else
+        pass "$1 ($rows pairs)"
+    fi
+}
+
+# corpus_checks: horse0 -> horse5 to stdout, the same with --out and --threads 2.
+corpus_checks() {
+    if [ ! -f "$horses/horse0.obj" ] || [ ! -f "$horses/horse5.obj" ]; then
+        echo "SKIPPED corpus pair ($horses/horse0.obj, horse5.obj not found)"
+        return
+    fi
+    run "$horses/horse0.obj" "$horses/horse5.obj"
+    if [ "$rc" -ne 0 ]; then
+        fail "horse0 -> horse5" "exit status $rc ($(first_err))"
+        return
+    fi
+    check_tsv "horse0 -> horse5 to stdout" "$tmp/out"
+    if grep -q '^source: 3400 vertices, [0-9]* extremities; target: .* pairs; sampling ' "$tmp/err"
+    then pass "summary line on stderr"
+    else fail "summary line on stderr" "got '$(tail -n 1 "$tmp/err")'"
+    fi
+    cp "$tmp/out" "$tmp/stdout.tsv"
+    run "$horses/horse0.obj" "$horses/horse5.obj" --out "$tmp/pairs.tsv" --threads 2 --quiet
+    if [ "$rc" -ne 0 ]; then fail "--out with --threads 2" "exit status $rc ($(first_err))"
+    elif [ -s "$tmp/out" ] || [ -s "$tmp/err" ]; then fail "--out with --threads 2" "output besides the file"
+    elif ! cmp -s "$tmp/pairs.tsv" "$tmp/stdout.tsv"; then fail "--out with --threads 2" "differs from 1 thread"
+    else pass "--out with --threads 2 --quiet: same pairs, nothing else printed"
+    fi
+}
+
+# make_files: small meshes for the error cases.
+make_files() {
+    printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n' >"$tmp/tet.obj"
+    printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 7\n' >"$tmp/range.obj"
+    printf 'v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n' >"$tmp/flat.obj"
+    printf 'v 1 2 banana\n\001\002\377 \000 garbage\n' >"$tmp/garbage.obj"
+    printf 'this is not a mesh\n' >"$tmp/garbage.off"
+}
+
+# error_checks: bad input exits 1 naming the file, bad arguments exit 2.
+error_checks() {
+    t=$tmp/tet.obj
+    expect "missing file" 1 "$tmp/missing.obj" "$tmp/missing.obj" "$t"
+    expect "garbage OBJ" 1 "$tmp/garbage.obj: line 1" "$tmp/garbage.obj" "$t"
+    expect "garbage OFF as target" 1 "$tmp/garbage.off" "$t" "$tmp/garbage.off"
+    expect "OBJ index out of range" 1 "$tmp/range.obj: line 5" "$tmp/range.obj" "$t"
+    expect "unknown extension" 1 "$tmp/mesh.stl" "$tmp/mesh.stl" "$t"
+    expect "mesh ravac refuses" 1 "$tmp/flat.obj: invalid mesh" "$tmp/flat.obj" "$t"
+    expect "too few extremities" 1 "$t: only" "$t" "$t"
+    expect "unknown flag" 2 "usage:" "$t" "$t" --frobnicate
+    expect "missing flag value" 2 "usage:" "$t" "$t" --out
+    expect "bad --threads" 2 "usage:" "$t" "$t" --threads 0
+    expect "bad --source-scale" 2 "usage:" "$t" "$t" --source-scale -3
+    expect "bad --ablate" 2 "usage:" "$t" "$t" --ablate everything
+    expect "one mesh only" 2 "usage:" "$t"
+    expect "--vertex-map" 1 "ravac-match: --vertex-map: this build of ravac has no full vertex map" \
+        "$t" "$t" --vertex-map "$tmp/map.txt"
+    expect "--ablate voting" 1 "--ablate voting" "$t" "$t" --ablate voting
+    expect "--help" 0 "" --help
+    if grep -q '^usage:' "$tmp/out"; then pass "--help prints the usage on stdout"
+    else fail "--help prints the usage on stdout" "no usage line"
+    fi
+}
+
+corpus_checks
+make_files
+error_checks
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]
