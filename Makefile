@@ -15,9 +15,10 @@ TEST_SRC = tests/test_main.cpp tests/test_util.cpp tests/test_shape.cpp \
            tests/test_mesh_io.cpp tests/test_match.cpp
 TEST_HDR = tests/test_util.h examples/mesh_io.h
 
-PROGRAMS = $(B)/ravac-tests $(B)/minimal $(B)/ravac-bench $(B)/bench-geodesic $(B)/bench-assign
+PROGRAMS = $(B)/ravac-match $(B)/ravac-tests $(B)/minimal $(B)/ravac-bench $(B)/bench-geodesic \
+           $(B)/bench-assign $(B)/ravac-make-pair
 
-.PHONY: all test sanitize check-compile clean
+.PHONY: all test demo sanitize check-compile clean
 all: $(PROGRAMS)
 
 $(B):
@@ -35,6 +36,22 @@ $(B)/ravac-tests: $(TEST_SRC) $(TEST_HDR) $(B)/ravac.o
 
 $(B)/ravac-tests-asan: $(TEST_SRC) $(TEST_HDR) $(B)/ravac-asan.o
 	$(CXX) -std=c++17 $(WARN) -O1 -g $(SAN) -I. -Iexamples $(TEST_SRC) $(B)/ravac-asan.o -lpthread -o $@
+
+# the command-line tool users meet first
+$(B)/ravac-match: examples/ravac_match.c examples/mesh_io.h $(B)/ravac.o
+	$(CC) -std=c99 $(WARN) $(CFLAGS) -I. -Iexamples examples/ravac_match.c $(B)/ravac.o -lm -lpthread -o $@
+
+# the README's demo pair, generated (no data files to license)
+$(B)/ravac-make-pair: examples/make_pair.c | $(B)
+	$(CC) -std=c99 $(WARN) $(CFLAGS) examples/make_pair.c -lm -o $@
+
+$(B)/data/creature.obj: $(B)/ravac-make-pair
+	@mkdir -p $(B)/data
+	$(B)/ravac-make-pair $(B)/data
+
+# The main job: match the demo pair.
+demo: $(B)/ravac-match $(B)/data/creature.obj
+	$(B)/ravac-match $(B)/data/creature.obj $(B)/data/creature-part.obj
 
 $(B)/minimal: examples/minimal.c $(B)/ravac.o
 	$(CC) -std=c99 $(WARN) $(CFLAGS) -I. examples/minimal.c $(B)/ravac.o -lm -o $@
@@ -72,7 +89,10 @@ test: all $(B)/ravac-tests-asan
 	  "compile matrix (gcc, clang; C99, C11, C++11, C++17; RAVAC_STATIC)=$(MAKE) --no-print-directory check-compile" \
 	  "doctest suite=$(B)/ravac-tests" \
 	  "doctest suite under ASan+UBSan=$(MAKE) --no-print-directory sanitize" \
-	  "minimal example=$(B)/minimal"
+	  "minimal example=$(B)/minimal" \
+	  "command-line tool=sh tests/test_cli.sh $(B)/ravac-match" \
+	  "install: CMake find_package and pkg-config consumers=sh tests/check_install.sh" \
+	  "main job (demo pair)=$(MAKE) --no-print-directory demo"
 
 clean:
 	rm -rf $(B)

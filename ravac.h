@@ -155,7 +155,7 @@ typedef enum ravac_geodesic_graph {
     RAVAC_GEODESIC_EDGES = 1   /* the plain edge graph (5-10% overestimate) */
 } ravac_geodesic_graph;
 
-#define RAVAC_DEFAULT_SAMPLING_SCALE 15.0f
+#define RAVAC_DEFAULT_SAMPLING_SCALE 20.0f
 #define RAVAC_DEFAULT_SMOOTHING_ITERATIONS 3
 #define RAVAC_DEFAULT_BASE_VERTEX_COUNT 128
 #define RAVAC_DEFAULT_EXTREMUM_RADIUS 0.04f
@@ -167,7 +167,7 @@ typedef enum ravac_minima {
     RAVAC_MINIMA_CENTRAL = 2, /* only the most central one of each component */
     RAVAC_MINIMA_NONE = 3     /* tips only */
 } ravac_minima;
-#define RAVAC_DEFAULT_MINIMA RAVAC_MINIMA_CENTRAL
+#define RAVAC_DEFAULT_MINIMA RAVAC_MINIMA_NONE
 
 /* Options of ravac_shape_create; zero-initialise, then set what you need. */
 typedef struct ravac_shape_options {
@@ -303,7 +303,8 @@ RAVAC_API ravac_status ravac_geodesic_errors(const ravac_shape *target, const ra
 #define RAVAC_DEFAULT_CONFIDENCE_JUMP 1.5f
 #define RAVAC_DEFAULT_OUTLIER_JUMP 3.0f
 #define RAVAC_DEFAULT_MAX_GENERATORS 524288u
-#define RAVAC_DEFAULT_VOTE_SCALE 1.0f
+#define RAVAC_DEFAULT_MAX_MAPS_PER_TRIPLET 8u
+#define RAVAC_DEFAULT_VOTE_SCALE 0.05f
 #define RAVAC_DEFAULT_FLIP_TOLERANCE 0.15f
 
 /* Options of ravac_match; zero-initialise, then set what you need. Every zero field is the
@@ -321,6 +322,9 @@ typedef struct ravac_match_options {
                                   jump larger than this times the mean difference (6); 3 */
     size_t max_generators;     /* cap per G(k): past it the level is rebuilt with a tighter
                                   threshold; 524288 (only shapes with > ~20 extremities) */
+    size_t max_maps_per_triplet; /* of the qualified maps of a source triplet, this many with
+                                  the least summed ranking estimates vote (not in the paper,
+                                  where all vote: SIZE_MAX); RAVAC_DEFAULT_MAX_MAPS_PER_TRIPLET */
     float vote_scale;          /* votes are exp(-d / (vote_scale * g_lmax)), d the pair's
                                   distortion over the dense map, g_lmax the largest geodesic
                                   of the source triplet (the paper is silent);
@@ -2244,7 +2248,7 @@ typedef struct ravac__match_config {
     double generator_threshold, region_area_ratio, dense_radius_factor;
     double confidence_jump, outlier_jump, vote_scale, flip_tolerance;
     int max_tuple;
-    size_t max_generators;
+    size_t max_generators, max_maps_per_triplet;
     unsigned flags;
 } ravac__match_config;
 
@@ -2615,6 +2619,7 @@ typedef struct ravac__voting {
     const ravac__ranking *ranking;
     int all_maps;                       /* v.4: every map votes, no qualification */
     const uint64_t *generators;
+    unsigned char *permutations;        /* per generator: bit p set = permutation p votes */
     size_t generator_count, begin, end; /* the current round */
     ravac__source_region *regions;      /* by the rank of the source triplet */
     uint32_t *region_list;              /* ranks of the source triplets in use */
@@ -2737,7 +2742,7 @@ static void ravac__vote_generator(ravac__voting *V, size_t task, size_t g)
         uint32_t bp[3], first[3], nt, l;
         double kappa = 0.0, ratio;
         out->state = 0;
-        if (!ravac__map_allowed(V, A, B, p)) continue;
+        if (!(V->permutations[g] >> p & 1u)) continue;
         for (l = 0; l < 3; ++l) bp[l] = b[perm[l]];
         for (l = 0; l < 3; ++l) {
             uint32_t m = (l + 1) % 3;
@@ -2794,23 +2799,87 @@ static ravac_status ravac__voting_buffers(ravac__voting *V, ravac__pool *pool)
     return RAVAC_OK;
 }
 
-/* The generators with at least one allowed map, and the source triplets they use. */
+/* A candidate triplet map of the plan. */
+typedef struct ravac__planned_map {
+    double score;          /* summed ranking estimates of its three pairs */
+    uint32_t generator, rank;
+    int permutation;
+} ravac__planned_map;
+
+static int ravac__planned_compare(const void *pa, const void *pb)
+{
+    const ravac__planned_map *a = (const ravac__planned_map *)pa, *b = (const ravac__planned_map *)pb;
+    if (a->rank != b->rank) return a->rank < b->rank ? -1 : 1;
+    if (a->score != b->score) return a->score < b->score ? -1 : 1;
+    if (a->generator != b->generator) return a->generator < b->generator ? -1 : 1;
+    return a->permutation - b->permutation;
+}
+
+/* Every allowed map, then (unless every map votes, v.4) the max_maps_per_triplet of each
+   source triplet with the least summed ranking estimates. */
+static ravac_status ravac__plan_maps(ravac__voting *V, const ravac__keyset *G3,
+                                     ravac__planned_map **out, size_t *count, ravac__pool *pool)
+{
+    size_t g, n = 0, kept = 0, i, run;
+    ravac__planned_map *m = *out = RAVAC__ALLOC(pool, ravac__planned_map, G3->count * 6 + 1);
+    if (!m) return RAVAC_ERROR_OUT_OF_MEMORY;
+    for (g = 0; g < G3->count; ++g) {
+        uint32_t A = RAVAC__SOURCE_MASK(G3->list[g]), B = RAVAC__TARGET_MASK(G3->list[g]), a[3], b[3];
+        int p, l;
+        ravac__members(A, a);
+        ravac__members(B, b);
+        for (p = 0; p < 6; ++p) {
+            if (!ravac__map_allowed(V, A, B, p)) continue;
+            m[n].score = 0.0;
+            if (!V->all_maps)
+                for (l = 0; l < 3; ++l)
+                    m[n].score += V->ranking->estimate[a[l] * RAVAC__MAX_MATCH + b[ravac__permutations[p][l]]];
+            m[n].generator = (uint32_t)g;
+            m[n].rank = (uint32_t)ravac__triplet_rank(A);
+            m[n].permutation = p;
+            ++n;
+        }
+    }
+    if (V->all_maps) {
+        *count = n;
+        return RAVAC_OK;
+    }
+    qsort(m, n, sizeof *m, ravac__planned_compare);
+    for (i = 0, run = 0; i < n; ++i) {
+        run = (i > 0 && m[i - 1].rank == m[i].rank) ? run + 1 : 0; /* maps before, same triplet */
+        if (run < V->cfg->max_maps_per_triplet) m[kept++] = m[i];
+    }
+    *count = kept;
+    return RAVAC_OK;
+}
+
+/* The generators with at least one planned map (each with a mask of its permutations to
+   vote), and the source triplets they use. */
 static ravac_status ravac__voting_plan(ravac__voting *V, const ravac__keyset *G3,
                                        uint64_t **list, ravac__pool *pool)
 {
-    size_t g, ranks = (size_t)V->S->n * V->S->n * V->S->n / 6 + V->S->n * V->S->n + 1;
+    size_t g, i, n = 0, ranks = (size_t)V->S->n * V->S->n * V->S->n / 6 + V->S->n * V->S->n + 1;
+    ravac__planned_map *maps = NULL;
+    uint32_t *slot;
+    ravac_status status = ravac__plan_maps(V, G3, &maps, &n, pool);
+    if (status != RAVAC_OK) return status;
     *list = RAVAC__ALLOC(pool, uint64_t, G3->count + 1);
+    V->permutations = RAVAC__ALLOC(pool, unsigned char, G3->count + 1);
+    slot = RAVAC__ALLOC(pool, uint32_t, G3->count + 1);
     V->regions = RAVAC__ALLOC(pool, ravac__source_region, ranks);
     V->region_list = RAVAC__ALLOC(pool, uint32_t, ranks);
-    if (!*list || !V->regions || !V->region_list) return RAVAC_ERROR_OUT_OF_MEMORY;
+    if (!*list || !V->permutations || !slot || !V->regions || !V->region_list)
+        return RAVAC_ERROR_OUT_OF_MEMORY;
     memset(V->regions, 0, ranks * sizeof *V->regions);
+    for (g = 0; g < G3->count; ++g) slot[g] = RAVAC_NO_MATCH;
+    for (i = 0; i < n; ++i) slot[maps[i].generator] = 0; /* marks the generators in use */
     V->generator_count = V->region_count = 0;
-    for (g = 0; g < G3->count; ++g) {
+    for (g = 0; g < G3->count; ++g) { /* generator order, so the merge order is fixed */
         uint32_t A = RAVAC__SOURCE_MASK(G3->list[g]);
-        int p, any = 0;
         size_t rank;
-        for (p = 0; p < 6 && !any; ++p) any = ravac__map_allowed(V, A, RAVAC__TARGET_MASK(G3->list[g]), p);
-        if (!any) continue;
+        if (slot[g] == RAVAC_NO_MATCH) continue;
+        slot[g] = (uint32_t)V->generator_count;
+        V->permutations[V->generator_count] = 0;
         (*list)[V->generator_count++] = G3->list[g];
         rank = ravac__triplet_rank(A);
         if (V->regions[rank].mask) continue;
@@ -2819,7 +2888,10 @@ static ravac_status ravac__voting_plan(ravac__voting *V, const ravac__keyset *G3
         if (!V->regions[rank].samples) return RAVAC_ERROR_OUT_OF_MEMORY;
         V->region_list[V->region_count++] = (uint32_t)rank;
     }
+    for (i = 0; i < n; ++i) V->permutations[slot[maps[i].generator]] |= (unsigned char)(1u << maps[i].permutation);
     V->generators = *list;
+    ravac__free(pool, slot);
+    ravac__free(pool, maps);
     return RAVAC_OK;
 }
 
@@ -3151,6 +3223,7 @@ RAVAC_API void ravac_match_options_default(ravac_match_options *o)
     if (o->confidence_jump == 0.0f) o->confidence_jump = RAVAC_DEFAULT_CONFIDENCE_JUMP;
     if (o->outlier_jump == 0.0f) o->outlier_jump = RAVAC_DEFAULT_OUTLIER_JUMP;
     if (o->max_generators == 0) o->max_generators = RAVAC_DEFAULT_MAX_GENERATORS;
+    if (o->max_maps_per_triplet == 0) o->max_maps_per_triplet = RAVAC_DEFAULT_MAX_MAPS_PER_TRIPLET;
     if (o->vote_scale == 0.0f) o->vote_scale = RAVAC_DEFAULT_VOTE_SCALE;
     if (o->flip_tolerance == 0.0f) o->flip_tolerance = RAVAC_DEFAULT_FLIP_TOLERANCE;
 }
@@ -3176,6 +3249,7 @@ static ravac_status ravac__resolve_match_options(const ravac_match_options *in,
     c->outlier_jump = o->outlier_jump;
     c->max_tuple = o->max_tuple;
     c->max_generators = o->max_generators;
+    c->max_maps_per_triplet = o->max_maps_per_triplet;
     c->vote_scale = o->vote_scale;
     c->flip_tolerance = o->flip_tolerance;
     c->flags = o->flags;

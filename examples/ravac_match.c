@@ -462,39 +462,46 @@ static int same_file(const char *a, const char *b)
            sa.st_ino == sb.st_ino;
 }
 
-/* Opens the output before any work, so a bad --out path fails at once: stdout for NULL or
-   "-", else the file is created (never over an input mesh). Returns NULL with a message. */
-static FILE *open_output(const cli_args *a)
-{
+/* Where the TSV goes: stdout, or a file. */
+typedef struct output {
     FILE *f;
-    if (!a->out_path || strcmp(a->out_path, "-") == 0) return stdout;
+    const char *path;  /* NULL for stdout */
+    int created;       /* the file did not exist before: removed again if nothing is written */
+} output;
+
+/* Opens the output before any work, so a bad --out path fails at once: stdout for NULL or
+   "-", else the file is created (never over an input mesh). Returns 0, or 1 with a message. */
+static int open_output(const cli_args *a, output *o)
+{
+    struct stat st;
+    memset(o, 0, sizeof *o);
+    o->f = stdout;
+    if (!a->out_path || strcmp(a->out_path, "-") == 0) return 0;
     if (same_file(a->out_path, a->source_path) || same_file(a->out_path, a->target_path)) {
         fprintf(stderr, PROG ": %s: --out would overwrite an input mesh\n", a->out_path);
-        return NULL;
-    }
-    f = fopen(a->out_path, "w");
-    if (!f) fprintf(stderr, PROG ": %s: cannot create: %s\n", a->out_path, strerror(errno));
-    return f;
-}
-
-/* Writes the pairs TSV to the output and closes it (stdout is only flushed). With c NULL
-   (the work failed) nothing is written; a file is removed again then, or on a write error.
-   Returns 0, or 1 (a write error is reported). */
-static int close_output(FILE *f, const char *path, const ravac_correspondence *c)
-{
-    int to_stdout = f == stdout, failed;
-    if (!c) {
-        if (!to_stdout) {
-            fclose(f);
-            remove(path);
-        }
         return 1;
     }
-    failed = write_tsv(f, c);
-    failed |= (to_stdout ? fflush(f) : fclose(f)) != 0;
+    o->path = a->out_path;
+    o->created = stat(o->path, &st) != 0 && errno == ENOENT;
+    o->f = fopen(o->path, "w");
+    if (o->f) return 0;
+    fprintf(stderr, PROG ": %s: cannot create: %s\n", o->path, strerror(errno));
+    return 1;
+}
+
+/* Writes the pairs TSV (c not NULL) and closes the output (stdout is only flushed). A file
+   this run created is removed again when c is NULL (the work failed) or writing failed.
+   Returns 0, or 1 (a write error is reported). */
+static int close_output(output *o, const ravac_correspondence *c)
+{
+    int failed = 1;
+    if (c) failed = write_tsv(o->f, c);
+    if (!o->path) failed |= fflush(o->f) != 0;
+    else failed |= fclose(o->f) != 0;
     if (!failed) return 0;
-    fprintf(stderr, PROG ": %s: write error: %s\n", to_stdout ? "stdout" : path, strerror(errno));
-    if (!to_stdout) remove(path);
+    if (c) fprintf(stderr, PROG ": %s: write error: %s\n", o->path ? o->path : "stdout",
+                   strerror(errno));
+    if (o->created) remove(o->path);
     return 1;
 }
 
@@ -517,9 +524,9 @@ static int run(const cli_args *a)
     app_state st;
     ravac_shape *src = NULL, *tgt = NULL;
     ravac_correspondence *c = NULL;
-    FILE *out = open_output(a);
+    output out;
     int ok;
-    if (!out) return 1;
+    if (open_output(a, &out)) return 1;
     memset(&st, 0, sizeof st);
     st.threads = a->threads;
     st.show_bar = !a->quiet && isatty(2);
@@ -527,7 +534,7 @@ static int run(const cli_args *a)
     ok = load_shape(a->source_path, a->source_scale, "source", &st, &src) == 0 &&
          load_shape(a->target_path, a->target_scale, "target", &st, &tgt) == 0 &&
          match_shapes(a, &st, src, tgt, &c) == 0;
-    ok = close_output(out, a->out_path, ok ? c : NULL) == 0 &&
+    ok = close_output(&out, ok ? c : NULL) == 0 &&
          (!a->vertex_map_path ||
           write_vertex_map(a->vertex_map_path, c, ravac_shape_vertex_count(src)) == 0);
     if (ok && !a->quiet) print_summary(&st, src, tgt, c);

@@ -18,7 +18,7 @@ horses=$data/meshes/tosca-lowres
 
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/ravac-cli.XXXXXX") || exit 2
 trap 'rm -rf "$tmp"' EXIT
-trap 'exit 2' HUP INT TERM
+trap 'exit 2' HUP INT PIPE TERM
 passed=0
 failed=0
 
@@ -111,6 +111,10 @@ error_checks() {
     expect "unknown extension" 1 "$tmp/mesh.stl" "$tmp/mesh.stl" "$t"
     expect "mesh ravac refuses" 1 "$tmp/flat.obj: invalid mesh" "$tmp/flat.obj" "$t"
     expect "too few extremities" 1 "$t: only" "$t" "$t"
+    expect "--out in a missing directory" 1 "$tmp/nodir/p.tsv: cannot create" \
+        "$t" "$t" --out "$tmp/nodir/p.tsv"
+    expect "--out onto an input mesh" 1 "overwrite an input mesh" "$t" "$t" --out "$t"
+    if [ -s "$t" ]; then pass "input mesh left intact"; else fail "input mesh left intact" "emptied"; fi
     expect "unknown flag" 2 "usage:" "$t" "$t" --frobnicate
     expect "missing flag value" 2 "usage:" "$t" "$t" --out
     expect "bad --threads" 2 "usage:" "$t" "$t" --threads 0

@@ -1,0 +1,153 @@
+/* Writes the demo pair of the README: a creature with six spikes of different lengths
+   (a subdivided icosahedron pushed out along six directions) and a copy with one spike
+   removed, scaled by 2 and turned, so that only part of the first has a counterpart.
+   usage: build/ravac-make-pair DIR   (writes DIR/creature.obj and DIR/creature-part.obj)
+   The meshes are generated here, so they carry the project's own MIT licence. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct mesh {
+    double *p;         /* xyz */
+    unsigned *t;       /* 3 per triangle */
+    unsigned n, nt, cap, tcap;
+} mesh;
+
+static unsigned add_vertex(mesh *m, const double *q)
+{
+    double len = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
+    int k;
+    if (m->n == m->cap) {
+        m->cap = m->cap ? 2 * m->cap : 64;
+        m->p = (double *)realloc(m->p, 3 * sizeof(double) * m->cap);
+        if (!m->p) exit(1);
+    }
+    for (k = 0; k < 3; ++k) m->p[3 * m->n + k] = q[k] / len;
+    return m->n++;
+}
+
+static void add_triangle(mesh *m, unsigned a, unsigned b, unsigned c)
+{
+    if (m->nt == m->tcap) {
+        m->tcap = m->tcap ? 2 * m->tcap : 64;
+        m->t = (unsigned *)realloc(m->t, 3 * sizeof(unsigned) * m->tcap);
+        if (!m->t) exit(1);
+    }
+    m->t[3 * m->nt] = a;
+    m->t[3 * m->nt + 1] = b;
+    m->t[3 * m->nt + 2] = c;
+    ++m->nt;
+}
+
+/* The midpoint vertex of edge (a, b), made once: a linear search over a small table. */
+static unsigned midpoint(mesh *m, unsigned a, unsigned b, unsigned *keys, unsigned *ids, unsigned *count)
+{
+    unsigned lo = a < b ? a : b, hi = a < b ? b : a, i;
+    double q[3];
+    int k;
+    for (i = 0; i < *count; ++i)
+        if (keys[2 * i] == lo && keys[2 * i + 1] == hi) return ids[i];
+    for (k = 0; k < 3; ++k) q[k] = m->p[3 * a + k] + m->p[3 * b + k];
+    keys[2 * *count] = lo;
+    keys[2 * *count + 1] = hi;
+    ids[*count] = add_vertex(m, q);
+    return ids[(*count)++];
+}
+
+static void icosphere(mesh *m, int levels)
+{
+    const double g = (1.0 + sqrt(5.0)) / 2.0;
+    const double v[12][3] = {{-1, g, 0}, {1, g, 0}, {-1, -g, 0}, {1, -g, 0}, {0, -1, g}, {0, 1, g},
+                             {0, -1, -g}, {0, 1, -g}, {g, 0, -1}, {g, 0, 1}, {-g, 0, -1}, {-g, 0, 1}};
+    static const unsigned f[20][3] = {{0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11},
+                                      {1, 5, 9}, {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                                      {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8}, {3, 8, 9},
+                                      {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
+    int i, l;
+    for (i = 0; i < 12; ++i) add_vertex(m, v[i]);
+    for (i = 0; i < 20; ++i) add_triangle(m, f[i][0], f[i][1], f[i][2]);
+    for (l = 0; l < levels; ++l) {
+        unsigned nt = m->nt, *old = (unsigned *)malloc(3 * sizeof(unsigned) * nt), t;
+        unsigned *keys = (unsigned *)malloc(2 * sizeof(unsigned) * 3 * nt);
+        unsigned *ids = (unsigned *)malloc(sizeof(unsigned) * 3 * nt), count = 0;
+        if (!old || !keys || !ids) exit(1);
+        memcpy(old, m->t, 3 * sizeof(unsigned) * nt);
+        m->nt = 0;
+        for (t = 0; t < nt; ++t) {
+            unsigned a = old[3 * t], b = old[3 * t + 1], c = old[3 * t + 2];
+            unsigned ab = midpoint(m, a, b, keys, ids, &count), bc = midpoint(m, b, c, keys, ids, &count);
+            unsigned ca = midpoint(m, c, a, keys, ids, &count);
+            add_triangle(m, a, ab, ca);
+            add_triangle(m, b, bc, ab);
+            add_triangle(m, c, ca, bc);
+            add_triangle(m, ab, bc, ca);
+        }
+        free(old);
+        free(keys);
+        free(ids);
+    }
+}
+
+/* Radius 1 plus a smooth spike of length 1 + 0.15 k along each kept direction k. */
+static void spikes(mesh *m, double *out, int skip, double scale, double turn)
+{
+    static const double dir[6][3] = {{1, 0, 0}, {-1, 0.2, 0}, {0, 1, 0.1}, {0.1, -1, 0}, {0, 0, 1}, {0, 0.1, -1}};
+    unsigned v;
+    int k;
+    for (v = 0; v < m->n; ++v) {
+        const double *p = m->p + 3 * v;
+        double r = 1.0, x, y;
+        for (k = 0; k < 6; ++k) {
+            double n = sqrt(dir[k][0] * dir[k][0] + dir[k][1] * dir[k][1] + dir[k][2] * dir[k][2]);
+            double dot = (p[0] * dir[k][0] + p[1] * dir[k][1] + p[2] * dir[k][2]) / n, a;
+            if (k == skip) continue;
+            a = acos(dot > 1 ? 1 : (dot < -1 ? -1 : dot));
+            r += (1.0 + 0.15 * k) * exp(-a * a / (2 * 0.18 * 0.18));
+        }
+        x = p[0] * r;
+        y = p[1] * r;
+        out[3 * v] = scale * (cos(turn) * x - sin(turn) * y);
+        out[3 * v + 1] = scale * (sin(turn) * x + cos(turn) * y);
+        out[3 * v + 2] = scale * p[2] * r;
+    }
+}
+
+static int write_obj(const char *path, const mesh *m, const double *p)
+{
+    FILE *f = fopen(path, "w");
+    unsigned i;
+    if (!f) return 1;
+    fprintf(f, "# ravac demo mesh, generated by examples/make_pair.c (MIT licence)\n");
+    for (i = 0; i < m->n; ++i) fprintf(f, "v %.6f %.6f %.6f\n", p[3 * i], p[3 * i + 1], p[3 * i + 2]);
+    for (i = 0; i < m->nt; ++i) fprintf(f, "f %u %u %u\n", m->t[3 * i] + 1, m->t[3 * i + 1] + 1, m->t[3 * i + 2] + 1);
+    return fclose(f) != 0;
+}
+
+int main(int argc, char **argv)
+{
+    mesh m = {0};
+    double *a, *b;
+    char path[4096];
+    int bad = 0;
+    if (argc != 2) {
+        fprintf(stderr, "usage: %s DIR\n", argv[0]);
+        return 2;
+    }
+    icosphere(&m, 5);
+    a = (double *)malloc(3 * sizeof(double) * m.n);
+    b = (double *)malloc(3 * sizeof(double) * m.n);
+    if (!a || !b) return 1;
+    spikes(&m, a, -1, 1.0, 0.0);
+    spikes(&m, b, 2, 2.0, 0.7);
+    snprintf(path, sizeof path, "%s/creature.obj", argv[1]);
+    bad |= write_obj(path, &m, a);
+    snprintf(path, sizeof path, "%s/creature-part.obj", argv[1]);
+    bad |= write_obj(path, &m, b);
+    if (bad) fprintf(stderr, "make-pair: cannot write into %s\n", argv[1]);
+    free(a);
+    free(b);
+    free(m.p);
+    free(m.t);
+    return bad;
+}
