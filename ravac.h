@@ -3090,15 +3090,11 @@ static double ravac__proper_fit(const double *x, const double *y, uint32_t n)
 }
 
 typedef struct ravac__flip_search {
-    const ravac__side *S, *T;
-    const double *gamma;
-    const ravac__match_pair *matches;
+    const ravac__side *T;
     uint32_t n;
     uint32_t options[RAVAC__MAX_MATCH][RAVAC__MAX_MATCH], option_count[RAVAC__MAX_MATCH];
-    uint32_t current[RAVAC__MAX_MATCH], best[RAVAC__MAX_MATCH];
-    unsigned char used[RAVAC__MAX_MATCH];
-    double best_fit, best_votes, x[3 * RAVAC__MAX_MATCH];
-    size_t evaluations;
+    uint32_t target[RAVAC__MAX_MATCH];
+    double x[3 * RAVAC__MAX_MATCH];
 } ravac__flip_search;
 
 static void ravac__extremity_position(const ravac__side *side, uint32_t e, double *p)
@@ -3109,66 +3105,98 @@ static void ravac__extremity_position(const ravac__side *side, uint32_t e, doubl
     p[2] = q[2];
 }
 
-/* Depth-first over the matches: each keeps its target or takes a free alternative. */
-static void ravac__flip_visit(ravac__flip_search *f, uint32_t i)
+static double ravac__flip_fit(const ravac__flip_search *f)
 {
+    double y[3 * RAVAC__MAX_MATCH];
     uint32_t k;
-    if (f->evaluations >= 4096) return;
-    if (i == f->n) {
-        double y[3 * RAVAC__MAX_MATCH], votes = 0.0, fit;
-        for (k = 0; k < f->n; ++k) {
-            ravac__extremity_position(f->T, f->current[k], y + 3 * k);
-            votes += f->gamma[f->matches[k].source * RAVAC__MAX_MATCH + f->current[k]];
-        }
-        fit = ravac__proper_fit(f->x, y, f->n);
-        ++f->evaluations;
-        if (fit < f->best_fit - 1e-12 || (fit <= f->best_fit + 1e-12 && votes > f->best_votes)) {
-            f->best_fit = fit;
-            f->best_votes = votes;
-            memcpy(f->best, f->current, f->n * sizeof *f->best);
-        }
-        return;
-    }
-    for (k = 0; k < f->option_count[i]; ++k) {
-        uint32_t t = f->options[i][k];
-        if (f->used[t]) continue;
-        f->used[t] = 1;
-        f->current[i] = t;
-        ravac__flip_visit(f, i + 1);
-        f->used[t] = 0;
-    }
+    for (k = 0; k < f->n; ++k) ravac__extremity_position(f->T, f->target[k], y + 3 * k);
+    return ravac__proper_fit(f->x, y, f->n);
 }
 
-/* Replaces the targets of the matches by the best proper-fitting near-equal choice. */
+static int ravac__is_option(const ravac__flip_search *f, uint32_t i, uint32_t t)
+{
+    uint32_t k;
+    for (k = 0; k < f->option_count[i]; ++k)
+        if (f->options[i][k] == t) return 1;
+    return 0;
+}
+
+/* One step of the local search: the best of every single move (a match takes a free
+   alternative) and every swap of two matches' targets (each within its options); 0 when
+   none lowers the fit. */
+static int ravac__flip_step(ravac__flip_search *f, double *fit)
+{
+    uint32_t i, j, k, best_i = 0, best_j = 0, best_t = 0, kind = 0;
+    double best = *fit - 1e-9, x;
+    unsigned char used[RAVAC__MAX_MATCH];
+    memset(used, 0, sizeof used);
+    for (i = 0; i < f->n; ++i) used[f->target[i]] = 1;
+    for (i = 0; i < f->n; ++i) {
+        uint32_t old = f->target[i];
+        for (k = 0; k < f->option_count[i]; ++k) {
+            if (used[f->options[i][k]]) continue;
+            f->target[i] = f->options[i][k];
+            if ((x = ravac__flip_fit(f)) < best) {
+                best = x;
+                kind = 1;
+                best_i = i;
+                best_t = f->options[i][k];
+            }
+            f->target[i] = old;
+        }
+        for (j = i + 1; j < f->n; ++j) {
+            if (!ravac__is_option(f, i, f->target[j]) || !ravac__is_option(f, j, old)) continue;
+            f->target[i] = f->target[j];
+            f->target[j] = old;
+            if ((x = ravac__flip_fit(f)) < best) {
+                best = x;
+                kind = 2;
+                best_i = i;
+                best_j = j;
+            }
+            f->target[j] = f->target[i];
+            f->target[i] = old;
+        }
+    }
+    if (kind == 1) f->target[best_i] = best_t;
+    if (kind == 2) {
+        uint32_t t = f->target[best_i];
+        f->target[best_i] = f->target[best_j];
+        f->target[best_j] = t;
+    }
+    if (kind) *fit = best;
+    return kind != 0;
+}
+
+/* Replaces the targets of the matches by a near-equal choice that fits the layout better:
+   local search from the combining result, by single moves and swaps. */
 static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side *T,
                                          const double *gamma, double tolerance,
                                          ravac__match_pair *m, uint32_t n, ravac__pool *pool)
 {
     ravac__flip_search *f;
-    uint32_t i, j;
-    if (n < 3) return RAVAC_OK;
+    uint32_t i, j, steps;
+    double fit;
+    if (n < 4) return RAVAC_OK; /* three points always fit a proper rotation */
     f = RAVAC__ALLOC(pool, ravac__flip_search, 1);
     if (!f) return RAVAC_ERROR_OUT_OF_MEMORY;
     memset(f, 0, sizeof *f);
-    f->S = S;
     f->T = T;
-    f->gamma = gamma;
-    f->matches = m;
     f->n = n;
-    f->best_fit = INFINITY;
-    f->best_votes = -1.0;
     for (i = 0; i < n; ++i) {
         double g = gamma[m[i].source * RAVAC__MAX_MATCH + m[i].target];
         ravac__extremity_position(S, m[i].source, f->x + 3 * i);
+        f->target[i] = m[i].target;
         f->options[i][f->option_count[i]++] = m[i].target;
         for (j = 0; j < T->n; ++j)
             if (j != m[i].target && gamma[m[i].source * RAVAC__MAX_MATCH + j] >= g * (1.0 - tolerance))
                 f->options[i][f->option_count[i]++] = j;
     }
-    ravac__flip_visit(f, 0);
+    fit = ravac__flip_fit(f);
+    for (steps = 0; steps < 4 * RAVAC__MAX_MATCH && ravac__flip_step(f, &fit); ++steps) {}
     for (i = 0; i < n; ++i) {
-        m[i].target = f->best[i];
-        m[i].confidence = gamma[m[i].source * RAVAC__MAX_MATCH + f->best[i]];
+        m[i].target = f->target[i];
+        m[i].confidence = gamma[m[i].source * RAVAC__MAX_MATCH + f->target[i]];
     }
     ravac__sort_matches(m, n);
     ravac__free(pool, f);

@@ -42,8 +42,14 @@ TEST_CASE("sampling: a maximum at every tip of a spiky body, one central minimum
 {
     std::vector<uint32_t> tips;
     TestMesh m = make_hedgehog(4, 6, &tips);
-    ShapeHolder s(create_shape(m));
+    ravac_shape_options o;
+    std::memset(&o, 0, sizeof o);
+    o.minima = RAVAC_MINIMA_CENTRAL;
+    ShapeHolder s(create_shape(m, &o));
     REQUIRE(s.shape);
+    ShapeHolder tips_only(create_shape(m)); /* the default: no minima */
+    for (const auto &x : extremities(tips_only.shape)) CHECK(x.is_maximum == 1);
+    CHECK(ravac_shape_extremity_count(tips_only.shape) == 6);
     auto e = extremities(s.shape);
     int maxima = 0, minima = 0;
     for (const auto &x : e) {
