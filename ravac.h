@@ -302,7 +302,7 @@ RAVAC_API ravac_status ravac_geodesic_errors(const ravac_shape *target, const ra
 #define RAVAC_DEFAULT_DENSE_RADIUS_FACTOR 0.17f
 #define RAVAC_DEFAULT_CONFIDENCE_JUMP 1.5f
 #define RAVAC_DEFAULT_OUTLIER_JUMP 3.0f
-#define RAVAC_DEFAULT_MAX_GENERATORS 524288u
+#define RAVAC_DEFAULT_MAX_GENERATORS 65536u
 #define RAVAC_DEFAULT_MAX_MAPS_PER_TRIPLET 8u
 #define RAVAC_DEFAULT_VOTE_SCALE 0.05f
 #define RAVAC_DEFAULT_FLIP_TOLERANCE 0.15f
@@ -321,7 +321,7 @@ typedef struct ravac_match_options {
     float outlier_jump;        /* matches are dropped while their sorted confidences show a
                                   jump larger than this times the mean difference (6); 3 */
     size_t max_generators;     /* cap per G(k): past it the level is rebuilt with a tighter
-                                  threshold; 524288 (only shapes with > ~20 extremities) */
+                                  threshold; 65536 (reached past ~12 extremities) */
     size_t max_maps_per_triplet; /* of the qualified maps of a source triplet, this many with
                                   the least summed ranking estimates vote (not in the paper,
                                   where all vote: SIZE_MAX); RAVAC_DEFAULT_MAX_MAPS_PER_TRIPLET */
