@@ -52,9 +52,27 @@
      line between its ends, and never longer than the plain edge-graph distance, since every
      edge is kept. RAVAC_GEODESIC_EDGES selects the plain edge graph.
 
+   MATCHING (ravac_match: sections 4-6 of the paper) AND THE CHOICES MADE WHERE IT IS SILENT
+     Each choice was measured with build/ravac-bench on ../shared/data (see README):
+     - h = 20 (the paper: 10..20), no minima of mu (their repeatability between poses was
+       46%; RAVAC_MINIMA_ALL is the paper's reading), an extremum must beat a geodesic ball
+       of 0.04 g_max, not only its 1-ring.
+     - votes exp(-d / (0.05 g_lmax)), d the pair's distortion over the dense map, g_lmax
+       the source triplet's largest geodesic; vote matrix entries are means (the text).
+     - of the qualified maps of a source triplet, the 8 with the least summed ranking
+       estimates vote (the paper's jump rule qualifies most pairs, and every qualified map
+       voting grows as N^6); G(k) levels are capped at 65536 generators, keeping the most
+       consistent ones.
+     - beyond the paper: intrinsic symmetries give a pair and its mirror twin near-equal
+       votes; among near-equal alternatives (within 15% of the chosen vote), the targets
+       whose layout fits the source's by a similarity with a proper rotation win
+       (RAVAC_INTRINSIC_ONLY turns this off).
+     - dense sampling covers are measured on the edge graph (they only space the samples).
+
    LIMITS
      RAVAC_MAX_VERTICES and RAVAC_MAX_TRIANGLES; larger meshes are refused with
-     RAVAC_ERROR_INVALID_ARGUMENT before anything large is allocated.
+     RAVAC_ERROR_INVALID_ARGUMENT before anything large is allocated. Matching uses the
+     first 32 extremities of each shape.
 */
 #ifndef RAVAC_H
 #define RAVAC_H
@@ -508,6 +526,14 @@ static void ravac__pool_release(ravac__pool *pool)
         b = next;
     }
     pool->first = NULL;
+}
+
+/* Frees an object that holds its own pool (allocated raw with the pool's allocator). */
+static void ravac__release_owner(ravac__pool *pool, void *owner)
+{
+    ravac_allocator a = pool->allocator;
+    ravac__pool_release(pool);
+    ravac__raw_free(&a, owner);
 }
 
 #define RAVAC__ALLOC(pool, type, count) ((type *)ravac__alloc((pool), (count), sizeof(type)))
@@ -1996,11 +2022,7 @@ RAVAC_API ravac_status ravac_shape_create(const ravac_mesh_desc *mesh,
 
 RAVAC_API void ravac_shape_destroy(ravac_shape *shape)
 {
-    ravac_allocator a;
-    if (!shape) return;
-    a = shape->pool.allocator;
-    ravac__pool_release(&shape->pool);
-    ravac__raw_free(&a, shape);
+    if (shape) ravac__release_owner(&shape->pool, shape);
 }
 
 RAVAC_API size_t ravac_shape_vertex_count(const ravac_shape *shape)
@@ -3371,11 +3393,7 @@ RAVAC_API ravac_status ravac_match(const ravac_shape *source, const ravac_shape 
 
 RAVAC_API void ravac_correspondence_destroy(ravac_correspondence *c)
 {
-    ravac_allocator a;
-    if (!c) return;
-    a = c->pool.allocator;
-    ravac__pool_release(&c->pool);
-    ravac__raw_free(&a, c);
+    if (c) ravac__release_owner(&c->pool, c);
 }
 
 RAVAC_API size_t ravac_correspondence_extremity_count(const ravac_correspondence *c)
