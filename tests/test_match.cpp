@@ -174,6 +174,7 @@ TEST_CASE("match: options, defaults and bad arguments")
     CHECK(o.outlier_jump == RAVAC_DEFAULT_OUTLIER_JUMP);
     CHECK(o.max_generators == RAVAC_DEFAULT_MAX_GENERATORS);
     CHECK(o.vote_scale == RAVAC_DEFAULT_VOTE_SCALE);
+    CHECK(o.vote_prior == RAVAC_DEFAULT_VOTE_PRIOR);
     CHECK(o.flip_tolerance == RAVAC_DEFAULT_FLIP_TOLERANCE);
     CHECK(o.flags == 0u);
     /* a zero struct and the resolved defaults give the same result */
@@ -202,6 +203,7 @@ TEST_CASE("match: options, defaults and bad arguments")
         {[](ravac_match_options &x) { x.confidence_jump = -2; }},
         {[](ravac_match_options &x) { x.outlier_jump = INFINITY; }},
         {[](ravac_match_options &x) { x.vote_scale = -1; }},
+        {[](ravac_match_options &x) { x.vote_prior = NAN; }},
         {[](ravac_match_options &x) { x.flip_tolerance = 1.5f; }},
     };
     for (const Bad &b2 : bad) {
