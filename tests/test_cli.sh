@@ -6,7 +6,8 @@
 # Runs the tool on the corpus pair horse0/horse5 (if the corpus is there: $RAVAC_DATA, default
 # ../shared/data; otherwise prints "SKIPPED corpus pair") and on small files generated in a
 # temporary directory for the error cases. Prints one line per check ("ok NAME" or
-# "FAIL NAME: why") and a last line "N passed, N failed"; exits 1 if any check failed.
+# "FAIL NAME: why") and a last line "command-line checks: N passed, N failed" (not the bare form, which is the
+# summary line of make test); exits 1 if any check failed.
 
 bin=$1
 if [ -z "$bin" ] || [ ! -x "$bin" ]; then
@@ -133,5 +134,5 @@ error_checks() {
 corpus_checks
 make_files
 error_checks
-echo "$passed passed, $failed failed"
+echo "command-line checks: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]
