@@ -66,9 +66,12 @@
        voting grows as N^6); G(k) levels are capped at 65536 generators, keeping the most
        consistent ones.
      - beyond the paper: intrinsic symmetries give a pair and its mirror twin near-equal
-       votes; among near-equal alternatives (within 15% of the chosen vote), the targets
-       whose layout fits the source's by a similarity with a proper rotation win
-       (RAVAC_INTRINSIC_ONLY turns this off).
+       votes; among near-equal alternatives (within 15% of the chosen vote), the choice
+       whose layout fits the source's by a similarity with a proper rotation (relative
+       residual plus the mean relative vote given up) wins, over every choice when there
+       are at most 20000 (a mirror flip moves several pairs at once), by local search
+       otherwise (RAVAC_INTRINSIC_ONLY turns this off). Over 68 pairs of 9 suites the
+       mean D_grd went from 0.224 (plain means, no step) to 0.202.
      - dense sampling covers are measured on the edge graph (they only space the samples).
 
    LIMITS
@@ -3121,7 +3124,9 @@ static double ravac__proper_fit(const double *x, const double *y, uint32_t n)
 
 typedef struct ravac__flip_search {
     const ravac__side *T;
-    uint32_t n;
+    const double *gamma;
+    uint32_t n, source[RAVAC__MAX_MATCH];
+    double top[RAVAC__MAX_MATCH]; /* the vote of each match's combining choice */
     uint32_t options[RAVAC__MAX_MATCH][RAVAC__MAX_MATCH], option_count[RAVAC__MAX_MATCH];
     uint32_t target[RAVAC__MAX_MATCH];
     double x[3 * RAVAC__MAX_MATCH];
@@ -3135,12 +3140,18 @@ static void ravac__extremity_position(const ravac__side *side, uint32_t e, doubl
     p[2] = q[2];
 }
 
+/* The objective of a choice: the relative residual of the proper fit, plus the mean
+   relative vote given up against the combining choice (so that votes still count). */
 static double ravac__flip_fit(const ravac__flip_search *f)
 {
-    double y[3 * RAVAC__MAX_MATCH];
+    double y[3 * RAVAC__MAX_MATCH], loss = 0.0;
     uint32_t k;
-    for (k = 0; k < f->n; ++k) ravac__extremity_position(f->T, f->target[k], y + 3 * k);
-    return ravac__proper_fit(f->x, y, f->n);
+    for (k = 0; k < f->n; ++k) {
+        ravac__extremity_position(f->T, f->target[k], y + 3 * k);
+        if (f->top[k] > 0.0)
+            loss += (f->top[k] - f->gamma[f->source[k] * RAVAC__MAX_MATCH + f->target[k]]) / f->top[k];
+    }
+    return ravac__proper_fit(f->x, y, f->n) + loss / f->n;
 }
 
 static int ravac__is_option(const ravac__flip_search *f, uint32_t i, uint32_t t)
@@ -3198,32 +3209,70 @@ static int ravac__flip_step(ravac__flip_search *f, double *fit)
     return kind != 0;
 }
 
+/* Every one-to-one choice among the options, depth first (only when there are few: the
+   caller checks the product of the option counts); the best fit into best[]. */
+static void ravac__flip_exhaustive(ravac__flip_search *f, uint32_t i, unsigned char *used,
+                                   double *best_fit, uint32_t *best)
+{
+    uint32_t k;
+    if (i == f->n) {
+        double fit = ravac__flip_fit(f);
+        if (fit < *best_fit - 1e-12) {
+            *best_fit = fit;
+            memcpy(best, f->target, f->n * sizeof *best);
+        }
+        return;
+    }
+    for (k = 0; k < f->option_count[i]; ++k) {
+        uint32_t t = f->options[i][k];
+        if (used[t]) continue;
+        used[t] = 1;
+        f->target[i] = t;
+        ravac__flip_exhaustive(f, i + 1, used, best_fit, best);
+        used[t] = 0;
+    }
+}
+
 /* Replaces the targets of the matches by a near-equal choice that fits the layout better:
-   local search from the combining result, by single moves and swaps. */
+   every choice when there are at most 20000 (a mirror flip swaps several pairs at once,
+   which single steps cannot reach), else a local search by single moves and swaps. */
 static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side *T,
                                          const double *gamma, double tolerance,
                                          ravac__match_pair *m, uint32_t n, ravac__pool *pool)
 {
     ravac__flip_search *f;
     uint32_t i, j, steps;
-    double fit;
+    double fit, combinations;
     if (n < 4) return RAVAC_OK; /* three points always fit a proper rotation */
     f = RAVAC__ALLOC(pool, ravac__flip_search, 1);
     if (!f) return RAVAC_ERROR_OUT_OF_MEMORY;
     memset(f, 0, sizeof *f);
     f->T = T;
+    f->gamma = gamma;
     f->n = n;
     for (i = 0; i < n; ++i) {
         double g = gamma[m[i].source * RAVAC__MAX_MATCH + m[i].target];
         ravac__extremity_position(S, m[i].source, f->x + 3 * i);
         f->target[i] = m[i].target;
+        f->source[i] = m[i].source;
+        f->top[i] = g;
         f->options[i][f->option_count[i]++] = m[i].target;
         for (j = 0; j < T->n; ++j)
             if (j != m[i].target && gamma[m[i].source * RAVAC__MAX_MATCH + j] >= g * (1.0 - tolerance))
                 f->options[i][f->option_count[i]++] = j;
     }
     fit = ravac__flip_fit(f);
-    for (steps = 0; steps < 4 * RAVAC__MAX_MATCH && ravac__flip_step(f, &fit); ++steps) {}
+    for (i = 0, combinations = 1.0; i < n; ++i) combinations *= f->option_count[i];
+    if (combinations <= 20000.0) {
+        unsigned char used[RAVAC__MAX_MATCH];
+        uint32_t best[RAVAC__MAX_MATCH];
+        memset(used, 0, sizeof used);
+        memcpy(best, f->target, n * sizeof *best);
+        ravac__flip_exhaustive(f, 0, used, &fit, best);
+        memcpy(f->target, best, n * sizeof *best);
+    } else {
+        for (steps = 0; steps < 4 * RAVAC__MAX_MATCH && ravac__flip_step(f, &fit); ++steps) {}
+    }
     for (i = 0; i < n; ++i) {
         m[i].target = f->target[i];
         m[i].confidence = gamma[m[i].source * RAVAC__MAX_MATCH + f->target[i]];
