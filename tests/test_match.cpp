@@ -103,62 +103,35 @@ TEST_CASE("match: the same bits with and without a threaded parallel_for")
                       n * sizeof(ravac_pair)) == 0);
 }
 
+/* One match of k with the given hooks, its result destroyed. */
+static RunResult match_once(const KnownPair &k, const ravac_hooks &hooks)
+{
+    ravac_match_options o;
+    std::memset(&o, 0, sizeof o);
+    o.hooks = hooks;
+    ravac_correspondence *c = reinterpret_cast<ravac_correspondence *>(&o); /* must become NULL */
+    ravac_status st = ravac_match(k.s.shape, k.t.shape, &o, &c);
+    bool has = c != nullptr;
+    if (st == RAVAC_OK) ravac_correspondence_destroy(c); /* on failure c must be NULL */
+    return RunResult{st, has};
+}
+
 TEST_CASE("match: cancellation at every progress call, nothing leaked")
 {
     KnownPair k(3, 5); /* 642 vertices, 5 spikes: many runs */
-    struct Log {
-        int calls = 0, cancel_at = -1;
-    } log;
-    ravac_match_options o;
-    std::memset(&o, 0, sizeof o);
-    o.hooks.user = &log;
-    o.hooks.progress = [](float f, const char *stage, void *user) -> int {
-        Log *l = static_cast<Log *>(user);
-        CHECK(f >= 0.0f);
-        CHECK(f <= 1.0f);
-        CHECK(stage != nullptr);
-        return l->calls++ == l->cancel_at;
-    };
-    CorrespondenceHolder full;
-    REQUIRE(ravac_match(k.s.shape, k.t.shape, &o, &full.c) == RAVAC_OK);
-    int total = log.calls;
-    REQUIRE(total >= 4);
-    for (int n = 0; n < total; ++n) {
-        CountingAllocator counter;
-        o.hooks.allocator = counter.get();
-        log.calls = 0;
-        log.cancel_at = n;
-        ravac_correspondence *c = reinterpret_cast<ravac_correspondence *>(&o);
-        CHECK(ravac_match(k.s.shape, k.t.shape, &o, &c) == RAVAC_ERROR_CANCELLED);
-        CHECK(c == nullptr);
-        CHECK(counter.live == 0);
-    }
+    check_every_cancellation([&](const ravac_hooks &hooks) { return match_once(k, hooks); }, 4);
 }
 
 TEST_CASE("match: allocation failure at every allocation, nothing leaked")
 {
-    KnownPair k(3, 5); /* 642 vertices, 5 spikes: many runs */
-    CountingAllocator probe;
-    ravac_match_options o;
-    std::memset(&o, 0, sizeof o);
-    o.hooks.allocator = probe.get();
-    CorrespondenceHolder full;
-    REQUIRE(ravac_match(k.s.shape, k.t.shape, &o, &full.c) == RAVAC_OK);
-    ravac_correspondence_destroy(full.c);
-    full.c = nullptr;
-    CHECK(probe.live == 0);
-    long total = probe.calls;
-    REQUIRE(total > 10);
-    for (long n = 1; n <= total; ++n) {
-        CountingAllocator c;
-        c.fail_at = n;
-        o.hooks.allocator = c.get();
-        ravac_correspondence *out = nullptr;
-        ravac_status st = ravac_match(k.s.shape, k.t.shape, &o, &out);
-        CHECK(st == RAVAC_ERROR_OUT_OF_MEMORY);
-        CHECK(out == nullptr);
-        CHECK(c.live == 0);
-    }
+    KnownPair k(3, 5);
+    check_every_allocation_failure(
+        [&](ravac_allocator allocator) {
+            ravac_hooks hooks{};
+            hooks.allocator = allocator;
+            return match_once(k, hooks);
+        },
+        10);
 }
 
 TEST_CASE("match: options, defaults and bad arguments")

@@ -269,27 +269,17 @@ TEST_CASE("components: distances across components are infinite")
 
 static void fail_every_allocation(const TestMesh &mesh)
 {
-    CountingAllocator probe;
-    ravac_shape_options o;
-    std::memset(&o, 0, sizeof o);
-    o.hooks.allocator = probe.get();
-    ravac_shape *s = create_shape(mesh, &o);
-    REQUIRE(s);
-    ravac_shape_destroy(s);
-    REQUIRE(probe.live == 0);
-    long total = probe.calls;
-    REQUIRE(total > 5);
-    for (long n = 1; n <= total; ++n) {
-        CountingAllocator c;
-        c.fail_at = n;
-        o.hooks.allocator = c.get();
-        ravac_status st;
-        ravac_shape *t = create_shape(mesh, &o, &st);
-        CHECK(st == RAVAC_ERROR_OUT_OF_MEMORY);
-        CHECK(t == nullptr);
-        ravac_shape_destroy(t);
-        CHECK(c.live == 0);
-    }
+    check_every_allocation_failure(
+        [&](ravac_allocator allocator) {
+            ravac_shape_options o;
+            std::memset(&o, 0, sizeof o);
+            o.hooks.allocator = allocator;
+            ravac_status st;
+            ravac_shape *t = create_shape(mesh, &o, &st);
+            ravac_shape_destroy(t);
+            return RunResult{st, t != nullptr};
+        },
+        6);
 }
 
 TEST_CASE("allocation failure at every allocation of a shape creation (synthetic)")
@@ -311,34 +301,15 @@ TEST_CASE("allocation failure at every allocation of a shape creation (corpus me
 TEST_CASE("progress reports stages and cancellation returns CANCELLED with nothing leaked")
 {
     TestMesh m = make_sphere(3, 8);
-    struct Log {
-        int calls = 0;
-        int cancel_at = -1;
-    } log;
-    ravac_shape_options o;
-    std::memset(&o, 0, sizeof o);
-    o.hooks.user = &log;
-    o.hooks.progress = [](float f, const char *stage, void *user) -> int {
-        Log *l = static_cast<Log *>(user);
-        CHECK(f >= 0.0f);
-        CHECK(f <= 1.0f);
-        CHECK(stage != nullptr);
-        return l->calls++ == l->cancel_at;
-    };
-    ravac_shape *s = create_shape(m, &o);
-    REQUIRE(s);
-    ravac_shape_destroy(s);
-    int total = log.calls;
-    REQUIRE(total >= 2);
-    for (int k = 0; k < total; ++k) {
-        CountingAllocator c;
-        o.hooks.allocator = c.get();
-        log.calls = 0;
-        log.cancel_at = k;
-        ravac_status st;
-        ravac_shape *t = create_shape(m, &o, &st);
-        CHECK(st == RAVAC_ERROR_CANCELLED);
-        CHECK(t == nullptr);
-        CHECK(c.live == 0);
-    }
+    check_every_cancellation(
+        [&](const ravac_hooks &hooks) {
+            ravac_shape_options o;
+            std::memset(&o, 0, sizeof o);
+            o.hooks = hooks;
+            ravac_status st;
+            ravac_shape *t = create_shape(m, &o, &st);
+            ravac_shape_destroy(t);
+            return RunResult{st, t != nullptr};
+        },
+        2);
 }

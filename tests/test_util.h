@@ -78,3 +78,66 @@ void transform_mesh(TestMesh &m, double angle, float scale, const float t[3]);
 TestMesh renumber(const TestMesh &m, unsigned seed, std::vector<uint32_t> &new_of_old);
 /* A std::thread parallel_for for the hooks (user: the thread count as intptr_t). */
 void thread_parallel_for(size_t count, void (*body)(size_t, void *), void *context, void *user);
+
+#include <doctest/doctest.h>
+
+/* What one run of a library call reports to the failure checks below. */
+struct RunResult {
+    ravac_status status;
+    bool has_result; /* the call returned an object (already destroyed by the run) */
+};
+
+/* Runs run(allocator) once with a counting allocator, then failing each of its allocations
+   in turn: every failure must give RAVAC_ERROR_OUT_OF_MEMORY, no object, nothing live. */
+template <class Run> void check_every_allocation_failure(Run run, long at_least)
+{
+    CountingAllocator probe;
+    REQUIRE(run(probe.get()).status == RAVAC_OK);
+    REQUIRE(probe.live == 0);
+    long total = probe.calls;
+    REQUIRE(total >= at_least);
+    for (long n = 1; n <= total; ++n) {
+        CountingAllocator c;
+        c.fail_at = n;
+        RunResult r = run(c.get());
+        CHECK(r.status == RAVAC_ERROR_OUT_OF_MEMORY);
+        CHECK(!r.has_result);
+        CHECK(c.live == 0);
+    }
+}
+
+/* The progress hook of check_every_cancellation: counts calls, cancels at one of them. */
+struct CancelLog {
+    int calls = 0, cancel_at = -1;
+    static int hook(float f, const char *stage, void *user)
+    {
+        CancelLog *l = static_cast<CancelLog *>(user);
+        CHECK(f >= 0.0f);
+        CHECK(f <= 1.0f);
+        CHECK(stage != nullptr);
+        return l->calls++ == l->cancel_at;
+    }
+};
+
+/* Runs run(hooks) once, counting its progress calls, then cancelling at each of them in
+   turn: every run must give RAVAC_ERROR_CANCELLED, no object, nothing live. */
+template <class Run> void check_every_cancellation(Run run, int at_least)
+{
+    CancelLog log;
+    ravac_hooks hooks{};
+    hooks.progress = CancelLog::hook;
+    hooks.user = &log;
+    REQUIRE(run(hooks).status == RAVAC_OK);
+    int total = log.calls;
+    REQUIRE(total >= at_least);
+    for (int k = 0; k < total; ++k) {
+        CountingAllocator counter;
+        hooks.allocator = counter.get();
+        log.calls = 0;
+        log.cancel_at = k;
+        RunResult r = run(hooks);
+        CHECK(r.status == RAVAC_ERROR_CANCELLED);
+        CHECK(!r.has_result);
+        CHECK(counter.live == 0);
+    }
+}
