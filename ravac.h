@@ -57,7 +57,7 @@
      - h = 20 (the paper: 10..20), no minima of mu (their repeatability between poses was
        46%; RAVAC_MINIMA_ALL is the paper's reading), an extremum must beat a geodesic ball
        of 0.04 g_max, not only its 1-ring.
-     - votes exp(-d / (0.05 g_lmax)), d the pair's distortion over the dense map, g_lmax
+     - votes exp(-d / (0.1 g_lmax)), d the pair's distortion over the dense map, g_lmax
        the source triplet's largest geodesic; vote matrix entries are means (the text)
        with a prior of 5 zero votes (sum / (count + 5)), so that rare pairs do not win on
        a few lucky votes (over 68 pairs of 9 suites: mean D_grd 0.207 against 0.224).
@@ -71,7 +71,8 @@
        residual plus the mean relative vote given up) wins, over every choice when there
        are at most 20000 (a mirror flip moves several pairs at once), by local search
        otherwise (RAVAC_INTRINSIC_ONLY turns this off). Over 68 pairs of 9 suites the
-       mean D_grd went from 0.224 (plain means, no step) to 0.202.
+       mean D_grd went from 0.224 (plain means, no step) to 0.202, and to 0.197 with the
+       vote scale 0.1 (0.03: 0.215, 0.05: 0.202, 0.15: 0.206, 0.2: 0.210).
      - dense sampling covers are measured on the edge graph (they only space the samples).
 
    LIMITS
@@ -327,7 +328,7 @@ RAVAC_API ravac_status ravac_geodesic_errors(const ravac_shape *target, const ra
 #define RAVAC_DEFAULT_OUTLIER_JUMP 3.0f
 #define RAVAC_DEFAULT_MAX_GENERATORS 65536u
 #define RAVAC_DEFAULT_MAX_MAPS_PER_TRIPLET 8u
-#define RAVAC_DEFAULT_VOTE_SCALE 0.05f
+#define RAVAC_DEFAULT_VOTE_SCALE 0.1f
 #define RAVAC_DEFAULT_VOTE_PRIOR 5.0f
 #define RAVAC_DEFAULT_FLIP_TOLERANCE 0.15f
 
