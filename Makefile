@@ -12,7 +12,7 @@ HEADER   = ravac.h
 
 TEST_SRC = tests/test_main.cpp tests/test_util.cpp tests/test_shape.cpp \
            tests/test_geodesic.cpp tests/test_assign.cpp tests/test_sample.cpp \
-           tests/test_mesh_io.cpp tests/test_match.cpp
+           tests/test_mesh_io.cpp tests/test_match.cpp tests/test_hpp.cpp
 TEST_HDR = tests/test_util.h examples/mesh_io.h
 
 PROGRAMS = $(B)/ravac-match $(B)/ravac-tests $(B)/minimal $(B)/ravac-bench $(B)/bench-geodesic \
@@ -75,7 +75,9 @@ check-compile: | $(B)
 	for cxx in "$(CXX)" "$(CLANGXX)"; do for std in c++11 c++17; do \
 	  echo "compile $$cxx -std=$$std"; \
 	  $$cxx -x c++ -std=$$std $(WARN) -I. -c ravac.c -o $(B)/check.o; \
-	  $$cxx -x c++ -std=$$std $(WARN) -I. -c tests/check_declarations.cpp -o $(B)/check.o; done; done; \
+	  $$cxx -x c++ -std=$$std $(WARN) -I. -c tests/check_declarations.cpp -o $(B)/check.o; done; \
+	  echo "compile $$cxx ravac.hpp -std=c++17"; \
+	  echo "#include \"ravac.hpp\"" | $$cxx -x c++ -std=c++17 $(WARN) -I. -fsyntax-only -; done; \
 	echo "compile RAVAC_STATIC"; \
 	$(CC) -std=c99 $(WARN) -I. tests/check_static.c -lm -o $(B)/check-static && $(B)/check-static; \
 	rm -f $(B)/check.o
