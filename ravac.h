@@ -1234,12 +1234,12 @@ static void ravac__sap_scan(ravac__sap *s, size_t i, size_t nrem, double min_val
 
 /* One shortest augmenting path from free row start; returns 0 if none exists. Row i's
    private dummy column (cols + i, cost BIG) joins the candidates when row i is scanned. */
-static int ravac__sap_augment(ravac__sap *s, size_t start, const unsigned char *col_free)
+static int ravac__sap_augment(ravac__sap *s, size_t start)
 {
     size_t nrem = 0, ndum = 0, k, i = start, sink = RAVAC__NONE, j, ncols = s->cols;
     double min_value = 0.0;
     for (j = 0; j < ncols; ++j)
-        if (col_free[j]) {
+        if (s->col_free[j]) {
             s->remaining[nrem++] = j;
             s->shortest[j] = INFINITY;
         }
@@ -1294,16 +1294,15 @@ static int ravac__sap_augment(ravac__sap *s, size_t start, const unsigned char *
 /* A feasible start: u[i] = the row minimum (so every reduced cost is >= 0), and a row whose
    minimum column is still free takes it (a tight edge). Often most rows, leaving fewer and
    shorter augmenting paths. */
-static void ravac__sap_greedy(ravac__sap *s, const unsigned char *row_free,
-                              const unsigned char *col_free)
+static void ravac__sap_greedy(ravac__sap *s)
 {
     size_t i, j;
     for (i = 0; i < s->rows; ++i) {
         const double *row = s->c + i * s->cols;
         size_t best = RAVAC__NONE;
-        if (!row_free[i]) continue;
-        for (j = 0; j < s->cols; ++j)
-            if (col_free[j] && row[j] != INFINITY && (best == RAVAC__NONE || row[j] < row[best]))
+        if (!s->row_free[i]) continue;
+        for (j = 0; j < s->cols; ++j) /* taken columns cost INFINITY */
+            if (row[j] != INFINITY && (best == RAVAC__NONE || row[j] < row[best]))
                 best = j;
         if (best == RAVAC__NONE) continue;
         s->u[i] = row[best];
@@ -1316,9 +1315,9 @@ static void ravac__sap_greedy(ravac__sap *s, const unsigned char *row_free,
 
 /* The oriented (rows <= cols), shifted cost matrix; INFINITY for forbidden entries and
    for the columns of forced pairs. BIG exceeds any difference real pairs can make. */
-static void ravac__sap_costs(ravac__sap *s, const ravac__matrix *cost, int transposed,
-                             const unsigned char *col_free)
+static void ravac__sap_costs(ravac__sap *s, const ravac__matrix *cost, int transposed)
 {
+    const unsigned char *col_free = s->col_free;
     size_t i, j;
     double lo = INFINITY, hi = -INFINITY;
     s->dummies = 0;
@@ -1410,7 +1409,7 @@ static ravac_status ravac__sap_solve(ravac__sap *s, const ravac__matrix *cost,
     memset(s->col_done, 0, all + 1);
     if (!ravac__sap_force(s, cost, transposed, forced, forced_count))
         return RAVAC_ERROR_INVALID_ARGUMENT;
-    ravac__sap_costs(s, cost, transposed, s->col_free);
+    ravac__sap_costs(s, cost, transposed);
     for (i = 0; i < s->rows; ++i) {
         s->u[i] = 0.0;
         s->col4row[i] = RAVAC__NONE;
@@ -1419,9 +1418,9 @@ static ravac_status ravac__sap_solve(ravac__sap *s, const ravac__matrix *cost,
         s->v[j] = 0.0;
         s->row4col[j] = RAVAC__NONE;
     }
-    ravac__sap_greedy(s, s->row_free, s->col_free);
+    ravac__sap_greedy(s);
     for (i = 0; i < s->rows; ++i)
-        if (s->row_free[i] && s->col4row[i] == RAVAC__NONE) ravac__sap_augment(s, i, s->col_free);
+        if (s->row_free[i] && s->col4row[i] == RAVAC__NONE) ravac__sap_augment(s, i);
     for (i = 0; i < forced_count; ++i) {
         row_to_col[forced[i].row] = forced[i].col;
         sum += *ravac__at(cost, forced[i].row, forced[i].col);
