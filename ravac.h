@@ -313,12 +313,21 @@ RAVAC_API ravac_status ravac_geodesic_errors(const ravac_shape *target, const ra
 /* ---- matching (sections 4-6) ---------------------------------------------------------- */
 
 /* flags of ravac_match_options */
+#define RAVAC_NO_DENSE       0x01u /* stop after the extremity map: no dense map, no vertex map */
+#define RAVAC_NO_FULL_MAP    0x02u /* compute the dense map but not the vertex map */
+#define RAVAC_ABLATE_VOTING  0x04u /* Table 4 v.1: no voting and combining; the extremity map
+                                      blends the dense maps of the qualified maps directly */
 #define RAVAC_ABLATE_PRUNING 0x08u /* Table 4 v.2: ranking over all maps, no safe generators */
 #define RAVAC_ABLATE_RANKING 0x10u /* Table 4 v.4: no ranking; every triplet map votes */
 #define RAVAC_VOTE_SUM       0x20u /* vote matrix entries are sums (the paper's pseudo-code)
                                       instead of means (its text, the default) */
-#define RAVAC_INTRINSIC_ONLY 0x40u /* skip the choice between near-equal mirror twins by the
-                                      handedness of the extremity layout (not in the paper) */
+#define RAVAC_INTRINSIC_ONLY 0x40u /* no use of handedness (not in the paper): triplet maps
+                                      that mirror their region still vote, and near-equal
+                                      mirror twins are not chosen between by the layout of
+                                      the extremity positions */
+#define RAVAC_DENSE_MEAN     0x80u /* blend a dense sample's candidates as the paper does (the
+                                      target vertex nearest their mean position) instead of
+                                      taking their medoid */
 
 #define RAVAC_DEFAULT_GENERATOR_THRESHOLD 0.15f
 #define RAVAC_DEFAULT_MAX_TUPLE 5
@@ -375,8 +384,12 @@ typedef struct ravac_match_stats {
     size_t qualified_pairs;    /* pairs qualified by the ranking */
     size_t maps_voted;         /* triplet maps whose dense matching voted */
     size_t maps_discarded;     /* triplet maps discarded by the region area test */
+    size_t maps_mirrored;      /* triplet maps discarded as mirror images (orientation) */
     size_t combining_rounds;   /* matchings solved while removing outliers */
     size_t dense_source_samples, dense_target_samples; /* summed over the maps voted */
+    size_t dense_triplets;     /* extremity triplets resampled for the dense map (7) */
+    size_t dense_pairs;        /* pairs of the dense map */
+    size_t mapped_vertices;    /* source vertices (the caller's) with a target in the vertex map */
 } ravac_match_stats;
 
 /* The result of one match. Immutable; keeps the allocator of the options it was made with. */
@@ -385,8 +398,10 @@ typedef struct ravac_correspondence ravac_correspondence;
 /* Matches the extremities of source to those of target (RAVAC, sections 4-6): a one-to-one
    partial map with a confidence per pair; parts with no counterpart stay unmatched. Shapes
    may differ in scale. The first 32 extremities of each shape take part (maxima first).
-   Progress stages: "ranking", "voting" (16 steps), "combining". The voting loop runs
-   through parallel_for, with the same result bit for bit.
+   Then (unless RAVAC_NO_DENSE) the dense map of section 7 and (unless RAVAC_NO_FULL_MAP)
+   the full vertex map. Progress stages: "ranking", "voting" (16 steps), "combining",
+   "dense", "vertex map". The voting and dense matching loops run through parallel_for,
+   with the same result bit for bit.
      INVALID_ARGUMENT      NULL pointer or an option out of range
      TOO_FEW_EXTREMITIES   a shape has fewer than 3 extremities
      OUT_OF_MEMORY, CANCELLED                                                        */
@@ -401,6 +416,19 @@ RAVAC_API void ravac_correspondence_destroy(ravac_correspondence *correspondence
    the caller's meshes. Count 0 / NULL for NULL. */
 RAVAC_API size_t ravac_correspondence_extremity_count(const ravac_correspondence *c);
 RAVAC_API const ravac_pair *ravac_correspondence_extremities(const ravac_correspondence *c);
+
+/* The dense map of section 7: one pair per dense source sample (the matched extremities
+   first, then the samples of the regions of every triplet of the extremity map), its
+   target the blend of the sample's candidate targets, its confidence the share of the
+   candidates that agree with the blend. Count 0 / NULL for NULL or with RAVAC_NO_DENSE. */
+RAVAC_API size_t ravac_correspondence_dense_count(const ravac_correspondence *c);
+RAVAC_API const ravac_pair *ravac_correspondence_dense(const ravac_correspondence *c);
+
+/* The full vertex map: entry i is the target vertex of source vertex i (the caller's
+   indices), RAVAC_NO_MATCH where i lies outside every region of the extremity map (a part
+   with no counterpart). ravac_shape_vertex_count(source) entries; NULL for NULL or with
+   RAVAC_NO_FULL_MAP / RAVAC_NO_DENSE. */
+RAVAC_API const uint32_t *ravac_correspondence_vertex_map(const ravac_correspondence *c);
 
 /* Copies the figures of the match into *stats. */
 RAVAC_API ravac_status ravac_correspondence_stats(const ravac_correspondence *c,
@@ -1168,6 +1196,79 @@ typedef struct ravac__matrix {
 static float *ravac__at(const ravac__matrix *a, size_t row, size_t col)
 {
     return a->data + row * a->cols + col;
+}
+
+/* Eigenvalues of a symmetric 3x3 matrix (Jacobi rotations), any order. */
+static void ravac__eigen3(double a[3][3], double *out)
+{
+    int sweep, p, q, k;
+    for (sweep = 0; sweep < 32; ++sweep) {
+        double off = a[0][1] * a[0][1] + a[0][2] * a[0][2] + a[1][2] * a[1][2];
+        if (off < 1e-30) break;
+        for (p = 0; p < 2; ++p)
+            for (q = p + 1; q < 3; ++q) {
+                double theta, t, c, s;
+                if (fabs(a[p][q]) < 1e-300) continue;
+                theta = (a[q][q] - a[p][p]) / (2.0 * a[p][q]);
+                t = (theta >= 0 ? 1.0 : -1.0) / (fabs(theta) + sqrt(theta * theta + 1.0));
+                c = 1.0 / sqrt(t * t + 1.0);
+                s = t * c;
+                for (k = 0; k < 3; ++k) { /* A <- J^T A J */
+                    double akp = a[k][p], akq = a[k][q];
+                    a[k][p] = c * akp - s * akq;
+                    a[k][q] = s * akp + c * akq;
+                }
+                for (k = 0; k < 3; ++k) {
+                    double apk = a[p][k], aqk = a[q][k];
+                    a[p][k] = c * apk - s * aqk;
+                    a[q][k] = s * apk + c * aqk;
+                }
+            }
+    }
+    for (k = 0; k < 3; ++k) out[k] = a[k][k];
+}
+
+/* Relative residual of the best y ~ s R x + t with R a proper rotation, in [0, 1]: the
+   singular values of the cross-covariance H give it without a full SVD (Kabsch, Umeyama).
+   *mirrored (may be NULL) gets the residual of the best fit with a reflection instead. */
+static double ravac__fits(const double *x, const double *y, uint32_t n, double *mirrored)
+{
+    double cx[3] = {0, 0, 0}, cy[3] = {0, 0, 0}, H[3][3], A[3][3], ev[3], sx = 0, sy = 0, det, fit;
+    double sv[3], t;
+    uint32_t i;
+    int r, c, k;
+    if (mirrored) *mirrored = 1.0;
+    for (i = 0; i < n; ++i)
+        for (k = 0; k < 3; ++k) {
+            cx[k] += x[3 * i + k] / n;
+            cy[k] += y[3 * i + k] / n;
+        }
+    memset(H, 0, sizeof H);
+    for (i = 0; i < n; ++i)
+        for (r = 0; r < 3; ++r) {
+            double xr = x[3 * i + r] - cx[r];
+            sx += xr * xr;
+            sy += (y[3 * i + r] - cy[r]) * (y[3 * i + r] - cy[r]);
+            for (c = 0; c < 3; ++c) H[r][c] += xr * (y[3 * i + c] - cy[c]);
+        }
+    if (!(sx > 0.0) || !(sy > 0.0)) return 1.0;
+    for (r = 0; r < 3; ++r)
+        for (c = 0; c < 3; ++c) A[r][c] = H[0][r] * H[0][c] + H[1][r] * H[1][c] + H[2][r] * H[2][c];
+    ravac__eigen3(A, ev);
+    for (k = 0; k < 3; ++k) sv[k] = ev[k] > 0.0 ? sqrt(ev[k]) : 0.0;
+    for (r = 0; r < 3; ++r) /* descending */
+        for (c = r + 1; c < 3; ++c)
+            if (sv[c] > sv[r]) { t = sv[r]; sv[r] = sv[c]; sv[c] = t; }
+    det = H[0][0] * (H[1][1] * H[2][2] - H[1][2] * H[2][1]) -
+          H[0][1] * (H[1][0] * H[2][2] - H[1][2] * H[2][0]) +
+          H[0][2] * (H[1][0] * H[2][1] - H[1][1] * H[2][0]);
+    fit = sv[0] + sv[1] + (det < 0.0 ? -sv[2] : sv[2]);
+    t = 1.0 - fit * fit / (sx * sy);
+    if (mirrored) { /* the best fit with a reflection */
+        double m = sv[0] + sv[1] + (det < 0.0 ? sv[2] : -sv[2]), u = 1.0 - m * m / (sx * sy);
+        *mirrored = u < 0.0 ? 0.0 : u;
+    }
+    return t < 0.0 ? 0.0 : t;
 }
 
 /* >>assign ============================================================================= */
@@ -2641,7 +2742,8 @@ typedef struct ravac__source_region {
 typedef struct ravac__map_vote {
     uint8_t source[3], target[3];
     float gamma[3];
-    int state;              /* 0 not a map, 1 voted, 2 discarded by the area ratio */
+    int state;              /* 0 not a map, 1 voted, 2 discarded by the area ratio, 3 as a
+                               mirror image */
     uint32_t source_samples, target_samples;
 } ravac__map_vote;
 
@@ -2664,6 +2766,7 @@ typedef struct ravac__voting {
     float **costs;                      /* per task: RAVAC__MAX_DENSE^2 */
     ravac__sap *sap;                    /* per task */
     uint32_t **row_to_col;              /* per task */
+    double **xyz;                       /* per task: 2 * 3 * RAVAC__MAX_DENSE */
 } ravac__voting;
 
 /* The rank of a 3-subset in the combinatorial number system: C(a,1) + C(b,2) + C(c,3). */
@@ -2712,7 +2815,12 @@ static void ravac__source_region_task(size_t task, void *context)
 /* The dense matching of one map and its three votes (sections 5.3, 5.4). The cost of a
    pair of samples is the distortion over the map's three pairs, target distances scaled
    by kappa; the three extremity pairs are forced. Votes are exp(-distortion of the pair
-   over the dense map), distances divided by the source triplet's g_lmax. */
+   over the dense map), distances divided by the source triplet's g_lmax.
+   Beyond the paper (off with RAVAC_INTRINSIC_ONLY): a map whose dense pairs fit better by
+   a similarity with a reflection than by one with a proper rotation maps the region onto
+   its mirror image (a left limb onto a right one) and does not vote. Measured over 12
+   suites (at most 6 pairs each): mean extremity D_grd 0.149 with the test, 0.196 without;
+   requiring a margin either way (0.05, -0.03) did worse. */
 static void ravac__vote_map(ravac__voting *V, size_t task, const ravac__source_region *R,
                             const uint32_t *a, const uint32_t *b, double kappa, uint32_t nt,
                             ravac__map_vote *out)
@@ -2738,6 +2846,30 @@ static void ravac__vote_map(ravac__voting *V, size_t task, const ravac__source_r
     cost.rows = ns;
     cost.cols = nt;
     if (ravac__sap_solve(&V->sap[task], &cost, forced, 3, r2c, NULL) != RAVAC_OK) return;
+    out->source_samples = ns;
+    out->target_samples = nt;
+    for (l = 0; l < 3; ++l) {
+        out->source[l] = (uint8_t)a[l];
+        out->target[l] = (uint8_t)b[l];
+    }
+    if (!(V->cfg->flags & RAVAC_INTRINSIC_ONLY)) { /* orientation (see above) */
+        double *x = V->xyz[task], *y = x + 3 * RAVAC__MAX_DENSE, proper, mirrored;
+        const float *ps = V->S->shape->mesh.positions, *pt = V->T->shape->mesh.positions;
+        uint32_t used = 0, k;
+        for (p = 0; p < ns; ++p) {
+            if (r2c[p] == RAVAC_NO_MATCH) continue;
+            for (k = 0; k < 3; ++k) {
+                x[3 * used + k] = ps[(size_t)R->samples[p] * 3 + k];
+                y[3 * used + k] = pt[(size_t)ts[r2c[p]] * 3 + k];
+            }
+            ++used;
+        }
+        proper = ravac__fits(x, y, used, &mirrored);
+        if (proper > mirrored) {
+            out->state = 3;
+            return;
+        }
+    }
     for (l = 0; l < 3; ++l) {
         double sum = 0.0;
         uint32_t used = 0;
@@ -2746,13 +2878,9 @@ static void ravac__vote_map(ravac__voting *V, size_t task, const ravac__source_r
             sum += fabs(fs[l][R->samples[p]] - kappa * ft[l][ts[r2c[p]]]);
             ++used;
         }
-        out->source[l] = (uint8_t)a[l];
-        out->target[l] = (uint8_t)b[l];
         out->gamma[l] = (float)exp(-(used ? sum / used : 0.0) / (V->cfg->vote_scale * R->g_lmax));
     }
     out->state = 1;
-    out->source_samples = ns;
-    out->target_samples = nt;
 }
 
 /* All maps of one generator: the target region once, then per allowed permutation the
@@ -2814,8 +2942,9 @@ static ravac_status ravac__voting_buffers(ravac__voting *V, ravac__pool *pool)
     V->costs = RAVAC__ALLOC(pool, float *, slots);
     V->sap = RAVAC__ALLOC(pool, ravac__sap, slots);
     V->row_to_col = RAVAC__ALLOC(pool, uint32_t *, slots);
+    V->xyz = RAVAC__ALLOC(pool, double *, slots);
     if (!V->source_work || !V->target_work || !V->target_samples || !V->costs || !V->sap ||
-        !V->row_to_col)
+        !V->row_to_col || !V->xyz)
         return RAVAC_ERROR_OUT_OF_MEMORY;
     for (t = 0; t < slots; ++t) {
         if (ravac__sampling_work_init(&V->source_work[t], ns, pool) != RAVAC_OK ||
@@ -2825,7 +2954,8 @@ static ravac_status ravac__voting_buffers(ravac__voting *V, ravac__pool *pool)
         V->target_samples[t] = RAVAC__ALLOC(pool, uint32_t, RAVAC__MAX_DENSE);
         V->costs[t] = RAVAC__ALLOC(pool, float, (size_t)RAVAC__MAX_DENSE * RAVAC__MAX_DENSE);
         V->row_to_col[t] = RAVAC__ALLOC(pool, uint32_t, RAVAC__MAX_DENSE);
-        if (!V->target_samples[t] || !V->costs[t] || !V->row_to_col[t])
+        V->xyz[t] = RAVAC__ALLOC(pool, double, 6 * (size_t)RAVAC__MAX_DENSE);
+        if (!V->target_samples[t] || !V->costs[t] || !V->row_to_col[t] || !V->xyz[t])
             return RAVAC_ERROR_OUT_OF_MEMORY;
     }
     return RAVAC_OK;
@@ -2959,6 +3089,7 @@ static ravac_status ravac__vote(ravac__voting *V, const ravac__keyset *G3, const
         const ravac__map_vote *m = &V->votes[g];
         int l;
         if (m->state == 2) ++stats->maps_discarded;
+        if (m->state == 3) ++stats->maps_mirrored;
         if (m->state != 1) continue;
         ++stats->maps_voted;
         stats->dense_source_samples += m->source_samples;
@@ -3055,73 +3186,6 @@ static int ravac__has_outlier(const ravac__match_pair *m, uint32_t n, double jum
    one whose extremity positions fit by a similarity transform with a proper rotation
    (no reflection) is kept: an orientation-preserving match, whatever the pose. */
 
-/* Eigenvalues of a symmetric 3x3 matrix (Jacobi rotations), any order. */
-static void ravac__eigen3(double a[3][3], double *out)
-{
-    int sweep, p, q, k;
-    for (sweep = 0; sweep < 32; ++sweep) {
-        double off = a[0][1] * a[0][1] + a[0][2] * a[0][2] + a[1][2] * a[1][2];
-        if (off < 1e-30) break;
-        for (p = 0; p < 2; ++p)
-            for (q = p + 1; q < 3; ++q) {
-                double theta, t, c, s;
-                if (fabs(a[p][q]) < 1e-300) continue;
-                theta = (a[q][q] - a[p][p]) / (2.0 * a[p][q]);
-                t = (theta >= 0 ? 1.0 : -1.0) / (fabs(theta) + sqrt(theta * theta + 1.0));
-                c = 1.0 / sqrt(t * t + 1.0);
-                s = t * c;
-                for (k = 0; k < 3; ++k) { /* A <- J^T A J */
-                    double akp = a[k][p], akq = a[k][q];
-                    a[k][p] = c * akp - s * akq;
-                    a[k][q] = s * akp + c * akq;
-                }
-                for (k = 0; k < 3; ++k) {
-                    double apk = a[p][k], aqk = a[q][k];
-                    a[p][k] = c * apk - s * aqk;
-                    a[q][k] = s * apk + c * aqk;
-                }
-            }
-    }
-    for (k = 0; k < 3; ++k) out[k] = a[k][k];
-}
-
-/* Relative residual of the best y ~ s R x + t with R a proper rotation, in [0, 1]: the
-   singular values of the cross-covariance H give it without a full SVD (Kabsch, Umeyama). */
-static double ravac__proper_fit(const double *x, const double *y, uint32_t n)
-{
-    double cx[3] = {0, 0, 0}, cy[3] = {0, 0, 0}, H[3][3], A[3][3], ev[3], sx = 0, sy = 0, det, fit;
-    double sv[3], t;
-    uint32_t i;
-    int r, c, k;
-    for (i = 0; i < n; ++i)
-        for (k = 0; k < 3; ++k) {
-            cx[k] += x[3 * i + k] / n;
-            cy[k] += y[3 * i + k] / n;
-        }
-    memset(H, 0, sizeof H);
-    for (i = 0; i < n; ++i)
-        for (r = 0; r < 3; ++r) {
-            double xr = x[3 * i + r] - cx[r];
-            sx += xr * xr;
-            sy += (y[3 * i + r] - cy[r]) * (y[3 * i + r] - cy[r]);
-            for (c = 0; c < 3; ++c) H[r][c] += xr * (y[3 * i + c] - cy[c]);
-        }
-    if (!(sx > 0.0) || !(sy > 0.0)) return 1.0;
-    for (r = 0; r < 3; ++r)
-        for (c = 0; c < 3; ++c) A[r][c] = H[0][r] * H[0][c] + H[1][r] * H[1][c] + H[2][r] * H[2][c];
-    ravac__eigen3(A, ev);
-    for (k = 0; k < 3; ++k) sv[k] = ev[k] > 0.0 ? sqrt(ev[k]) : 0.0;
-    for (r = 0; r < 3; ++r) /* descending */
-        for (c = r + 1; c < 3; ++c)
-            if (sv[c] > sv[r]) { t = sv[r]; sv[r] = sv[c]; sv[c] = t; }
-    det = H[0][0] * (H[1][1] * H[2][2] - H[1][2] * H[2][1]) -
-          H[0][1] * (H[1][0] * H[2][2] - H[1][2] * H[2][0]) +
-          H[0][2] * (H[1][0] * H[2][1] - H[1][1] * H[2][0]);
-    fit = sv[0] + sv[1] + (det < 0.0 ? -sv[2] : sv[2]);
-    t = 1.0 - fit * fit / (sx * sy);
-    return t < 0.0 ? 0.0 : t;
-}
-
 typedef struct ravac__flip_search {
     const ravac__side *T;
     const double *gamma;
@@ -3151,7 +3215,7 @@ static double ravac__flip_fit(const ravac__flip_search *f)
         if (f->top[k] > 0.0)
             loss += (f->top[k] - f->gamma[f->source[k] * RAVAC__MAX_MATCH + f->target[k]]) / f->top[k];
     }
-    return ravac__proper_fit(f->x, y, f->n) + loss / f->n;
+    return ravac__fits(f->x, y, f->n, NULL) + loss / f->n;
 }
 
 static int ravac__is_option(const ravac__flip_search *f, uint32_t i, uint32_t t)
@@ -3311,14 +3375,618 @@ static ravac_status ravac__combine(const double *gamma, uint32_t ns, uint32_t nt
     return RAVAC_OK;
 }
 
-/* >>match ============================================================================== */
+/* >>dense ============================================================================== */
 
 struct ravac_correspondence {
     ravac__pool pool;
     size_t pair_count;
     ravac_pair *pairs;
+    size_t dense_count;
+    ravac_pair *dense;
+    uint32_t *vertex_map;    /* source input_count entries, or NULL (RAVAC_NO_FULL_MAP) */
     ravac_match_stats stats;
 };
+
+
+/* Section 7: the dense map. Every 3-subset of the final extremity map (of its
+   RAVAC__DENSE_PAIRS most confident pairs) has its regions resampled, starting from the
+   samples earlier regions placed inside it, and matched with the three extremity pairs
+   forced, so that a source sample collects one candidate target per region it lies in.
+   The candidates are blended into one target vertex.
+
+   Then the full vertex map: every source vertex in the union of those regions gets the
+   target vertex w that minimises the disagreement of geodesic distances,
+     E(w) = sum over extremity pairs (s, t) |g_S(v, s) - kappa g_T(w, t)|
+          + sum over dense pairs (s^, t^) near v |g_S(v, s^) - kappa g_T(w, t^)|,
+   found by descent on the target graph from the image of a neighbour (the vertices are
+   visited breadth first from the dense samples). The extremity terms place v on the right
+   part; the dense terms, from bounded fields around the nearby samples, place it
+   precisely there (the far extremities alone hardly tell apart the sides of a limb). */
+
+#define RAVAC__DENSE_PAIRS 12u    /* extremity pairs whose triplets are resampled, at most */
+#ifndef RAVAC__LOCAL_RADIUS
+#define RAVAC__LOCAL_RADIUS 2.5   /* dense landmark fields reach this many sampling radii */
+#endif
+#ifndef RAVAC__FIT_ROUNDS
+#define RAVAC__FIT_ROUNDS 3u      /* passes of the full map, each with the previous images */
+#endif
+#define RAVAC__DESCENT_STEPS 256u /* moves of one descent, at most */
+
+typedef struct ravac__dense_triplet {
+    uint32_t pair[3];        /* indices into the final matches */
+    uint32_t *source, *target; /* region samples (welded vertices), the extremities first */
+    uint32_t ns, nt;
+    double kappa;
+    uint32_t *match;         /* ns: index into target, or RAVAC_NO_MATCH */
+} ravac__dense_triplet;
+
+typedef struct ravac__dense {
+    const ravac__side *S, *T;
+    const ravac__match_pair *pairs;
+    uint32_t pair_count;
+    double kappa;            /* global scale: kappa * target geodesic ~ source geodesic */
+    ravac__dense_triplet *triplets;
+    size_t triplet_count, tasks;
+    int threaded;
+    float **costs;           /* per task */
+    ravac__sap *sap;         /* per task */
+} ravac__dense;
+
+/* One shape's growing set of dense samples, shared by the regions. */
+typedef struct ravac__sample_set {
+    uint32_t *list, count;   /* welded vertices in the order placed */
+    uint32_t *index;         /* per welded vertex: its position in list, or RAVAC_NO_MATCH */
+    uint32_t *scratch;       /* RAVAC__MAX_DENSE: the region's first samples */
+} ravac__sample_set;
+
+static ravac_status ravac__sample_set_init(ravac__sample_set *s, uint32_t n, ravac__pool *pool)
+{
+    uint32_t v;
+    s->list = RAVAC__ALLOC(pool, uint32_t, n);
+    s->index = RAVAC__ALLOC(pool, uint32_t, n);
+    s->scratch = RAVAC__ALLOC(pool, uint32_t, RAVAC__MAX_DENSE);
+    if (!s->list || !s->index || !s->scratch) return RAVAC_ERROR_OUT_OF_MEMORY;
+    for (v = 0; v < n; ++v) s->index[v] = RAVAC_NO_MATCH;
+    s->count = 0;
+    return RAVAC_OK;
+}
+
+static void ravac__sample_set_add(ravac__sample_set *s, uint32_t v)
+{
+    if (s->index[v] != RAVAC_NO_MATCH) return;
+    s->index[v] = s->count;
+    s->list[s->count++] = v;
+}
+
+/* Samples the region in w->mask (section 5.2), starting with first[0..3) and then every
+   sample already in the set that lies in the region; new samples join the set. */
+static uint32_t ravac__resample_region(const ravac_shape *shape, ravac__sampling_work *w,
+                                       ravac__sample_set *set, const uint32_t *first,
+                                       float radius, uint32_t *out)
+{
+    uint32_t i, count = 3, total;
+    for (i = 0; i < 3; ++i) set->scratch[i] = first[i];
+    for (i = 0; i < set->count && count < RAVAC__MAX_DENSE; ++i) {
+        uint32_t v = set->list[i];
+        if (w->mask[v] && v != first[0] && v != first[1] && v != first[2]) set->scratch[count++] = v;
+    }
+    total = ravac__dense_samples(shape, w, set->scratch, count, radius, out);
+    for (i = 0; i < total; ++i) ravac__sample_set_add(set, out[i]);
+    return total;
+}
+
+static void ravac__dense_match_task(size_t task, void *context)
+{
+    ravac__dense *D = (ravac__dense *)context;
+    size_t slot = D->threaded ? task : 0, t;
+    for (t = task; t < D->triplet_count; t += D->tasks) {
+        ravac__dense_triplet *R = &D->triplets[t];
+        const float *fs[3], *ft[3];
+        float *c = D->costs[slot];
+        ravac__matrix cost;
+        ravac__assign_pair forced[3];
+        uint32_t p, q, l;
+        for (l = 0; l < 3; ++l) {
+            fs[l] = D->S->field[D->pairs[R->pair[l]].source];
+            ft[l] = D->T->field[D->pairs[R->pair[l]].target];
+            forced[l].row = forced[l].col = l;
+        }
+        for (p = 0; p < R->ns; ++p)
+            for (q = 0; q < R->nt; ++q) {
+                double d = 0.0;
+                for (l = 0; l < 3; ++l) d += fabs(fs[l][R->source[p]] - R->kappa * ft[l][R->target[q]]);
+                c[(size_t)p * R->nt + q] = (float)d;
+            }
+        cost.data = c;
+        cost.rows = R->ns;
+        cost.cols = R->nt;
+        if (ravac__sap_solve(&D->sap[slot], &cost, forced, 3, R->match, NULL) != RAVAC_OK)
+            for (p = 0; p < R->ns; ++p) R->match[p] = RAVAC_NO_MATCH;
+    }
+}
+
+/* The triplets of the first min(pair_count, RAVAC__DENSE_PAIRS) pairs, their regions and
+   samples (sequential: each region starts from the samples of the earlier ones), and the
+   union of the source regions in covered. *radius gets the mean source sampling radius. */
+static ravac_status ravac__dense_regions(ravac__dense *D, ravac__sample_set *ss,
+                                         ravac__sample_set *ts, unsigned char *covered,
+                                         double dense_radius_factor, double *radius,
+                                         const ravac_hooks *hooks, ravac__pool *pool)
+{
+    const ravac__mesh *ms = &D->S->shape->mesh, *mt = &D->T->shape->mesh;
+    uint32_t n = D->pair_count < RAVAC__DENSE_PAIRS ? D->pair_count : RAVAC__DENSE_PAIRS;
+    uint32_t a, b, c, v, l;
+    size_t t = 0;
+    double radius_sum = 0.0;
+    ravac__sampling_work ws, wt;
+    ravac_status status = ravac__sampling_work_init(&ws, ms->vertex_count, pool);
+    if (status == RAVAC_OK) status = ravac__sampling_work_init(&wt, mt->vertex_count, pool);
+    if (status != RAVAC_OK) return status;
+    D->triplet_count = (size_t)n * (n - 1) * (n - 2) / 6;
+    D->triplets = RAVAC__ALLOC(pool, ravac__dense_triplet, D->triplet_count + 1);
+    if (!D->triplets) return RAVAC_ERROR_OUT_OF_MEMORY;
+    for (a = 0; a < D->pair_count; ++a) { /* every matched extremity is a sample */
+        ravac__sample_set_add(ss, D->S->vertex[D->pairs[a].source]);
+        ravac__sample_set_add(ts, D->T->vertex[D->pairs[a].target]);
+    }
+    for (a = 0; a < n; ++a)
+        for (b = a + 1; b < n; ++b)
+            for (c = b + 1; c < n; ++c, ++t) {
+                ravac__dense_triplet *R = &D->triplets[t];
+                uint32_t ms3[3], mt3[3], fs[3], ft[3];
+                double area_s, g_s, g_t, r;
+                R->pair[0] = a;
+                R->pair[1] = b;
+                R->pair[2] = c;
+                for (l = 0; l < 3; ++l) {
+                    ms3[l] = D->pairs[R->pair[l]].source;
+                    mt3[l] = D->pairs[R->pair[l]].target;
+                    fs[l] = D->S->vertex[ms3[l]];
+                    ft[l] = D->T->vertex[mt3[l]];
+                }
+                R->kappa = 0.0;
+                for (l = 0; l < 3; ++l) {
+                    double gt = ravac__g(D->T, mt3[l], mt3[(l + 1) % 3]);
+                    R->kappa += gt > 0.0 ? ravac__g(D->S, ms3[l], ms3[(l + 1) % 3]) / gt : D->kappa;
+                }
+                R->kappa /= 3.0;
+                if (!(R->kappa > 0.0) || R->kappa == INFINITY) R->kappa = D->kappa;
+                R->source = RAVAC__ALLOC(pool, uint32_t, RAVAC__MAX_DENSE);
+                R->target = RAVAC__ALLOC(pool, uint32_t, RAVAC__MAX_DENSE);
+                R->match = RAVAC__ALLOC(pool, uint32_t, RAVAC__MAX_DENSE);
+                if (!R->source || !R->target || !R->match) return RAVAC_ERROR_OUT_OF_MEMORY;
+                area_s = ravac__region(D->S, ms3, ws.mask, &g_s);
+                ravac__region(D->T, mt3, wt.mask, &g_t);
+                for (v = 0; v < ms->vertex_count; ++v) covered[v] |= ws.mask[v];
+                r = dense_radius_factor * sqrt(area_s / 3.14159265358979323846);
+                radius_sum += r;
+                R->ns = ravac__resample_region(D->S->shape, &ws, ss, fs, (float)r, R->source);
+                R->nt = ravac__resample_region(D->T->shape, &wt, ts, ft, (float)(r / R->kappa), R->target);
+                if (ravac__progress(hooks, 0.5f * (float)(t + 1) / (float)D->triplet_count, "dense"))
+                    return RAVAC_ERROR_CANCELLED;
+            }
+    *radius = t ? radius_sum / (double)t : 0.0;
+    return RAVAC_OK;
+}
+
+/* Blends the candidates of each source sample: the candidate with the least summed
+   Euclidean distance to the others (a medoid: it is always one of them, never a point
+   between two far-apart candidates), or with RAVAC_DENSE_MEAN the target vertex nearest
+   the mean candidate position (the paper). Confidence: the share of candidates within
+   radius (target units) of the chosen vertex. */
+static ravac_status ravac__dense_blend(const ravac__dense *D, const ravac__sample_set *ss,
+                                       int mean, double radius, uint32_t *blend, float *confidence,
+                                       ravac__pool *pool)
+{
+    const ravac__mesh *mt = &D->T->shape->mesh;
+    uint32_t *offsets = RAVAC__ALLOC(pool, uint32_t, ss->count + 1), *cand, i, p, k;
+    size_t t, total = 0;
+    if (!offsets) return RAVAC_ERROR_OUT_OF_MEMORY;
+    memset(offsets, 0, (ss->count + 1) * sizeof *offsets);
+    for (t = 0; t < D->triplet_count; ++t)
+        for (p = 0; p < D->triplets[t].ns; ++p)
+            if (D->triplets[t].match[p] != RAVAC_NO_MATCH) {
+                ++offsets[ss->index[D->triplets[t].source[p]] + 1];
+                ++total;
+            }
+    for (i = 0; i < ss->count; ++i) offsets[i + 1] += offsets[i];
+    cand = RAVAC__ALLOC(pool, uint32_t, total + 1);
+    if (!cand) return RAVAC_ERROR_OUT_OF_MEMORY;
+    for (t = 0; t < D->triplet_count; ++t) { /* triplet order: the lists are deterministic */
+        const ravac__dense_triplet *R = &D->triplets[t];
+        for (p = 0; p < R->ns; ++p)
+            if (R->match[p] != RAVAC_NO_MATCH) cand[offsets[ss->index[R->source[p]]]++] = R->target[R->match[p]];
+    }
+    for (i = ss->count; i > 0; --i) offsets[i] = offsets[i - 1];
+    offsets[0] = 0;
+    for (i = 0; i < ss->count; ++i) {
+        const uint32_t *c = cand + offsets[i];
+        uint32_t count = offsets[i + 1] - offsets[i], best = RAVAC_NO_MATCH, agree = 0;
+        if (count == 0) {
+            blend[i] = RAVAC_NO_MATCH;
+            confidence[i] = 0.0f;
+            continue;
+        }
+        if (mean) {
+            double centre[3] = {0.0, 0.0, 0.0}, near = INFINITY;
+            float fc[3];
+            uint32_t v;
+            for (k = 0; k < count; ++k)
+                for (p = 0; p < 3; ++p) centre[p] += mt->positions[(size_t)c[k] * 3 + p];
+            for (p = 0; p < 3; ++p) fc[p] = (float)(centre[p] / count);
+            for (v = 0; v < mt->vertex_count; ++v) {
+                double d = ravac__distance3(mt->positions + (size_t)v * 3, fc);
+                if (d < near && mt->component[v] == mt->component[c[0]]) near = d, best = v;
+            }
+        } else {
+            double least = INFINITY;
+            for (k = 0; k < count; ++k) {
+                double sum = 0.0;
+                for (p = 0; p < count; ++p)
+                    sum += ravac__distance3(mt->positions + (size_t)c[k] * 3, mt->positions + (size_t)c[p] * 3);
+                if (sum < least) least = sum, best = c[k];
+            }
+        }
+        for (k = 0; k < count; ++k)
+            if (ravac__distance3(mt->positions + (size_t)c[k] * 3, mt->positions + (size_t)best * 3) <= radius) ++agree;
+        blend[i] = best;
+        confidence[i] = (float)agree / (float)count;
+    }
+    ravac__free(pool, cand);
+    ravac__free(pool, offsets);
+    return RAVAC_OK;
+}
+
+/* Bounded fields from landmarks, stored by vertex: the landmarks within radius of vertex
+   v are id[offsets[v] .. offsets[v + 1]) (ascending), at distances dist[...]. */
+typedef struct ravac__local_fields {
+    uint32_t *offsets, *id;
+    float *dist;
+} ravac__local_fields;
+
+static ravac_status ravac__local_fields_build(const ravac_shape *shape, const uint32_t *landmarks,
+                                              uint32_t count, float radius,
+                                              ravac__local_fields *out, ravac__pool *pool)
+{
+    const ravac__mesh *m = &shape->mesh;
+    uint32_t n = m->vertex_count, k, i, *fill;
+    size_t total = 0, pass;
+    ravac__dijkstra w;
+    float *dist = RAVAC__ALLOC(pool, float, n);
+    out->offsets = RAVAC__ALLOC(pool, uint32_t, (size_t)n + 1);
+    fill = RAVAC__ALLOC(pool, uint32_t, (size_t)n + 1);
+    if (!dist || !out->offsets || !fill || ravac__dijkstra_init(&w, n, pool) != RAVAC_OK)
+        return RAVAC_ERROR_OUT_OF_MEMORY;
+    ravac__fill(dist, n, INFINITY);
+    memset(out->offsets, 0, ((size_t)n + 1) * sizeof *out->offsets);
+    out->id = NULL;
+    out->dist = NULL;
+    for (pass = 0; pass < 2; ++pass) { /* count, then fill (the runs are cheap and bounded) */
+        for (k = 0; k < count; ++k) {
+            if (landmarks[k] == RAVAC_NO_MATCH) continue;
+            ravac__dijkstra_run(&m->graph, &w, dist, &landmarks[k], 1, radius, shape->edges_only,
+                                RAVAC_NO_MATCH);
+            for (i = 0; i < w.touched_count; ++i) {
+                uint32_t v = w.touched[i];
+                if (pass == 0) {
+                    ++out->offsets[v + 1];
+                } else {
+                    out->id[fill[v]] = k;
+                    out->dist[fill[v]++] = dist[v];
+                }
+            }
+            ravac__dijkstra_clear(&w, dist);
+        }
+        if (pass == 0) {
+            for (i = 0; i < n; ++i) out->offsets[i + 1] += out->offsets[i];
+            total = out->offsets[n];
+            memcpy(fill, out->offsets, (size_t)n * sizeof *fill);
+            out->id = RAVAC__ALLOC(pool, uint32_t, total + 1);
+            out->dist = RAVAC__ALLOC(pool, float, total + 1);
+            if (!out->id || !out->dist) return RAVAC_ERROR_OUT_OF_MEMORY;
+        }
+    }
+    ravac__free(pool, fill);
+    ravac__free(pool, dist);
+    return RAVAC_OK;
+}
+
+/* The full map's objective for source vertex v (welded) at target vertex w. */
+typedef struct ravac__fit {
+    const ravac__dense *D;
+    const ravac__local_fields *ls, *lt;
+    double target_radius;    /* of the target's local fields */
+    int local;               /* use the local (dense) terms */
+    double r0;               /* source distances are weighted by 1 / (distance + r0) */
+} ravac__fit;
+
+/* Non-isometric stretch grows with distance, so each term is weighted by
+   1 / (g_S(v, landmark) + r0): near landmarks count most. */
+#define RAVAC__W(a) (1.0 / ((a) + F->r0))
+static double ravac__fit_energy(const ravac__fit *F, uint32_t v, uint32_t w)
+{
+    const ravac__dense *D = F->D;
+    double e = 0.0, kappa = D->kappa;
+    uint32_t l, i, j, ie = F->ls->offsets[v + 1], je = F->lt->offsets[w + 1];
+    for (l = 0; l < D->pair_count; ++l) {
+        float a = D->S->field[D->pairs[l].source][v], b = D->T->field[D->pairs[l].target][w];
+        if (a == INFINITY) continue;
+        e += (b == INFINITY ? a + kappa * D->T->shape->diameter : fabs(a - kappa * b)) * RAVAC__W(a);
+    }
+    if (F->local)
+        for (i = F->ls->offsets[v], j = F->lt->offsets[w]; i < ie; ++i) { /* both ascending */
+        uint32_t k = F->ls->id[i];
+        double a = F->ls->dist[i];
+        while (j < je && F->lt->id[j] < k) ++j;
+        if (j < je && F->lt->id[j] == k) e += fabs(a - kappa * F->lt->dist[j]) * RAVAC__W(a);
+        else e += (kappa * F->target_radius - a) * RAVAC__W(a); /* farther than the field: at least this */
+    }
+    return e;
+}
+
+/* Descent from w over the target's neighbours (edges and chords). */
+static uint32_t ravac__fit_descend(const ravac__fit *F, uint32_t v, uint32_t w)
+{
+    const ravac__graph *g = &F->D->T->shape->mesh.graph;
+    double e = ravac__fit_energy(F, v, w);
+    uint32_t step;
+    for (step = 0; step < RAVAC__DESCENT_STEPS; ++step) {
+        uint32_t j, best = w;
+        for (j = g->offsets[w]; j < g->offsets[w + 1]; ++j) {
+            double x = ravac__fit_energy(F, v, g->targets[j]);
+            if (x < e) e = x, best = g->targets[j];
+        }
+        if (best == w) break;
+        w = best;
+    }
+    return w;
+}
+
+/* The full map over the covered source vertices (welded), breadth first from the dense
+   samples; image[v] = target welded vertex or RAVAC_NO_MATCH. */
+static ravac_status ravac__full_map(const ravac__dense *D, const ravac__sample_set *ss,
+                                    const uint32_t *blend, const unsigned char *covered,
+                                    double radius, uint32_t *image, const ravac_hooks *hooks,
+                                    ravac__pool *pool)
+{
+    const ravac__mesh *ms = &D->S->shape->mesh;
+    uint32_t n = ms->vertex_count, i, head = 0, tail = 0, next_report, round;
+    uint32_t *queue = RAVAC__ALLOC(pool, uint32_t, n), *from = RAVAC__ALLOC(pool, uint32_t, n);
+    uint32_t *targets = RAVAC__ALLOC(pool, uint32_t, ss->count + 1);
+    ravac__local_fields ls, lt;
+    ravac__fit F;
+    ravac_status status;
+    if (!queue || !from || !targets) return RAVAC_ERROR_OUT_OF_MEMORY;
+    for (i = 0; i < ss->count; ++i) targets[i] = blend[i];
+    status = ravac__local_fields_build(D->S->shape, ss->list, ss->count,
+                                       (float)(RAVAC__LOCAL_RADIUS * radius), &ls, pool);
+    if (status != RAVAC_OK) return status;
+    F.D = D;
+    F.ls = &ls;
+    F.lt = &lt;
+    F.target_radius = RAVAC__LOCAL_RADIUS * radius / D->kappa;
+    F.local = 1;
+    F.r0 = radius;
+    for (round = 0; round < RAVAC__FIT_ROUNDS; ++round) {
+        status = ravac__local_fields_build(D->T->shape, targets, ss->count,
+                                           (float)F.target_radius, &lt, pool);
+        if (status != RAVAC_OK) return status;
+        if (round > 0) {
+            for (i = 0; i < n; ++i)
+                if (image[i] != RAVAC_NO_MATCH) image[i] = ravac__fit_descend(&F, i, image[i]);
+        } else {
+            for (i = 0; i < n; ++i) image[i] = RAVAC_NO_MATCH, from[i] = RAVAC_NO_MATCH;
+            for (i = 0; i < ss->count; ++i) {
+                uint32_t v = ss->list[i];
+                if (blend[i] == RAVAC_NO_MATCH) continue;
+                from[v] = blend[i];   /* the start of v's descent */
+                queue[tail++] = v;
+            }
+            next_report = n / 4;
+            while (head < tail) {
+                uint32_t v = queue[head++], j;
+                image[v] = ravac__fit_descend(&F, v, from[v]);
+                for (j = ms->graph.offsets[v]; j < ms->graph.edge_end[v]; ++j) {
+                    uint32_t u = ms->graph.targets[j];
+                    if (!covered[u] || from[u] != RAVAC_NO_MATCH) continue;
+                    from[u] = image[v];
+                    queue[tail++] = u;
+                }
+                if (head >= next_report) {
+                    next_report += n / 4 + 1;
+                    if (ravac__progress(hooks, 0.5f * (float)head / (float)n, "vertex map"))
+                        return RAVAC_ERROR_CANCELLED;
+                }
+            }
+        }
+        F.local = 1;
+        ravac__free(pool, lt.id);
+        ravac__free(pool, lt.dist);
+        ravac__free(pool, lt.offsets);
+        /* the next round's dense landmarks: the images of the samples under this map */
+        for (i = 0; i < ss->count; ++i)
+            if (image[ss->list[i]] != RAVAC_NO_MATCH) targets[i] = image[ss->list[i]];
+        if (ravac__progress(hooks, 0.5f + 0.5f * (float)(round + 1) / RAVAC__FIT_ROUNDS, "vertex map"))
+            return RAVAC_ERROR_CANCELLED;
+    }
+    return RAVAC_OK;
+}
+
+/* Beyond the paper: the dense map needs landmarks spread over the common part, and the
+   combining may keep pairs from one region only (the fingertips of two hands, say). Each
+   unmatched source extremity i and unmatched target extremity j whose geodesics to the
+   matched pairs agree, mean |g_S(i, s) - kappa g_T(j, t)| below RAVAC__EXTEND_TOLERANCE
+   times mean g_S(i, s), join the landmarks, the best first. Returns the new count. */
+#ifndef RAVAC__EXTEND_TOLERANCE
+#define RAVAC__EXTEND_TOLERANCE 0.08
+#endif
+static uint32_t ravac__extend_matches(const ravac__side *S, const ravac__side *T, double kappa,
+                                      ravac__match_pair *m, uint32_t count)
+{
+    unsigned char used_s[RAVAC__MAX_MATCH], used_t[RAVAC__MAX_MATCH];
+    uint32_t i, j, l, base = count;
+    memset(used_s, 0, sizeof used_s);
+    memset(used_t, 0, sizeof used_t);
+    for (l = 0; l < count; ++l) used_s[m[l].source] = used_t[m[l].target] = 1;
+    while (count >= 3 && count < S->n && count < T->n) {
+        double best = RAVAC__EXTEND_TOLERANCE;
+        uint32_t bi = RAVAC_NO_MATCH, bj = RAVAC_NO_MATCH;
+        for (i = 0; i < S->n; ++i) {
+            if (used_s[i]) continue;
+            for (j = 0; j < T->n; ++j) {
+                double err = 0.0, size = 0.0;
+                if (used_t[j] || S->is_max[i] != T->is_max[j]) continue;
+                for (l = 0; l < base; ++l) { /* against the combined pairs only */
+                    double a = ravac__g(S, i, m[l].source), b = ravac__g(T, j, m[l].target);
+                    if (a == INFINITY || b == INFINITY) break;
+                    err += fabs(a - kappa * b);
+                    size += a;
+                }
+                if (l < base || !(size > 0.0)) continue;
+                if (err / size < best) best = err / size, bi = i, bj = j;
+            }
+        }
+        if (bi == RAVAC_NO_MATCH) break;
+        m[count].source = bi;
+        m[count].target = bj;
+        m[count].confidence = 0.0;
+        used_s[bi] = used_t[bj] = 1;
+        ++count;
+    }
+    return count;
+}
+
+/* Orders the landmarks farthest first: the first stays, then each next one is the farthest
+   (source geodesic) from those before it, so that the triplets of the first
+   RAVAC__DENSE_PAIRS span the matched part instead of a cluster of fingertips. */
+static void ravac__spread_order(const ravac__side *S, ravac__match_pair *m, uint32_t count)
+{
+    double near[RAVAC__MAX_MATCH];
+    uint32_t a, b;
+    for (b = 1; b < count; ++b) near[b] = ravac__g(S, m[0].source, m[b].source);
+    for (a = 1; a < count; ++a) {
+        uint32_t far = a;
+        ravac__match_pair x;
+        double keep;
+        for (b = a + 1; b < count; ++b)
+            if (near[b] > near[far]) far = b;
+        x = m[a], m[a] = m[far], m[far] = x;
+        keep = near[a], near[a] = near[far], near[far] = keep;
+        for (b = a + 1; b < count; ++b)
+            if (ravac__g(S, m[a].source, m[b].source) < near[b]) near[b] = ravac__g(S, m[a].source, m[b].source);
+    }
+}
+
+/* Section 7 and the full map for the final matches, into c. */
+static ravac_status ravac__dense_run(const ravac__side *S, const ravac__side *T,
+                                     const ravac__match_pair *matches, uint32_t count,
+                                     const ravac__match_config *cfg, const ravac_hooks *hooks,
+                                     ravac_correspondence *c, ravac__pool *scratch)
+{
+    const ravac__mesh *ms = &S->shape->mesh, *mt = &T->shape->mesh;
+    ravac__dense D;
+    ravac__sample_set ss, ts;
+    unsigned char *covered;
+    uint32_t *blend, *image = NULL, i, a, b;
+    float *confidence;
+    double radius = 0.0, gs = 0.0, gt = 0.0;
+    size_t t, slots;
+    ravac_status status;
+    int full = !(cfg->flags & RAVAC_NO_FULL_MAP);
+    ravac__match_pair landmarks[RAVAC__MAX_MATCH];
+    if (ravac__progress(hooks, 0.0f, "dense")) return RAVAC_ERROR_CANCELLED;
+    memset(&D, 0, sizeof D);
+    D.S = S;
+    D.T = T;
+    D.pairs = matches;
+    D.pair_count = count;
+    for (a = 0; a < count; ++a)
+        for (b = a + 1; b < count; ++b) {
+            double x = ravac__g(S, matches[a].source, matches[b].source);
+            double y = ravac__g(T, matches[a].target, matches[b].target);
+            if (x != INFINITY && y != INFINITY) gs += x, gt += y;
+        }
+    D.kappa = gs > 0.0 && gt > 0.0 ? gs / gt : 1.0;
+    memcpy(landmarks, matches, count * sizeof *matches);
+    count = ravac__extend_matches(S, T, D.kappa, landmarks, count);
+    D.pairs = matches = landmarks;
+    D.pair_count = count;
+    ravac__spread_order(S, landmarks, count);
+    status = ravac__sample_set_init(&ss, ms->vertex_count, scratch);
+    if (status == RAVAC_OK) status = ravac__sample_set_init(&ts, mt->vertex_count, scratch);
+    covered = RAVAC__ALLOC(scratch, unsigned char, ms->vertex_count);
+    if (status != RAVAC_OK || !covered) return RAVAC_ERROR_OUT_OF_MEMORY;
+    memset(covered, 0, ms->vertex_count);
+    if (count >= 3) {
+        status = ravac__dense_regions(&D, &ss, &ts, covered, cfg->dense_radius_factor, &radius,
+                                      hooks, scratch);
+        if (status != RAVAC_OK) return status;
+        D.tasks = D.triplet_count < RAVAC__MU_TASKS ? D.triplet_count : RAVAC__MU_TASKS;
+        D.threaded = hooks->parallel_for != NULL;
+        slots = D.threaded ? D.tasks : 1;
+        D.costs = RAVAC__ALLOC(scratch, float *, slots);
+        D.sap = RAVAC__ALLOC(scratch, ravac__sap, slots);
+        if (!D.costs || !D.sap) return RAVAC_ERROR_OUT_OF_MEMORY;
+        for (t = 0; t < slots; ++t) {
+            D.costs[t] = RAVAC__ALLOC(scratch, float, (size_t)RAVAC__MAX_DENSE * RAVAC__MAX_DENSE);
+            if (!D.costs[t] || ravac__sap_init(&D.sap[t], RAVAC__MAX_DENSE, RAVAC__MAX_DENSE,
+                                               scratch) != RAVAC_OK)
+                return RAVAC_ERROR_OUT_OF_MEMORY;
+        }
+        ravac__parallel_for(hooks, D.tasks, ravac__dense_match_task, &D);
+    } else { /* too few pairs for a region: the extremity pairs are the dense map */
+        for (a = 0; a < count; ++a) {
+            ravac__sample_set_add(&ss, S->vertex[matches[a].source]);
+            ravac__sample_set_add(&ts, T->vertex[matches[a].target]);
+        }
+    }
+    blend = RAVAC__ALLOC(scratch, uint32_t, ss.count + 1);
+    confidence = RAVAC__ALLOC(scratch, float, ss.count + 1);
+    if (!blend || !confidence) return RAVAC_ERROR_OUT_OF_MEMORY;
+    if (count >= 3) {
+        status = ravac__dense_blend(&D, &ss, (cfg->flags & RAVAC_DENSE_MEAN) != 0,
+                                    radius / D.kappa, blend, confidence, scratch);
+        if (status != RAVAC_OK) return status;
+    } else {
+        for (a = 0; a < count; ++a) {
+            blend[a] = T->vertex[matches[a].target];
+            confidence[a] = (float)matches[a].confidence;
+        }
+    }
+    c->dense = RAVAC__ALLOC(&c->pool, ravac_pair, ss.count + 1);
+    if (!c->dense) return RAVAC_ERROR_OUT_OF_MEMORY;
+    for (i = 0; i < ss.count; ++i) {
+        ravac_pair *p = &c->dense[c->dense_count];
+        if (blend[i] == RAVAC_NO_MATCH) continue;
+        p->source = ms->representative[ss.list[i]];
+        p->target = mt->representative[blend[i]];
+        p->confidence = confidence[i];
+        ++c->dense_count;
+    }
+    c->stats.dense_triplets = D.triplet_count;
+    c->stats.dense_pairs = c->dense_count;
+    if (ravac__progress(hooks, 1.0f, "dense")) return RAVAC_ERROR_CANCELLED;
+    if (!full) return RAVAC_OK;
+    if (ravac__progress(hooks, 0.0f, "vertex map")) return RAVAC_ERROR_CANCELLED;
+    image = RAVAC__ALLOC(scratch, uint32_t, ms->vertex_count);
+    c->vertex_map = RAVAC__ALLOC(&c->pool, uint32_t, (size_t)ms->input_count + 1);
+    if (!image || !c->vertex_map) return RAVAC_ERROR_OUT_OF_MEMORY;
+    if (count >= 3) {
+        status = ravac__full_map(&D, &ss, blend, covered, radius, image, hooks, scratch);
+        if (status != RAVAC_OK) return status;
+    } else {
+        for (i = 0; i < ms->vertex_count; ++i) image[i] = RAVAC_NO_MATCH;
+        for (i = 0; i < ss.count; ++i) image[ss.list[i]] = blend[i];
+    }
+    for (i = 0; i < ms->input_count; ++i) {
+        uint32_t w = image[ms->weld[i]];
+        c->vertex_map[i] = w == RAVAC_NO_MATCH ? RAVAC_NO_MATCH : mt->representative[w];
+        if (w != RAVAC_NO_MATCH) ++c->stats.mapped_vertices;
+    }
+    return ravac__progress(hooks, 1.0f, "vertex map") ? RAVAC_ERROR_CANCELLED : RAVAC_OK;
+}
+
+/* >>match ============================================================================== */
 
 RAVAC_API void ravac_match_options_default(ravac_match_options *o)
 {
@@ -3365,6 +4033,61 @@ static ravac_status ravac__resolve_match_options(const ravac_match_options *in,
     return RAVAC_OK;
 }
 
+/* Table 4 v.1, no voting and combining: the partial maps that passed the ranking and the
+   region test are blended directly. Each maps its three source extremities to target
+   extremities (the forced pairs of its dense matching), so a source extremity's candidates
+   are the target extremities of the maps it is in; the blend is their medoid (least summed
+   distance to the others, with multiplicity), its confidence the share of candidates equal
+   to it. Conflicts for one target go to the best supported source. Returns the count. */
+static uint32_t ravac__blend_extremities(const ravac__voting *V, ravac__match_pair *out)
+{
+    const size_t M = RAVAC__MAX_MATCH;
+    double support[RAVAC__MAX_MATCH * RAVAC__MAX_MATCH], total[RAVAC__MAX_MATCH];
+    unsigned char taken[RAVAC__MAX_MATCH];
+    ravac__match_pair best[RAVAC__MAX_MATCH];
+    uint32_t i, j, k, count = 0, n = 0;
+    size_t g;
+    memset(support, 0, sizeof support);
+    memset(taken, 0, sizeof taken);
+    for (g = 0; g < V->generator_count * 6; ++g) {
+        const ravac__map_vote *m = &V->votes[g];
+        int l;
+        if (m->state != 1) continue;
+        for (l = 0; l < 3; ++l) support[m->source[l] * M + m->target[l]] += 1.0;
+    }
+    for (i = 0; i < V->S->n; ++i) {
+        double least = INFINITY, p[3], q[3];
+        uint32_t pick = RAVAC_NO_MATCH;
+        total[i] = 0.0;
+        for (j = 0; j < V->T->n; ++j) total[i] += support[i * M + j];
+        if (total[i] == 0.0) continue;
+        for (j = 0; j < V->T->n; ++j) {
+            double sum = 0.0;
+            if (support[i * M + j] == 0.0) continue;
+            ravac__extremity_position(V->T, j, p);
+            for (k = 0; k < V->T->n; ++k) {
+                if (support[i * M + k] == 0.0) continue;
+                ravac__extremity_position(V->T, k, q);
+                sum += support[i * M + k] * sqrt((p[0] - q[0]) * (p[0] - q[0]) +
+                                                 (p[1] - q[1]) * (p[1] - q[1]) +
+                                                 (p[2] - q[2]) * (p[2] - q[2]));
+            }
+            if (sum < least) least = sum, pick = j;
+        }
+        best[n].source = i;
+        best[n].target = pick;
+        best[n].confidence = support[i * M + pick] / total[i];
+        ++n;
+    }
+    ravac__sort_matches(best, n);
+    for (k = 0; k < n; ++k) /* most confident first: one-to-one */
+        if (!taken[best[k].target]) {
+            taken[best[k].target] = 1;
+            out[count++] = best[k];
+        }
+    return count;
+}
+
 /* Ranking, voting and combining into c (the scratch pool holds every temporary). */
 static ravac_status ravac__match_run(const ravac_shape *source, const ravac_shape *target,
                                      const ravac_match_options *o, const ravac__match_config *cfg,
@@ -3406,9 +4129,13 @@ static ravac_status ravac__match_run(const ravac_shape *source, const ravac_shap
     status = ravac__vote(&V, &rank->generators[3], hooks, gamma, &c->stats, scratch);
     if (status != RAVAC_OK) return status;
     if (ravac__progress(hooks, 0.0f, "combining")) return RAVAC_ERROR_CANCELLED;
-    status = ravac__combine(gamma, S->n, T->n, cfg, matches, &count, &c->stats.combining_rounds, scratch);
-    if (status != RAVAC_OK) return status;
-    if (!(cfg->flags & RAVAC_INTRINSIC_ONLY))
+    if (cfg->flags & RAVAC_ABLATE_VOTING) {
+        count = ravac__blend_extremities(&V, matches);
+    } else {
+        status = ravac__combine(gamma, S->n, T->n, cfg, matches, &count, &c->stats.combining_rounds, scratch);
+        if (status != RAVAC_OK) return status;
+    }
+    if (!(cfg->flags & (RAVAC_INTRINSIC_ONLY | RAVAC_ABLATE_VOTING)))
         status = ravac__resolve_flips(S, T, gamma, cfg->flip_tolerance, matches, count, scratch);
     if (status != RAVAC_OK) return status;
     c->pairs = RAVAC__ALLOC(&c->pool, ravac_pair, count ? count : 1);
@@ -3419,7 +4146,9 @@ static ravac_status ravac__match_run(const ravac_shape *source, const ravac_shap
         c->pairs[i].confidence = (float)matches[i].confidence;
     }
     c->pair_count = count;
-    return ravac__progress(hooks, 1.0f, "combining") ? RAVAC_ERROR_CANCELLED : RAVAC_OK;
+    if (ravac__progress(hooks, 1.0f, "combining")) return RAVAC_ERROR_CANCELLED;
+    if (cfg->flags & RAVAC_NO_DENSE) return RAVAC_OK;
+    return ravac__dense_run(S, T, matches, count, cfg, hooks, c, scratch);
 }
 
 RAVAC_API ravac_status ravac_match(const ravac_shape *source, const ravac_shape *target,
@@ -3463,6 +4192,21 @@ RAVAC_API size_t ravac_correspondence_extremity_count(const ravac_correspondence
 RAVAC_API const ravac_pair *ravac_correspondence_extremities(const ravac_correspondence *c)
 {
     return c ? c->pairs : NULL;
+}
+
+RAVAC_API size_t ravac_correspondence_dense_count(const ravac_correspondence *c)
+{
+    return c ? c->dense_count : 0;
+}
+
+RAVAC_API const ravac_pair *ravac_correspondence_dense(const ravac_correspondence *c)
+{
+    return c && c->dense_count ? c->dense : NULL;
+}
+
+RAVAC_API const uint32_t *ravac_correspondence_vertex_map(const ravac_correspondence *c)
+{
+    return c ? c->vertex_map : NULL;
 }
 
 RAVAC_API ravac_status ravac_correspondence_stats(const ravac_correspondence *c,

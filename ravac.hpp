@@ -227,6 +227,18 @@ public:
         return View<ravac_pair>(ravac_correspondence_extremities(get()),
                                 ravac_correspondence_extremity_count(get()));
     }
+    /* The dense map of section 7 (empty with RAVAC_NO_DENSE). */
+    View<ravac_pair> dense() const
+    {
+        return View<ravac_pair>(ravac_correspondence_dense(get()), ravac_correspondence_dense_count(get()));
+    }
+    /* Target vertex of every source vertex or RAVAC_NO_MATCH (one entry per source vertex);
+       empty with RAVAC_NO_FULL_MAP. */
+    View<uint32_t> vertex_map() const
+    {
+        const uint32_t *m = ravac_correspondence_vertex_map(get());
+        return View<uint32_t>(m, m ? source_vertices_ : 0);
+    }
     ravac_match_stats stats() const
     {
         ravac_match_stats s{};
@@ -240,6 +252,7 @@ private:
         void operator()(ravac_correspondence *c) const { ravac_correspondence_destroy(c); }
     };
     std::unique_ptr<ravac_correspondence, Deleter> handle_;
+    std::size_t source_vertices_ = 0;
 };
 
 inline ravac_status try_match(const Shape &source, const Shape &target, const MatchOptions &options,
@@ -248,7 +261,10 @@ inline ravac_status try_match(const Shape &source, const Shape &target, const Ma
     ravac_match_options o = options.to_c();
     ravac_correspondence *c = nullptr;
     ravac_status status = ravac_match(source.get(), target.get(), &o, &c);
-    if (status == RAVAC_OK) out.handle_.reset(c);
+    if (status == RAVAC_OK) {
+        out.handle_.reset(c);
+        out.source_vertices_ = ravac_shape_vertex_count(source.get());
+    }
     return status;
 }
 

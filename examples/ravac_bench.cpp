@@ -80,7 +80,8 @@ const char *const kUsage =
     "  --threads N      threads for ravac_shape_create (default 1)\n"
     "  --scale H        ravac_shape_options.sampling_scale (default 0 = library default)\n"
     "  --no-match       sampling figures only (no ravac_match)\n"
-    "  --ablate WHAT    pruning (Table 4 v.2) or ranking (v.4); repeatable\n"
+    "  --ablate WHAT    voting (Table 4 v.1), pruning (v.2), v3 (both) or ranking (v.4);\n"
+    "                   repeatable\n"
     "  --vote-scale S   ravac_match_options.vote_scale (0 = default)\n"
     "  --flip-tolerance F  ravac_match_options.flip_tolerance (0 = default)\n"
     "  --flags N        extra ravac_match_options.flags bits (e.g. 32 = RAVAC_VOTE_SUM)\n"
@@ -131,6 +132,10 @@ struct PairFigures {
     double m_pairs = NAN, m_evaluated = NAN, m_dgrd = NAN, m_within = NAN, m_top5 = NAN;
     double m_generators3 = NAN, m_maps = NAN;
     double rank_s = NAN, vote_s = NAN, combine_s = NAN, match_s = NAN;
+    // dense map and full vertex map
+    double d_pairs = NAN, d_dgrd = NAN, d_within = NAN;
+    double f_dgrd = NAN, f_within = NAN, f_coverage = NAN, f_false = NAN;
+    double dense_s = NAN, vmap_s = NAN;
 };
 
 // The figures of one shape.
@@ -186,6 +191,22 @@ const std::vector<Column<PairFigures>> kPairColumns = {
     {"rank_s", &PairFigures::rank_s, "%.3f", {Agg::Median}, "seconds of the ranking stage"},
     {"vote_s", &PairFigures::vote_s, "%.3f", {Agg::Median}, "seconds of the voting stage"},
     {"comb_s", &PairFigures::combine_s, "%.4f", {Agg::Median}, "seconds of the combining stage"},
+    {"dense_n", &PairFigures::d_pairs, "%.0f", {Agg::Mean}, "pairs of the dense map"},
+    {"dense", &PairFigures::d_dgrd, "%.4f", {Agg::Mean, Agg::Max}, "D_grd of the dense map"},
+    {"dense_in", &PairFigures::d_within, "%.3f", {},
+     "fraction of the dense pairs within the tolerance of their truth"},
+    {"full", &PairFigures::f_dgrd, "%.4f", {Agg::Mean, Agg::Max},
+     "D_grd of the full vertex map (every mapped source vertex with a truth image; at most "
+     "2000, evenly spread over the vertex numbers)"},
+    {"full_in", &PairFigures::f_within, "%.3f", {Agg::Mean},
+     "fraction of those within the tolerance of their truth"},
+    {"coverage", &PairFigures::f_coverage, "%.3f", {Agg::Mean},
+     "share of the source vertices with a truth image that the vertex map maps (dense truth only)"},
+    {"false", &PairFigures::f_false, "%.3f", {Agg::Mean},
+     "share of the source vertices without a counterpart (truth -1) that the vertex map maps "
+     "(dense truth only; '-' when every vertex has one)"},
+    {"dense_s", &PairFigures::dense_s, "%.3f", {Agg::Median}, "seconds of the dense stage"},
+    {"vmap_s", &PairFigures::vmap_s, "%.3f", {Agg::Median}, "seconds of the vertex map stage"},
     {"match_s", &PairFigures::match_s, "%.3f", {Agg::Median}, "seconds of ravac_match"},
 };
 
@@ -309,7 +330,9 @@ bool parse_value(const std::string &flag, const char *value, Options &o, std::st
         o.scale = (float)x;
     } else if (flag == "--ablate") {
         std::string v = value;
-        if (v == "pruning" || v == "v2") o.match_flags |= RAVAC_ABLATE_PRUNING;
+        if (v == "voting" || v == "v1") o.match_flags |= RAVAC_ABLATE_VOTING;
+        else if (v == "v3") o.match_flags |= RAVAC_ABLATE_VOTING | RAVAC_ABLATE_PRUNING;
+        else if (v == "pruning" || v == "v2") o.match_flags |= RAVAC_ABLATE_PRUNING;
         else if (v == "ranking" || v == "v4") o.match_flags |= RAVAC_ABLATE_RANKING;
         else ok = false;
     } else if (flag == "--flags") {
@@ -661,6 +684,7 @@ std::string load_truth(const std::string &data, const std::string &spec, const r
 struct PairInput {
     const ravac_shape *source, *target;
     const std::vector<uint32_t> *truth; // nullptr: no ground truth
+    bool dense_truth;                   // every source vertex has its truth (-1: none)
     double tolerance;
     const Options *options;
 };
@@ -756,6 +780,57 @@ int on_match_progress(float, const char *stage, void *user)
     return 0;
 }
 
+// Mean error and share within tolerance of pairs; returns the count evaluated.
+size_t pair_error(const PairInput &in, const std::vector<ravac_pair> &pairs, double &mean,
+                  double &within)
+{
+    std::vector<float> errors(pairs.size());
+    size_t used = 0, close = 0;
+    mean = within = NAN;
+    if (pairs.empty() ||
+        ravac_geodesic_errors(in.target, pairs.data(), pairs.size(), in.truth->data(),
+                              errors.data(), &mean, &used) != RAVAC_OK || used == 0) {
+        mean = NAN;
+        return 0;
+    }
+    for (float e : errors) close += !std::isnan(e) && e <= in.tolerance;
+    within = (double)close / (double)used;
+    return used;
+}
+
+// The dense map and the vertex map against the truth.
+ravac_status dense_figures(const PairInput &in, const ravac_correspondence *c, StageClock &clock,
+                           PairFigures &f)
+{
+    f.dense_s = clock.seconds.count("dense") ? clock.seconds["dense"] : NAN;
+    f.vmap_s = clock.seconds.count("vertex map") ? clock.seconds["vertex map"] : NAN;
+    if (!ravac_correspondence_dense(c)) return RAVAC_OK;
+    const ravac_pair *d = ravac_correspondence_dense(c);
+    std::vector<ravac_pair> dense(d, d + ravac_correspondence_dense_count(c));
+    f.d_pairs = (double)dense.size();
+    if (!in.truth) return RAVAC_OK;
+    pair_error(in, dense, f.d_dgrd, f.d_within);
+    const uint32_t *map = ravac_correspondence_vertex_map(c);
+    if (!map) return RAVAC_OK;
+    size_t n = in.truth->size(), step = (n + 1999) / 2000;
+    std::vector<ravac_pair> sample;
+    size_t with = 0, with_mapped = 0, without = 0, without_mapped = 0;
+    for (size_t i = 0; i < n; ++i) {
+        bool has = (*in.truth)[i] != RAVAC_NO_MATCH, mapped = map[i] != RAVAC_NO_MATCH;
+        with += has;
+        with_mapped += has && mapped;
+        without += !has;
+        without_mapped += !has && mapped;
+        if (has && mapped && i % step == 0) sample.push_back({(uint32_t)i, map[i], 1.0f});
+    }
+    pair_error(in, sample, f.f_dgrd, f.f_within);
+    if (in.dense_truth) {
+        f.f_coverage = with ? (double)with_mapped / (double)with : NAN;
+        f.f_false = without ? (double)without_mapped / (double)without : NAN;
+    }
+    return RAVAC_OK;
+}
+
 // Runs ravac_match and measures its extremity pairs against the truth.
 ravac_status match_figures(const PairInput &in, PairFigures &f)
 {
@@ -801,7 +876,7 @@ ravac_status match_figures(const PairInput &in, PairFigures &f)
     }
     f.m_within = used ? (double)within / (double)used : NAN;
     f.m_top5 = top_n ? top / (double)top_n : NAN;
-    return RAVAC_OK;
+    return dense_figures(in, c, clock, f);
 }
 
 PairFigures evaluate_pair(const PairInput &in, ravac_status *status)
@@ -906,7 +981,10 @@ PairRecord run_pair(const Options &o, const PairSpec &spec, ShapeCache &cache)
                              o.tolerance, truth);
         if (!r.error.empty()) return r;
     }
-    PairInput in{source.shape.get(), target.shape.get(), has_truth ? &truth : nullptr, o.tolerance, &o};
+    std::string kind = has_truth ? truth_kind(spec.truth) : "none";
+    bool dense_truth = kind != std::string("none") && kind != std::string("pairs");
+    PairInput in{source.shape.get(), target.shape.get(), has_truth ? &truth : nullptr,
+                 dense_truth, o.tolerance, &o};
     ravac_status status = RAVAC_OK;
     r.fig = evaluate_pair(in, &status);
     if (status != RAVAC_OK)

@@ -7,11 +7,12 @@
         build/ravac.o -lm -lpthread -o build/ravac-match
 
    Usage: see kUsage below. Exit status: 0 on success; 1 on bad input (a mesh that does not
-   load, a shape ravac refuses, too few extremities, a file that cannot be written, a
-   feature this build lacks); 2 on bad arguments.
+   load, a shape ravac refuses, too few extremities, a file that cannot be written); 2 on
+   bad arguments.
 
    Output: a TSV with the header "kind\tsource\ttarget\tconfidence" and one row per pair
-   (kind "extremity"), to --out FILE or to stdout. stderr gets a progress line (only when
+   (kind "extremity", then "dense"), to --out FILE or to stdout; with --vertex-map, the full
+   vertex map. stderr gets a progress line (only when
    it is a terminal and without --quiet) and a one-line summary (unless --quiet). */
 #define _POSIX_C_SOURCE 200809L
 
@@ -40,11 +41,10 @@ static const char kUsage[] =
     "                   [--threads N] [--quiet] [--help]\n"
     "  SOURCE, TARGET    meshes (.obj, .off, .ply); output indices follow their vertex order\n"
     "  --out FILE        write the pairs TSV to FILE (default: stdout; '-' is stdout)\n"
-    "  --vertex-map FILE write the full vertex map (not available in this build)\n"
+    "  --vertex-map FILE write the full vertex map: per source vertex its target or -1\n"
     "  --source-scale H  sampling scale h of the source (default 0 = library default)\n"
     "  --target-scale H  sampling scale h of the target (default 0 = library default)\n"
-    "  --ablate WHAT     switch off a stage: pruning or ranking (repeatable); voting is\n"
-    "                    not available in this build\n"
+    "  --ablate WHAT     switch off a stage: voting, pruning or ranking (repeatable)\n"
     "  --threads N       worker threads (default 1); the result does not depend on N\n"
     "  --quiet           no progress line, no summary\n"
     "  --help            this text\n";
@@ -56,7 +56,6 @@ typedef struct cli_args {
     const char *vertex_map_path;  /* NULL: not asked for */
     float source_scale, target_scale;
     unsigned flags;               /* RAVAC_ABLATE_* */
-    int ablate_voting;
     int threads;
     int quiet;
 } cli_args;
@@ -74,10 +73,11 @@ typedef struct app_state {
     const char *stage;            /* current stage of the match, NULL before the first */
     double stage_start;
     double sampling_seconds;      /* the two ravac_shape_create calls */
-    double stage_seconds[3];      /* ranking, voting, combining */
+    double stage_seconds[5];      /* ranking, voting, combining, dense, vertex map */
 } app_state;
 
-static const char *const kMatchStages[3] = {"ranking", "voting", "combining"};
+static const char *const kMatchStages[5] = {"ranking", "voting", "combining", "dense",
+                                            "vertex map"};
 
 /* ---- small helpers ----------------------------------------------------------------------- */
 
@@ -125,7 +125,7 @@ static int parse_threads(const char *s, int *out)
 /* Applies one --ablate value. Returns 0, or 1 for an unknown value. */
 static int parse_ablate(const char *s, cli_args *a)
 {
-    if (strcmp(s, "voting") == 0) a->ablate_voting = 1;
+    if (strcmp(s, "voting") == 0) a->flags |= RAVAC_ABLATE_VOTING;
     else if (strcmp(s, "pruning") == 0) a->flags |= RAVAC_ABLATE_PRUNING;
     else if (strcmp(s, "ranking") == 0) a->flags |= RAVAC_ABLATE_RANKING;
     else return 1;
@@ -211,34 +211,35 @@ static int parse_args(int argc, char **argv, cli_args *a)
     return PARSE_OK;
 }
 
-/* ==== full vertex map: PLACEHOLDER ==========================================================
-   ravac.h does not declare ravac_correspondence_vertex_map yet, so this build cannot write
-   --vertex-map. Called twice: with c == NULL before any work, as a check that the map can
-   be written at all (0 = yes); then with the correspondence, to write it. When the library
-   gets the map, replace the body: return 0 for c == NULL; else write one line per source
-   vertex (source_vertices of them), its target vertex or -1 (API.md), report errors as
-   "ravac-match: PATH: ..." and return 1 on failure. */
+/* Writes the full vertex map: one line per source vertex, its target vertex or -1.
+   Returns 0, or 1 with a message. */
 static int write_vertex_map(const char *path, const ravac_correspondence *c,
                             size_t source_vertices)
 {
-    (void)path;
-    (void)c;
-    (void)source_vertices;
-    fprintf(stderr, PROG ": --vertex-map: this build of ravac has no full vertex map\n");
-    return 1;
-}
-/* ==== end of the placeholder ================================================================ */
-
-/* Refuses, before any work, what the arguments ask for but this build cannot do. Returns 0
-   if everything is available, else 1 (message printed). */
-static int check_available(const cli_args *a)
-{
-    if (a->ablate_voting) {
-        fprintf(stderr, PROG ": --ablate voting: this build of ravac has no voting ablation\n");
+    const uint32_t *map = ravac_correspondence_vertex_map(c);
+    FILE *f;
+    size_t i;
+    int failed;
+    if (!map) {
+        fprintf(stderr, PROG ": %s: the match has no vertex map\n", path);
         return 1;
     }
-    if (a->vertex_map_path && write_vertex_map(a->vertex_map_path, NULL, 0)) return 1;
-    return 0;
+    f = fopen(path, "w");
+    if (!f) {
+        fprintf(stderr, PROG ": %s: cannot create: %s\n", path, strerror(errno));
+        return 1;
+    }
+    for (i = 0; i < source_vertices; i++) {
+        if (map[i] == RAVAC_NO_MATCH) fputs("-1\n", f);
+        else fprintf(f, "%" PRIu32 "\n", map[i]);
+    }
+    failed = ferror(f) != 0;
+    failed |= fclose(f) != 0;
+    if (failed) {
+        fprintf(stderr, PROG ": %s: write error: %s\n", path, strerror(errno));
+        remove(path);
+    }
+    return failed;
 }
 
 /* ---- threads: the parallel_for hook ------------------------------------------------------ */
@@ -414,6 +415,7 @@ static int match_shapes(const cli_args *a, app_state *st, const ravac_shape *src
     ravac_status status;
     memset(&options, 0, sizeof options);
     options.flags = a->flags;
+    if (!a->vertex_map_path) options.flags |= RAVAC_NO_FULL_MAP; /* not asked for: skip it */
     set_hooks(&options.hooks, st);
     st->label = "match";
     st->stage = NULL;
@@ -440,8 +442,7 @@ static int write_tsv(FILE *f, const ravac_correspondence *c)
 {
     const pair_section sections[] = {
         {"extremity", ravac_correspondence_extremities(c), ravac_correspondence_extremity_count(c)},
-        /* dense rows, once the library has them:
-        {"dense", ravac_correspondence_dense(c), ravac_correspondence_dense_count(c)}, */
+        {"dense", ravac_correspondence_dense(c), ravac_correspondence_dense_count(c)},
     };
     size_t s, i;
     fputs("kind\tsource\ttarget\tconfidence\n", f);
@@ -511,11 +512,13 @@ static void print_summary(const app_state *st, const ravac_shape *src, const rav
 {
     fprintf(stderr,
             "source: %zu vertices, %zu extremities; target: %zu vertices, %zu extremities; "
-            "%zu pairs; sampling %.2fs, ranking %.2fs, voting %.2fs, combining %.2fs\n",
+            "%zu pairs, %zu dense; sampling %.2fs, ranking %.2fs, voting %.2fs, combining "
+            "%.2fs, dense %.2fs, vertex map %.2fs\n",
             ravac_shape_vertex_count(src), ravac_shape_extremity_count(src),
             ravac_shape_vertex_count(tgt), ravac_shape_extremity_count(tgt),
-            ravac_correspondence_extremity_count(c), st->sampling_seconds,
-            st->stage_seconds[0], st->stage_seconds[1], st->stage_seconds[2]);
+            ravac_correspondence_extremity_count(c), ravac_correspondence_dense_count(c),
+            st->sampling_seconds, st->stage_seconds[0], st->stage_seconds[1],
+            st->stage_seconds[2], st->stage_seconds[3], st->stage_seconds[4]);
 }
 
 /* Loads, matches, writes. Frees everything on every path. Returns the exit status. */
@@ -544,7 +547,7 @@ static int run(const cli_args *a)
     return ok ? 0 : 1;
 }
 
-/* Parses the arguments, refuses what this build lacks, then runs. */
+/* Parses the arguments, then runs. */
 int main(int argc, char **argv)
 {
     cli_args args;
@@ -554,6 +557,5 @@ int main(int argc, char **argv)
         return 0;
     }
     if (rc != PARSE_OK) return 2;
-    if (check_available(&args)) return 1;
     return run(&args);
 }

@@ -29,6 +29,12 @@ TEST_CASE("C++ layer: the same pairs as the C API, through lambdas and threads")
     REQUIRE(c.extremities().size() == ravac_correspondence_extremity_count(plain));
     CHECK(std::memcmp(c.extremities().data(), ravac_correspondence_extremities(plain),
                       c.extremities().size() * sizeof(ravac_pair)) == 0);
+    REQUIRE(c.dense().size() == ravac_correspondence_dense_count(plain));
+    CHECK(std::memcmp(c.dense().data(), ravac_correspondence_dense(plain),
+                      c.dense().size() * sizeof(ravac_pair)) == 0);
+    REQUIRE(c.vertex_map().size() == a.vertex_count());
+    CHECK(std::memcmp(c.vertex_map().data(), ravac_correspondence_vertex_map(plain),
+                      a.vertex_count() * sizeof(uint32_t)) == 0);
     ravac_correspondence_destroy(plain);
     CHECK(c.stats().maps_voted > 0);
     ravac::Correspondence moved = std::move(c);

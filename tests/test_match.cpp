@@ -1,6 +1,7 @@
-/* RAVAC matching (sections 4-6): a known answer on synthetic shapes (a body and a copy with
-   one limb removed and the rest scaled by 2), determinism with and without threads,
-   cancellation, allocation failure, options and their defaults. */
+/* RAVAC matching (sections 4-6) and the dense and vertex maps (7, 9.2): a known answer on
+   synthetic shapes (a body and a copy with one limb removed and the rest scaled by 2),
+   determinism with and without threads, cancellation, allocation failure, the flags that
+   skip work, options and their defaults. */
 #include <doctest/doctest.h>
 
 #include "test_util.h"
@@ -101,6 +102,151 @@ TEST_CASE("match: the same bits with and without a threaded parallel_for")
     REQUIRE(n == ravac_correspondence_extremity_count(b.c));
     CHECK(std::memcmp(ravac_correspondence_extremities(a.c), ravac_correspondence_extremities(b.c),
                       n * sizeof(ravac_pair)) == 0);
+    size_t nd = ravac_correspondence_dense_count(a.c);
+    REQUIRE(nd > 0);
+    REQUIRE(nd == ravac_correspondence_dense_count(b.c));
+    CHECK(std::memcmp(ravac_correspondence_dense(a.c), ravac_correspondence_dense(b.c),
+                      nd * sizeof(ravac_pair)) == 0);
+    REQUIRE(ravac_correspondence_vertex_map(a.c));
+    REQUIRE(ravac_correspondence_vertex_map(b.c));
+    CHECK(std::memcmp(ravac_correspondence_vertex_map(a.c), ravac_correspondence_vertex_map(b.c),
+                      k.source.vertex_count() * sizeof(uint32_t)) == 0);
+}
+
+/* The full vertex map as pairs (mapped vertices only), and the coverage figures. */
+struct MapFigures {
+    double error = 1.0;       /* D_grd of the mapped vertices with a truth image */
+    size_t evaluated = 0;
+    double coverage = 0.0;    /* mapped share of the vertices with a truth image */
+    double false_share = 1.0; /* mapped share of the vertices without one */
+};
+
+static MapFigures map_figures(const KnownPair &k, const ravac_correspondence *c)
+{
+    MapFigures f;
+    const uint32_t *map = ravac_correspondence_vertex_map(c);
+    REQUIRE(map);
+    std::vector<ravac_pair> pairs;
+    size_t with = 0, without = 0, false_count = 0;
+    for (uint32_t v = 0; v < k.source.vertex_count(); ++v) {
+        if (map[v] != RAVAC_NO_MATCH) REQUIRE(map[v] < k.target.vertex_count());
+        if (k.truth[v] == RAVAC_NO_MATCH) {
+            ++without;
+            false_count += map[v] != RAVAC_NO_MATCH;
+        } else {
+            ++with;
+            if (map[v] != RAVAC_NO_MATCH) pairs.push_back({v, map[v], 1.0f});
+        }
+    }
+    REQUIRE(ravac_geodesic_error(k.t.shape, pairs.data(), pairs.size(), k.truth.data(), &f.error,
+                                 &f.evaluated) == RAVAC_OK);
+    f.coverage = (double)pairs.size() / (double)with;
+    f.false_share = without ? (double)false_count / (double)without : 0.0;
+    return f;
+}
+
+TEST_CASE("dense: the dense map and the vertex map of the known pair")
+{
+    KnownPair k;
+    CorrespondenceHolder c;
+    REQUIRE(ravac_match(k.s.shape, k.t.shape, nullptr, &c.c) == RAVAC_OK);
+    size_t n = ravac_correspondence_extremity_count(c.c), nd = ravac_correspondence_dense_count(c.c);
+    const ravac_pair *e = ravac_correspondence_extremities(c.c), *d = ravac_correspondence_dense(c.c);
+    REQUIRE(d);
+    CHECK(nd > 4 * n);
+    std::vector<char> seen(k.source.vertex_count(), 0);
+    for (size_t i = 0; i < nd; ++i) {
+        REQUIRE(d[i].source < k.source.vertex_count());
+        REQUIRE(d[i].target < k.target.vertex_count());
+        CHECK(!seen[d[i].source]); /* one pair per dense sample */
+        seen[d[i].source] = 1;
+        CHECK(d[i].confidence >= 0.0f);
+        CHECK(d[i].confidence <= 1.0f);
+    }
+    for (size_t i = 0; i < n; ++i) CHECK(seen[e[i].source]); /* the extremities are samples */
+    double dense_error = 1.0;
+    size_t used = 0;
+    REQUIRE(ravac_geodesic_error(k.t.shape, d, nd, k.truth.data(), &dense_error, &used) == RAVAC_OK);
+    CHECK(used > nd / 2);
+    CHECK(dense_error < 0.03);
+    MapFigures f = map_figures(k, c.c);
+    CHECK(f.evaluated > k.source.vertex_count() / 2);
+    CHECK(f.error < 0.02);
+    CHECK(f.coverage > 0.8);
+    CHECK(f.false_share < 0.2); /* the removed spike is left unmatched */
+    ravac_match_stats st;
+    REQUIRE(ravac_correspondence_stats(c.c, &st) == RAVAC_OK);
+    CHECK(st.dense_pairs == nd);
+    CHECK(st.dense_triplets > 0);
+    size_t mapped = 0;
+    for (uint32_t v = 0; v < k.source.vertex_count(); ++v)
+        mapped += ravac_correspondence_vertex_map(c.c)[v] != RAVAC_NO_MATCH;
+    CHECK(st.mapped_vertices == mapped);
+}
+
+TEST_CASE("dense: the paper's mean blend also gives a usable map")
+{
+    KnownPair k;
+    ravac_match_options o;
+    std::memset(&o, 0, sizeof o);
+    o.flags = RAVAC_DENSE_MEAN;
+    CorrespondenceHolder c;
+    REQUIRE(ravac_match(k.s.shape, k.t.shape, &o, &c.c) == RAVAC_OK);
+    double err = 1.0;
+    size_t used = 0;
+    REQUIRE(ravac_geodesic_error(k.t.shape, ravac_correspondence_dense(c.c),
+                                 ravac_correspondence_dense_count(c.c), k.truth.data(), &err,
+                                 &used) == RAVAC_OK);
+    CHECK(used > 0);
+    CHECK(err < 0.05);
+}
+
+TEST_CASE("dense: RAVAC_NO_DENSE and RAVAC_NO_FULL_MAP skip their work")
+{
+    KnownPair k(3, 5);
+    ravac_match_options o;
+    std::memset(&o, 0, sizeof o);
+    CorrespondenceHolder all, no_full, no_dense;
+    REQUIRE(ravac_match(k.s.shape, k.t.shape, &o, &all.c) == RAVAC_OK);
+    o.flags = RAVAC_NO_FULL_MAP;
+    REQUIRE(ravac_match(k.s.shape, k.t.shape, &o, &no_full.c) == RAVAC_OK);
+    o.flags = RAVAC_NO_DENSE;
+    REQUIRE(ravac_match(k.s.shape, k.t.shape, &o, &no_dense.c) == RAVAC_OK);
+    CHECK(ravac_correspondence_vertex_map(all.c) != nullptr);
+    CHECK(ravac_correspondence_vertex_map(no_full.c) == nullptr);
+    CHECK(ravac_correspondence_vertex_map(no_dense.c) == nullptr);
+    CHECK(ravac_correspondence_dense_count(no_dense.c) == 0);
+    CHECK(ravac_correspondence_dense(no_dense.c) == nullptr);
+    /* skipping a later stage does not change the earlier ones */
+    size_t nd = ravac_correspondence_dense_count(all.c);
+    REQUIRE(nd == ravac_correspondence_dense_count(no_full.c));
+    CHECK(std::memcmp(ravac_correspondence_dense(all.c), ravac_correspondence_dense(no_full.c),
+                      nd * sizeof(ravac_pair)) == 0);
+    size_t n = ravac_correspondence_extremity_count(all.c);
+    REQUIRE(n == ravac_correspondence_extremity_count(no_dense.c));
+    CHECK(std::memcmp(ravac_correspondence_extremities(all.c),
+                      ravac_correspondence_extremities(no_dense.c), n * sizeof(ravac_pair)) == 0);
+    /* the stages are skipped, not computed and dropped: no progress call names them */
+    struct Seen {
+        bool dense = false, map = false;
+    } seen;
+    o.flags = RAVAC_NO_DENSE;
+    o.hooks.user = &seen;
+    o.hooks.progress = [](float, const char *stage, void *user) {
+        Seen *s = static_cast<Seen *>(user);
+        s->dense |= std::strcmp(stage, "dense") == 0;
+        s->map |= std::strcmp(stage, "vertex map") == 0;
+        return 0;
+    };
+    CorrespondenceHolder quiet;
+    REQUIRE(ravac_match(k.s.shape, k.t.shape, &o, &quiet.c) == RAVAC_OK);
+    CHECK(!seen.dense);
+    CHECK(!seen.map);
+    o.flags = RAVAC_NO_FULL_MAP;
+    CorrespondenceHolder half;
+    REQUIRE(ravac_match(k.s.shape, k.t.shape, &o, &half.c) == RAVAC_OK);
+    CHECK(seen.dense);
+    CHECK(!seen.map);
 }
 
 /* One match of k with the given hooks, its result destroyed. */
@@ -213,7 +359,9 @@ TEST_CASE("match: fewer than three extremities is a status")
 TEST_CASE("match: ablations run and keep the output contract")
 {
     KnownPair k(3, 5); /* 642 vertices, 5 spikes: many runs */
-    for (unsigned flags : {RAVAC_ABLATE_PRUNING, RAVAC_ABLATE_RANKING, RAVAC_VOTE_SUM, RAVAC_INTRINSIC_ONLY}) {
+    for (unsigned flags : {RAVAC_ABLATE_VOTING, RAVAC_ABLATE_PRUNING,
+                           RAVAC_ABLATE_VOTING | RAVAC_ABLATE_PRUNING, RAVAC_ABLATE_RANKING,
+                           RAVAC_VOTE_SUM, RAVAC_INTRINSIC_ONLY}) {
         ravac_match_options o;
         std::memset(&o, 0, sizeof o);
         o.flags = flags;
