@@ -327,7 +327,7 @@ static void stage_close(app_state *st, double t)
 {
     int k;
     if (!st->stage) return;
-    for (k = 0; k < 3; k++)
+    for (k = 0; k < 5; k++)
         if (strcmp(st->stage, kMatchStages[k]) == 0) st->stage_seconds[k] += t - st->stage_start;
     st->stage = NULL;
 }

@@ -80,7 +80,7 @@ corpus_checks() {
         return
     fi
     check_tsv "horse0 -> horse5 to stdout" "$tmp/out"
-    if grep -q '^source: 3400 vertices, [0-9]* extremities; target: .* pairs; sampling ' "$tmp/err"
+    if grep -q '^source: 3400 vertices, [0-9]* extremities; target: .* pairs, [0-9]* dense; sampling ' "$tmp/err"
     then pass "summary line on stderr"
     else fail "summary line on stderr" "got '$(tail -n 1 "$tmp/err")'"
     fi
@@ -90,6 +90,24 @@ corpus_checks() {
     elif [ -s "$tmp/out" ] || [ -s "$tmp/err" ]; then fail "--out with --threads 2" "output besides the file"
     elif ! cmp -s "$tmp/pairs.tsv" "$tmp/stdout.tsv"; then fail "--out with --threads 2" "differs from 1 thread"
     else pass "--out with --threads 2 --quiet: same pairs, nothing else printed"
+    fi
+    dense=$(awk -F '\t' '$1 == "dense"' "$tmp/pairs.tsv" | wc -l)
+    if [ "$dense" -ge 50 ]; then pass "dense rows in the TSV ($dense)"
+    else fail "dense rows in the TSV" "$dense rows, expected at least 50"
+    fi
+    run "$horses/horse0.obj" "$horses/horse5.obj" --vertex-map "$tmp/map.txt" --quiet
+    lines=$(wc -l <"$tmp/map.txt" 2>/dev/null || echo 0)
+    good=$(awk '$0 ~ /^(-1|[0-9]+)$/ && $0 < 3400' "$tmp/map.txt" 2>/dev/null | wc -l)
+    mapped=$(awk '$0 != "-1"' "$tmp/map.txt" 2>/dev/null | wc -l)
+    if [ "$rc" -ne 0 ]; then fail "--vertex-map" "exit status $rc ($(first_err))"
+    elif [ "$lines" -ne 3400 ] || [ "$good" -ne 3400 ]; then
+        fail "--vertex-map" "$lines lines, $good well-formed, expected 3400"
+    elif [ "$mapped" -lt 2000 ]; then fail "--vertex-map" "only $mapped of 3400 vertices mapped"
+    else pass "--vertex-map: one line per source vertex, $mapped mapped"
+    fi
+    run "$horses/horse0.obj" "$horses/horse5.obj" --ablate voting --quiet
+    if [ "$rc" -ne 0 ]; then fail "--ablate voting" "exit status $rc ($(first_err))"
+    else check_tsv "--ablate voting" "$tmp/out"
     fi
 }
 
@@ -122,9 +140,7 @@ error_checks() {
     expect "bad --source-scale" 2 "usage:" "$t" "$t" --source-scale -3
     expect "bad --ablate" 2 "usage:" "$t" "$t" --ablate everything
     expect "one mesh only" 2 "usage:" "$t"
-    expect "--vertex-map" 1 "ravac-match: --vertex-map: this build of ravac has no full vertex map" \
-        "$t" "$t" --vertex-map "$tmp/map.txt"
-    expect "--ablate voting" 1 "--ablate voting" "$t" "$t" --ablate voting
+    expect "--vertex-map too few extremities" 1 "$t: only" "$t" "$t" --vertex-map "$tmp/map.txt"
     expect "--help" 0 "" --help
     if grep -q '^usage:' "$tmp/out"; then pass "--help prints the usage on stdout"
     else fail "--help prints the usage on stdout" "no usage line"
