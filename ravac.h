@@ -3408,7 +3408,7 @@ struct ravac_correspondence {
 #define RAVAC__LOCAL_RADIUS 2.5   /* dense landmark fields reach this many sampling radii */
 #endif
 #ifndef RAVAC__FIT_ROUNDS
-#define RAVAC__FIT_ROUNDS 3u      /* passes of the full map, each with the previous images */
+#define RAVAC__FIT_ROUNDS 2u      /* passes of the full map, each with the previous images */
 #endif
 #define RAVAC__DESCENT_STEPS 256u /* moves of one descent, at most */
 
@@ -3649,44 +3649,59 @@ static ravac_status ravac__local_fields_build(const ravac_shape *shape, const ui
                                               ravac__local_fields *out, ravac__pool *pool)
 {
     const ravac__mesh *m = &shape->mesh;
-    uint32_t n = m->vertex_count, k, i, *fill;
-    size_t total = 0, pass;
+    uint32_t n = m->vertex_count, k, i;
+    size_t total = 0, capacity = (size_t)n * 4, e;
     ravac__dijkstra w;
-    float *dist = RAVAC__ALLOC(pool, float, n);
+    float *dist = RAVAC__ALLOC(pool, float, n), *run_dist;
+    uint32_t *run_vertex, *run_id;
     out->offsets = RAVAC__ALLOC(pool, uint32_t, (size_t)n + 1);
-    fill = RAVAC__ALLOC(pool, uint32_t, (size_t)n + 1);
-    if (!dist || !out->offsets || !fill || ravac__dijkstra_init(&w, n, pool) != RAVAC_OK)
+    run_vertex = RAVAC__ALLOC(pool, uint32_t, capacity);
+    run_id = RAVAC__ALLOC(pool, uint32_t, capacity);
+    run_dist = RAVAC__ALLOC(pool, float, capacity);
+    if (!dist || !out->offsets || !run_vertex || !run_id || !run_dist ||
+        ravac__dijkstra_init(&w, n, pool) != RAVAC_OK)
         return RAVAC_ERROR_OUT_OF_MEMORY;
     ravac__fill(dist, n, INFINITY);
     memset(out->offsets, 0, ((size_t)n + 1) * sizeof *out->offsets);
-    out->id = NULL;
-    out->dist = NULL;
-    for (pass = 0; pass < 2; ++pass) { /* count, then fill (the runs are cheap and bounded) */
-        for (k = 0; k < count; ++k) {
-            if (landmarks[k] == RAVAC_NO_MATCH) continue;
-            ravac__dijkstra_run(&m->graph, &w, dist, &landmarks[k], 1, radius, shape->edges_only,
-                                RAVAC_NO_MATCH);
-            for (i = 0; i < w.touched_count; ++i) {
-                uint32_t v = w.touched[i];
-                if (pass == 0) {
-                    ++out->offsets[v + 1];
-                } else {
-                    out->id[fill[v]] = k;
-                    out->dist[fill[v]++] = dist[v];
-                }
-            }
-            ravac__dijkstra_clear(&w, dist);
+    for (k = 0; k < count; ++k) { /* the runs, in landmark order, into growing arrays */
+        if (landmarks[k] == RAVAC_NO_MATCH) continue;
+        ravac__dijkstra_run(&m->graph, &w, dist, &landmarks[k], 1, radius, shape->edges_only,
+                            RAVAC_NO_MATCH);
+        if (total + w.touched_count > capacity) {
+            size_t grown = (total + w.touched_count) * 2;
+            uint32_t *nv = RAVAC__ALLOC(pool, uint32_t, grown), *ni = RAVAC__ALLOC(pool, uint32_t, grown);
+            float *nd = RAVAC__ALLOC(pool, float, grown);
+            if (!nv || !ni || !nd) return RAVAC_ERROR_OUT_OF_MEMORY;
+            memcpy(nv, run_vertex, total * sizeof *nv);
+            memcpy(ni, run_id, total * sizeof *ni);
+            memcpy(nd, run_dist, total * sizeof *nd);
+            ravac__free(pool, run_vertex);
+            ravac__free(pool, run_id);
+            ravac__free(pool, run_dist);
+            run_vertex = nv, run_id = ni, run_dist = nd, capacity = grown;
         }
-        if (pass == 0) {
-            for (i = 0; i < n; ++i) out->offsets[i + 1] += out->offsets[i];
-            total = out->offsets[n];
-            memcpy(fill, out->offsets, (size_t)n * sizeof *fill);
-            out->id = RAVAC__ALLOC(pool, uint32_t, total + 1);
-            out->dist = RAVAC__ALLOC(pool, float, total + 1);
-            if (!out->id || !out->dist) return RAVAC_ERROR_OUT_OF_MEMORY;
+        for (i = 0; i < w.touched_count; ++i) {
+            uint32_t v = w.touched[i];
+            run_vertex[total] = v;
+            run_id[total] = k;
+            run_dist[total++] = dist[v];
+            ++out->offsets[v + 1];
         }
+        ravac__dijkstra_clear(&w, dist);
     }
-    ravac__free(pool, fill);
+    for (i = 0; i < n; ++i) out->offsets[i + 1] += out->offsets[i];
+    out->id = RAVAC__ALLOC(pool, uint32_t, total + 1);
+    out->dist = RAVAC__ALLOC(pool, float, total + 1);
+    if (!out->id || !out->dist) return RAVAC_ERROR_OUT_OF_MEMORY;
+    memcpy(w.touched, out->offsets, (size_t)n * sizeof *w.touched); /* fill cursors */
+    for (e = 0; e < total; ++e) { /* stable by vertex: each list stays in landmark order */
+        uint32_t slot = w.touched[run_vertex[e]]++;
+        out->id[slot] = run_id[e];
+        out->dist[slot] = run_dist[e];
+    }
+    ravac__free(pool, run_dist);
+    ravac__free(pool, run_id);
+    ravac__free(pool, run_vertex);
     ravac__free(pool, dist);
     return RAVAC_OK;
 }
@@ -3724,7 +3739,7 @@ static double ravac__fit_energy(const ravac__fit *F, uint32_t v, uint32_t w)
     return e;
 }
 
-/* Descent from w over the target's neighbours (edges and chords). */
+/* Descent from w over the target's mesh edges (the chords add 20% time and no accuracy). */
 static uint32_t ravac__fit_descend(const ravac__fit *F, uint32_t v, uint32_t w)
 {
     const ravac__graph *g = &F->D->T->shape->mesh.graph;
@@ -3732,7 +3747,7 @@ static uint32_t ravac__fit_descend(const ravac__fit *F, uint32_t v, uint32_t w)
     uint32_t step;
     for (step = 0; step < RAVAC__DESCENT_STEPS; ++step) {
         uint32_t j, best = w;
-        for (j = g->offsets[w]; j < g->offsets[w + 1]; ++j) {
+        for (j = g->offsets[w]; j < g->edge_end[w]; ++j) {
             double x = ravac__fit_energy(F, v, g->targets[j]);
             if (x < e) e = x, best = g->targets[j];
         }
