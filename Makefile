@@ -16,9 +16,11 @@ TEST_SRC = tests/test_main.cpp tests/test_util.cpp tests/test_shape.cpp \
 TEST_HDR = tests/test_util.h examples/mesh_io.h
 
 PROGRAMS = $(B)/ravac-match $(B)/ravac-tests $(B)/minimal $(B)/ravac-bench $(B)/bench-geodesic \
-           $(B)/bench-assign $(B)/ravac-make-pair
+           $(B)/bench-assign $(B)/ravac-make-pair $(B)/libravac.so
 
-.PHONY: all test demo sanitize check-compile clean
+.PHONY: all test demo sanitize check-compile clean shared check-symbols install
+PREFIX  ?= /usr/local
+VERSION  = $(shell awk '/^\#define RAVAC_VERSION_(MAJOR|MINOR|PATCH) / { v = v (v == "" ? "" : ".") $$3 } END { print v }' $(HEADER))
 all: $(PROGRAMS)
 
 $(B):
@@ -36,6 +38,33 @@ $(B)/ravac-tests: $(TEST_SRC) $(TEST_HDR) $(B)/ravac.o
 
 $(B)/ravac-tests-asan: $(TEST_SRC) $(TEST_HDR) $(B)/ravac-asan.o
 	$(CXX) -std=c++17 $(WARN) -O1 -g $(SAN) -I. -Iexamples $(TEST_SRC) $(B)/ravac-asan.o -lpthread -o $@
+
+# libravac.so from the one-line ravac.c, exporting only the public API (ravac.h keeps a
+# predefined RAVAC_API); check-symbols verifies that.
+SHARED_API = '-DRAVAC_API=__attribute__((visibility("default"))) extern'
+$(B)/libravac.so: ravac.c $(HEADER) | $(B)
+	$(CC) -std=c99 $(WARN) $(CFLAGS) -fPIC -shared -fvisibility=hidden $(SHARED_API) -I. \
+	  ravac.c -lm -Wl,-soname,libravac.so.0 -o $@
+shared: $(B)/libravac.so
+check-symbols: $(B)/libravac.so
+	@sh tests/check_symbols.sh $(B)/libravac.so
+
+# make install PREFIX=...: headers, the shared library, pkg-config and CMake package files
+install: $(B)/libravac.so
+	mkdir -p $(DESTDIR)$(PREFIX)/include $(DESTDIR)$(PREFIX)/lib/pkgconfig \
+	  $(DESTDIR)$(PREFIX)/lib/cmake/ravac
+	cp ravac.h ravac.hpp $(DESTDIR)$(PREFIX)/include/
+	cp $(B)/libravac.so $(DESTDIR)$(PREFIX)/lib/libravac.so.$(VERSION)
+	ln -sf libravac.so.$(VERSION) $(DESTDIR)$(PREFIX)/lib/libravac.so.0
+	ln -sf libravac.so.0 $(DESTDIR)$(PREFIX)/lib/libravac.so
+	sed -e 's|@RAVAC_PC_PREFIX@|$(PREFIX)|' -e 's|@RAVAC_PC_LIBDIR@|$${prefix}/lib|' \
+	  -e 's|@RAVAC_PC_INCLUDEDIR@|$${prefix}/include|' -e 's|@RAVAC_PC_VERSION@|$(VERSION)|' \
+	  -e 's|@RAVAC_PC_DESCRIPTION@|Partial 3-D shape correspondence from shape extremities|' \
+	  ravac.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/ravac.pc
+	sed -e 's|@VERSION@|$(VERSION)|' cmake/ravacConfig-make.cmake.in \
+	  > $(DESTDIR)$(PREFIX)/lib/cmake/ravac/ravacConfig.cmake
+	sed -e 's|@VERSION@|$(VERSION)|' cmake/ravacConfigVersion-make.cmake.in \
+	  > $(DESTDIR)$(PREFIX)/lib/cmake/ravac/ravacConfigVersion.cmake
 
 # the command-line tool users meet first
 $(B)/ravac-match: examples/ravac_match.c examples/mesh_io.h $(B)/ravac.o
@@ -93,6 +122,8 @@ test: all $(B)/ravac-tests-asan
 	  "doctest suite under ASan+UBSan=$(MAKE) --no-print-directory sanitize" \
 	  "minimal example=$(B)/minimal" \
 	  "command-line tool=sh tests/test_cli.sh $(B)/ravac-match" \
+	  "shared library exports only ravac_ symbols=sh tests/check_symbols.sh $(B)/libravac.so" \
+	  "Python binding through libravac.so=sh tests/test_python.sh $(B)" \
 	  "install: CMake find_package and pkg-config consumers=sh tests/check_install.sh" \
 	  "main job (demo pair)=$(MAKE) --no-print-directory demo"
 
