@@ -629,6 +629,7 @@ typedef struct ravac__mesh {
     uint32_t triangle_count;/* triangles with three distinct welded vertices */
     uint32_t *triangles;    /* triangle_count * 3, welded */
     float *vertex_areas;    /* vertex_count: a third of the incident triangle areas */
+    unsigned char *boundary; /* vertex_count: 1 on an edge of one triangle only (a hole, a cut) */
     double area;
     uint32_t *component;    /* vertex_count: component label, 0.. in order of lowest vertex */
     uint32_t component_count;
@@ -799,7 +800,9 @@ static ravac_status ravac__triangles(ravac__mesh *m, const ravac_mesh_desc *desc
         if (desc->indices[t] >= desc->vertex_count) return RAVAC_ERROR_INVALID_MESH;
     m->triangles = RAVAC__ALLOC(pool, uint32_t, desc->triangle_count * 3);
     m->vertex_areas = RAVAC__ALLOC(pool, float, m->vertex_count);
-    if (!m->triangles || !m->vertex_areas) return RAVAC_ERROR_OUT_OF_MEMORY;
+    m->boundary = RAVAC__ALLOC(pool, unsigned char, m->vertex_count);
+    if (!m->triangles || !m->vertex_areas || !m->boundary) return RAVAC_ERROR_OUT_OF_MEMORY;
+    memset(m->boundary, 0, m->vertex_count);
     for (i = 0; i < m->vertex_count; ++i) m->vertex_areas[i] = 0.0f;
     m->area = 0.0;
     for (t = 0; t < desc->triangle_count; ++t) {
@@ -861,12 +864,16 @@ static ravac_status ravac__edges(ravac__mesh *m, uint32_t **out_offsets, uint32_
             targets[fill[a]++] = m->triangles[3 * t + (k + 2) % 3];
         }
     }
-    /* sort and deduplicate each row in place, compacting to the front */
+    /* sort and deduplicate each row in place, compacting to the front; a neighbour listed
+       once shares a single triangle with i: i is on the boundary */
     for (i = 0; i < n; ++i) {
         uint32_t begin = offsets[i], end = offsets[i + 1], j, row = write;
         ravac__sort_u32(targets + begin, end - begin);
-        for (j = begin; j < end; ++j)
+        for (j = begin; j < end; ++j) {
             if (j == begin || targets[j] != targets[j - 1]) targets[write++] = targets[j];
+            if ((j == begin || targets[j] != targets[j - 1]) && (j + 1 == end || targets[j + 1] != targets[j]))
+                m->boundary[i] = 1;
+        }
         offsets[i] = row;
     }
     offsets[n] = write;
@@ -3407,6 +3414,9 @@ struct ravac_correspondence {
 #ifndef RAVAC__LOCAL_RADIUS
 #define RAVAC__LOCAL_RADIUS 2.5   /* dense landmark fields reach this many sampling radii */
 #endif
+#ifndef RAVAC__FIT_TOLERANCE
+#define RAVAC__FIT_TOLERANCE 0.2 /* a vertex whose fit residual is larger gets no match */
+#endif
 #ifndef RAVAC__FIT_ROUNDS
 #define RAVAC__FIT_ROUNDS 2u      /* passes of the full map, each with the previous images */
 #endif
@@ -3739,6 +3749,15 @@ static double ravac__fit_energy(const ravac__fit *F, uint32_t v, uint32_t w)
     return e;
 }
 
+/* The energy at (v, w) per term: the mean relative disagreement of the distances. */
+static double ravac__fit_residual(const ravac__fit *F, uint32_t v, uint32_t w)
+{
+    const ravac__dense *D = F->D;
+    uint32_t l, terms = F->local ? F->ls->offsets[v + 1] - F->ls->offsets[v] : 0;
+    for (l = 0; l < D->pair_count; ++l) terms += D->S->field[D->pairs[l].source][v] != INFINITY;
+    return terms ? ravac__fit_energy(F, v, w) / terms : INFINITY;
+}
+
 /* Descent from w over the target's mesh edges (the chords add 20% time and no accuracy). */
 static uint32_t ravac__fit_descend(const ravac__fit *F, uint32_t v, uint32_t w)
 {
@@ -3758,13 +3777,19 @@ static uint32_t ravac__fit_descend(const ravac__fit *F, uint32_t v, uint32_t w)
 }
 
 /* The full map over the covered source vertices (welded), breadth first from the dense
-   samples; image[v] = target welded vertex or RAVAC_NO_MATCH. */
+   samples; image[v] = target welded vertex or RAVAC_NO_MATCH. RAVAC__FIT_ROUNDS passes,
+   each with the dense landmarks moved to the previous pass's images of the samples. Then
+   a vertex keeps no match when its distances disagree (residual above
+   RAVAC__FIT_TOLERANCE), or when it lands on the target's boundary (a hole or a cut: the
+   descent slides a part with no counterpart to the nearest edge of what is there) while
+   it is not on the source's own boundary; and what these cut off from every landmark
+   extremity keeps no match either. */
 static ravac_status ravac__full_map(const ravac__dense *D, const ravac__sample_set *ss,
                                     const uint32_t *blend, const unsigned char *covered,
                                     double radius, uint32_t *image, const ravac_hooks *hooks,
                                     ravac__pool *pool)
 {
-    const ravac__mesh *ms = &D->S->shape->mesh;
+    const ravac__mesh *ms = &D->S->shape->mesh, *mt = &D->T->shape->mesh;
     uint32_t n = ms->vertex_count, i, head = 0, tail = 0, next_report, round;
     uint32_t *queue = RAVAC__ALLOC(pool, uint32_t, n), *from = RAVAC__ALLOC(pool, uint32_t, n);
     uint32_t *targets = RAVAC__ALLOC(pool, uint32_t, ss->count + 1);
@@ -3815,6 +3840,33 @@ static ravac_status ravac__full_map(const ravac__dense *D, const ravac__sample_s
             }
         }
         F.local = 1;
+        if (round + 1 == RAVAC__FIT_ROUNDS) /* no counterpart: see ravac__full_map */
+            for (i = 0; i < n; ++i)
+                if (image[i] != RAVAC_NO_MATCH &&
+                    ((mt->boundary[image[i]] && !ms->boundary[i]) ||
+                     ravac__fit_residual(&F, i, image[i]) > RAVAC__FIT_TOLERANCE))
+                    image[i] = RAVAC_NO_MATCH;
+        if (round + 1 == RAVAC__FIT_ROUNDS) { /* keep what is connected to a landmark */
+            for (i = 0; i < n; ++i) from[i] = RAVAC_NO_MATCH; /* from: reached marks now */
+            head = tail = 0;
+            for (i = 0; i < D->pair_count; ++i) {
+                uint32_t v = D->S->vertex[D->pairs[i].source];
+                if (image[v] == RAVAC_NO_MATCH || from[v] == 0) continue;
+                from[v] = 0;
+                queue[tail++] = v;
+            }
+            while (head < tail) {
+                uint32_t v = queue[head++], j;
+                for (j = ms->graph.offsets[v]; j < ms->graph.edge_end[v]; ++j) {
+                    uint32_t u = ms->graph.targets[j];
+                    if (image[u] == RAVAC_NO_MATCH || from[u] == 0) continue;
+                    from[u] = 0;
+                    queue[tail++] = u;
+                }
+            }
+            for (i = 0; i < n; ++i)
+                if (from[i] != 0) image[i] = RAVAC_NO_MATCH;
+        }
         ravac__free(pool, lt.id);
         ravac__free(pool, lt.dist);
         ravac__free(pool, lt.offsets);
