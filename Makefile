@@ -67,7 +67,7 @@ install: $(B)/libravac.so
 	  > $(DESTDIR)$(PREFIX)/lib/cmake/ravac/ravacConfigVersion.cmake
 
 # the command-line tool users meet first
-$(B)/ravac-match: examples/ravac_match.c examples/mesh_io.h $(B)/ravac.o
+$(B)/ravac-match: examples/ravac_match.c examples/mesh_io.h examples/picture.h $(B)/ravac.o
 	$(CC) -std=c99 $(WARN) $(CFLAGS) -I. -Iexamples examples/ravac_match.c $(B)/ravac.o -lm -lpthread -o $@
 
 # the README's demo pair, generated (no data files to license)

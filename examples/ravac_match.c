@@ -28,6 +28,7 @@
 #include <unistd.h>
 
 #include "mesh_io.h"
+#include "picture.h"
 #include "ravac.h"
 
 #define PROG "ravac-match"
@@ -36,12 +37,17 @@
 #define LINE_WIDTH 72  /* characters cleared when the progress line goes away */
 
 static const char kUsage[] =
-    "usage: " PROG " SOURCE TARGET [--out PAIRS.tsv] [--vertex-map MAP.txt]\n"
+    "usage: " PROG " SOURCE TARGET [--out PAIRS.tsv] [--vertex-map MAP.txt] [--ply PREFIX]\n"
+    "                   [--png FILE]\n"
     "                   [--source-scale H] [--target-scale H] [--ablate voting|pruning|ranking]\n"
     "                   [--threads N] [--quiet] [--help]\n"
     "  SOURCE, TARGET    meshes (.obj, .off, .ply); output indices follow their vertex order\n"
     "  --out FILE        write the pairs TSV to FILE (default: stdout; '-' is stdout)\n"
     "  --vertex-map FILE write the full vertex map: per source vertex its target or -1\n"
+    "  --ply PREFIX      write PREFIX-source.ply (coloured by position) and PREFIX-target.ply\n"
+    "                    (the colours moved through the vertex map, grey where none\n"
+    "                    arrives), each with a coloured sphere per extremity pair\n"
+    "  --png FILE        draw both shapes side by side, the pairs joined by lines\n"
     "  --source-scale H  sampling scale h of the source (default 0 = library default)\n"
     "  --target-scale H  sampling scale h of the target (default 0 = library default)\n"
     "  --ablate WHAT     switch off a stage: voting, pruning or ranking (repeatable)\n"
@@ -54,6 +60,8 @@ typedef struct cli_args {
     const char *source_path, *target_path;
     const char *out_path;         /* NULL or "-": stdout */
     const char *vertex_map_path;  /* NULL: not asked for */
+    const char *ply_prefix;       /* --ply PREFIX: PREFIX-source.ply, PREFIX-target.ply */
+    const char *png_path;         /* --png FILE */
     float source_scale, target_scale;
     unsigned flags;               /* RAVAC_ABLATE_* */
     int threads;
@@ -137,6 +145,8 @@ static int parse_valued(const char *name, const char *value, cli_args *a)
 {
     if (strcmp(name, "out") == 0) a->out_path = value;
     else if (strcmp(name, "vertex-map") == 0) a->vertex_map_path = value;
+    else if (strcmp(name, "ply") == 0) a->ply_prefix = value;
+    else if (strcmp(name, "png") == 0) a->png_path = value;
     else if (strcmp(name, "source-scale") == 0) {
         if (parse_scale(value, &a->source_scale))
             return bad_usage("--source-scale needs a number >= 0, got", value);
@@ -156,8 +166,8 @@ static int parse_valued(const char *name, const char *value, cli_args *a)
 /* 1 if name (without "--") is an option that takes a value. */
 static int takes_value(const char *name)
 {
-    static const char *const names[] = {"out", "vertex-map", "source-scale", "target-scale",
-                                        "ablate", "threads"};
+    static const char *const names[] = {"out", "vertex-map", "ply", "png", "source-scale",
+                                        "target-scale", "ablate", "threads"};
     size_t i;
     for (i = 0; i < sizeof names / sizeof names[0]; i++)
         if (strcmp(name, names[i]) == 0) return 1;
@@ -361,7 +371,7 @@ static void set_hooks(ravac_hooks *hooks, app_state *st)
 /* Reads one mesh and analyses it into *out (label "source" or "target"). Returns 0, or 1
    with a one-line message naming the file. */
 static int load_shape(const char *path, float scale, const char *label, app_state *st,
-                      ravac_shape **out)
+                      ravac_shape **out, mesh_io_mesh *keep)
 {
     char error[512];
     mesh_io_mesh mesh;
@@ -386,7 +396,8 @@ static int load_shape(const char *path, float scale, const char *label, app_stat
     status = ravac_shape_create(&desc, &options, out);
     st->sampling_seconds += now_seconds() - t0;
     bar_clear(st);
-    mesh_io_free(&mesh);
+    if (keep && status == RAVAC_OK) *keep = mesh; /* the pictures need it */
+    else mesh_io_free(&mesh);
     if (status == RAVAC_OK) return 0;
     fprintf(stderr, PROG ": %s: %s\n", path, ravac_status_string(status));
     return 1;
@@ -415,7 +426,8 @@ static int match_shapes(const cli_args *a, app_state *st, const ravac_shape *src
     ravac_status status;
     memset(&options, 0, sizeof options);
     options.flags = a->flags;
-    if (!a->vertex_map_path) options.flags |= RAVAC_NO_FULL_MAP; /* not asked for: skip it */
+    if (!a->vertex_map_path && !a->ply_prefix && !a->png_path)
+        options.flags |= RAVAC_NO_FULL_MAP; /* not asked for: skip it */
     set_hooks(&options.hooks, st);
     st->label = "match";
     st->stage = NULL;
@@ -521,6 +533,96 @@ static void print_summary(const app_state *st, const ravac_shape *src, const rav
             st->stage_seconds[2], st->stage_seconds[3], st->stage_seconds[4]);
 }
 
+/* ---- pictures: --ply and --png ---------------------------------------------------------- */
+
+/* The source coloured by position, the target by the colours the vertex map brings (grey
+   where nothing arrives), in rgb_s / rgb_t (3 bytes per vertex). Returns 0 or 1. */
+static int picture_colors(const mesh_io_mesh *ms, const mesh_io_mesh *mt,
+                          const ravac_correspondence *c, unsigned char *rgb_s, unsigned char *rgb_t)
+{
+    picture_source_colors(ms->positions, ms->vertex_count, rgb_s);
+    return picture_transfer(rgb_s, ms->vertex_count, ravac_correspondence_vertex_map(c),
+                            mt->vertex_count, mt->indices, mt->triangle_count, 2, rgb_t);
+}
+
+/* One PLY: the mesh in its colours and a sphere (pair colour) at each marked vertex. */
+static int write_ply_with_spheres(const char *path, const mesh_io_mesh *m, const unsigned char *rgb,
+                                  const uint32_t *marks, size_t count)
+{
+    size_t nv = m->vertex_count, nt = m->triangle_count, i;
+    float *pos = (float *)malloc((nv + 42 * count) * 3 * sizeof(float));
+    float *centres = (float *)malloc((count + 1) * 3 * sizeof(float)), lo[3], hi[3], diag;
+    unsigned char *col = (unsigned char *)malloc((nv + 42 * count) * 3);
+    uint32_t *idx = (uint32_t *)malloc((nt + 80 * count) * 3 * sizeof(uint32_t));
+    char error[512];
+    int failed = 1;
+    if (pos && centres && col && idx) {
+        memcpy(pos, m->positions, nv * 3 * sizeof(float));
+        memcpy(col, rgb, nv * 3);
+        memcpy(idx, m->indices, nt * 3 * sizeof(uint32_t));
+        for (i = 0; i < count; i++) memcpy(centres + 3 * i, m->positions + 3 * (size_t)marks[i], 3 * sizeof(float));
+        picture_bounds(m->positions, nv, lo, hi);
+        diag = sqrtf((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                     (hi[2] - lo[2]) * (hi[2] - lo[2]));
+        picture_spheres(centres, count, 0.015f * diag, pos, col, &nv, idx, &nt);
+        failed = mesh_io_write_ply(path, pos, col, nv, idx, nt, error, sizeof error) != 0;
+        if (failed) fprintf(stderr, PROG ": %s\n", error);
+    } else {
+        fprintf(stderr, PROG ": %s: out of memory\n", path);
+    }
+    free(pos);
+    free(centres);
+    free(col);
+    free(idx);
+    return failed;
+}
+
+/* Writes what --ply and --png ask for. Returns 0, or 1 with a message. */
+static int write_pictures(const cli_args *a, const ravac_correspondence *c, const mesh_io_mesh *ms,
+                          const mesh_io_mesh *mt)
+{
+    size_t n = ravac_correspondence_extremity_count(c), i, len;
+    const ravac_pair *p = ravac_correspondence_extremities(c);
+    unsigned char *rgb_s = (unsigned char *)malloc(ms->vertex_count * 3 + 1);
+    unsigned char *rgb_t = (unsigned char *)malloc(mt->vertex_count * 3 + 1);
+    uint32_t *sa = (uint32_t *)malloc((n + 1) * sizeof(uint32_t)), *tb = (uint32_t *)malloc((n + 1) * sizeof(uint32_t));
+    int failed = !rgb_s || !rgb_t || !sa || !tb || picture_colors(ms, mt, c, rgb_s, rgb_t);
+    if (failed) fprintf(stderr, PROG ": out of memory for the pictures\n");
+    for (i = 0; !failed && i < n; i++) sa[i] = p[i].source, tb[i] = p[i].target;
+    if (!failed && a->ply_prefix) {
+        char *path = (char *)malloc((len = strlen(a->ply_prefix)) + 16);
+        if (!path) failed = 1;
+        if (!failed) {
+            sprintf(path, "%s-source.ply", a->ply_prefix);
+            failed = write_ply_with_spheres(path, ms, rgb_s, sa, n);
+        }
+        if (!failed) {
+            sprintf(path, "%s-target.ply", a->ply_prefix);
+            failed = write_ply_with_spheres(path, mt, rgb_t, tb, n);
+        }
+        free(path);
+    }
+    if (!failed && a->png_path) {
+        const int height = 600;
+        unsigned char *image = (unsigned char *)malloc((size_t)3 * 2 * height * height);
+        picture_mesh s, t;
+        s.positions = ms->positions, s.vertex_count = ms->vertex_count, s.indices = ms->indices;
+        s.triangle_count = ms->triangle_count, s.rgb = rgb_s;
+        t.positions = mt->positions, t.vertex_count = mt->vertex_count, t.indices = mt->indices;
+        t.triangle_count = mt->triangle_count, t.rgb = rgb_t;
+        failed = !image || picture_render(image, height, &s, &t, sa, tb, n);
+        if (failed) fprintf(stderr, PROG ": out of memory for the picture\n");
+        else if ((failed = picture_write_png(a->png_path, image, 2 * height, height)) != 0)
+            fprintf(stderr, PROG ": %s: cannot write: %s\n", a->png_path, strerror(errno));
+        free(image);
+    }
+    free(rgb_s);
+    free(rgb_t);
+    free(sa);
+    free(tb);
+    return failed;
+}
+
 /* Loads, matches, writes. Frees everything on every path. Returns the exit status. */
 static int run(const cli_args *a)
 {
@@ -528,18 +630,24 @@ static int run(const cli_args *a)
     ravac_shape *src = NULL, *tgt = NULL;
     ravac_correspondence *c = NULL;
     output out;
-    int ok;
+    mesh_io_mesh ms, mt;
+    int ok, pictures = a->ply_prefix || a->png_path;
+    memset(&ms, 0, sizeof ms);
+    memset(&mt, 0, sizeof mt);
     if (open_output(a, &out)) return 1;
     memset(&st, 0, sizeof st);
     st.threads = a->threads;
     st.show_bar = !a->quiet && isatty(2);
     st.label = "";
-    ok = load_shape(a->source_path, a->source_scale, "source", &st, &src) == 0 &&
-         load_shape(a->target_path, a->target_scale, "target", &st, &tgt) == 0 &&
+    ok = load_shape(a->source_path, a->source_scale, "source", &st, &src, pictures ? &ms : NULL) == 0 &&
+         load_shape(a->target_path, a->target_scale, "target", &st, &tgt, pictures ? &mt : NULL) == 0 &&
          match_shapes(a, &st, src, tgt, &c) == 0;
     ok = close_output(&out, ok ? c : NULL) == 0 &&
          (!a->vertex_map_path ||
-          write_vertex_map(a->vertex_map_path, c, ravac_shape_vertex_count(src)) == 0);
+          write_vertex_map(a->vertex_map_path, c, ravac_shape_vertex_count(src)) == 0) &&
+         (!pictures || write_pictures(a, c, &ms, &mt) == 0);
+    mesh_io_free(&ms);
+    mesh_io_free(&mt);
     if (ok && !a->quiet) print_summary(&st, src, tgt, c);
     ravac_correspondence_destroy(c);
     ravac_shape_destroy(tgt);

@@ -105,6 +105,18 @@ corpus_checks() {
     elif [ "$mapped" -lt 2000 ]; then fail "--vertex-map" "only $mapped of 3400 vertices mapped"
     else pass "--vertex-map: one line per source vertex, $mapped mapped"
     fi
+    run "$horses/horse0.obj" "$horses/horse5.obj" --ply "$tmp/pic" --png "$tmp/pic.png" --quiet
+    pairs=$(awk -F '\t' '$1 == "extremity"' "$tmp/out" | wc -l)
+    sig=$(od -An -tx1 -N8 "$tmp/pic.png" 2>/dev/null | tr -d ' \n')
+    size=$(od -An -tu1 -j16 -N8 "$tmp/pic.png" 2>/dev/null | awk '{ print $3 * 256 + $4, $7 * 256 + $8 }')
+    verts=$(sed -n 's/^element vertex //p' "$tmp/pic-target.ply" 2>/dev/null)
+    if [ "$rc" -ne 0 ]; then fail "--ply --png" "exit status $rc ($(first_err))"
+    elif [ "$sig" != "89504e470d0a1a0a" ] || [ "$size" != "1200 600" ]; then
+        fail "--png" "signature '$sig', size '$size' (expected a 1200 x 600 PNG)"
+    elif [ "$verts" != "$((3400 + 42 * pairs))" ]; then
+        fail "--ply" "target PLY has '$verts' vertices, expected 3400 + 42 x $pairs spheres"
+    else pass "--ply and --png: two PLY files with $pairs spheres each, a 1200 x 600 PNG"
+    fi
     run "$horses/horse0.obj" "$horses/horse5.obj" --ablate voting --quiet
     if [ "$rc" -ne 0 ]; then fail "--ablate voting" "exit status $rc ($(first_err))"
     else check_tsv "--ablate voting" "$tmp/out"
