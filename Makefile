@@ -18,7 +18,7 @@ TEST_HDR = tests/test_util.h examples/mesh_io.h
 PROGRAMS = $(B)/ravac-match $(B)/ravac-tests $(B)/minimal $(B)/ravac-bench $(B)/bench-geodesic \
            $(B)/bench-assign $(B)/ravac-make-pair $(B)/libravac.so
 
-.PHONY: all test demo sanitize check-compile clean shared check-symbols install
+.PHONY: all test demo sanitize check-compile clean shared check-symbols install fuzz tsan
 PREFIX  ?= /usr/local
 VERSION  = $(shell awk '/^\#define RAVAC_VERSION_(MAJOR|MINOR|PATCH) / { v = v (v == "" ? "" : ".") $$3 } END { print v }' $(HEADER))
 all: $(PROGRAMS)
@@ -66,6 +66,14 @@ install: $(B)/libravac.so
 	sed -e 's|@VERSION@|$(VERSION)|' cmake/ravacConfigVersion-make.cmake.in \
 	  > $(DESTDIR)$(PREFIX)/lib/cmake/ravac/ravacConfigVersion.cmake
 
+# libFuzzer harness (clang): make fuzz [FUZZ_SECONDS=120]
+FUZZ_SECONDS ?= 120
+$(B)/fuzz-ravac: tests/fuzz/fuzz_ravac.c $(HEADER) | $(B)
+	$(CLANG) -std=c99 $(WARN) -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all \
+	  -I. tests/fuzz/fuzz_ravac.c -lm -o $@
+fuzz: $(B)/fuzz-ravac
+	@sh tests/fuzz/run.sh $(B) $(FUZZ_SECONDS)
+
 # the command-line tool users meet first
 $(B)/ravac-match: examples/ravac_match.c examples/mesh_io.h examples/picture.h $(B)/ravac.o
 	$(CC) -std=c99 $(WARN) $(CFLAGS) -I. -Iexamples examples/ravac_match.c $(B)/ravac.o -lm -lpthread -o $@
@@ -111,6 +119,15 @@ check-compile: | $(B)
 	$(CC) -std=c99 $(WARN) -I. tests/check_static.c -lm -o $(B)/check-static && $(B)/check-static; \
 	rm -f $(B)/check.o
 
+# ThreadSanitizer: matches sharing shapes across threads, parallel_for on real threads
+TSAN = -fsanitize=thread -fno-omit-frame-pointer
+$(B)/check-threads: tests/check_threads.cpp tests/test_util.cpp $(TEST_HDR) ravac.c $(HEADER) | $(B)
+	$(CC) -std=c99 $(WARN) -O1 -g $(TSAN) -I. -c ravac.c -o $(B)/ravac-tsan.o
+	$(CXX) -std=c++17 $(WARN) -O1 -g $(TSAN) -DDOCTEST_CONFIG_DISABLE -I. -Iexamples \
+	  tests/check_threads.cpp tests/test_util.cpp $(B)/ravac-tsan.o -lpthread -o $@
+tsan: $(B)/check-threads
+	TSAN_OPTIONS=halt_on_error=1 $(B)/check-threads
+
 sanitize: $(B)/ravac-tests-asan
 	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 $(B)/ravac-tests-asan
 
@@ -120,10 +137,12 @@ test: all $(B)/ravac-tests-asan
 	  "compile matrix (gcc, clang; C99, C11, C++11, C++17; RAVAC_STATIC)=$(MAKE) --no-print-directory check-compile" \
 	  "doctest suite=$(B)/ravac-tests" \
 	  "doctest suite under ASan+UBSan=$(MAKE) --no-print-directory sanitize" \
+	  "ThreadSanitizer: shared shapes, threaded parallel_for=$(MAKE) --no-print-directory tsan" \
 	  "minimal example=$(B)/minimal" \
 	  "command-line tool=sh tests/test_cli.sh $(B)/ravac-match" \
 	  "shared library exports only ravac_ symbols=sh tests/check_symbols.sh $(B)/libravac.so" \
 	  "Python binding through libravac.so=sh tests/test_python.sh $(B)" \
+	  "fuzzing, a bounded run (libFuzzer, ASan, UBSan)=$(MAKE) --no-print-directory fuzz FUZZ_SECONDS=90" \
 	  "install: CMake find_package and pkg-config consumers=sh tests/check_install.sh" \
 	  "main job (demo pair)=$(MAKE) --no-print-directory demo"
 

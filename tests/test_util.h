@@ -112,6 +112,8 @@ struct CancelLog {
     static int hook(float f, const char *stage, void *user)
     {
         CancelLog *l = static_cast<CancelLog *>(user);
+        (void)f; /* unused when doctest is disabled */
+        (void)stage;
         CHECK(f >= 0.0f);
         CHECK(f <= 1.0f);
         CHECK(stage != nullptr);

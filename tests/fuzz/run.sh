@@ -1,0 +1,29 @@
+#!/bin/sh
+# run.sh BUILD SECONDS: a bounded fuzzing run of BUILD/fuzz-ravac. Replays every committed
+# regression input (tests/fuzz/regressions/), writes the seed corpus (tests/fuzz/make_seeds.py,
+# into BUILD/fuzz-seeds), then fuzzes for SECONDS with the corpus kept in BUILD/fuzz-corpus
+# (it grows across runs). Crash inputs land in BUILD/fuzz-crashes. Exit 1 on any crash.
+set -eu
+build=${1:?usage: sh tests/fuzz/run.sh BUILD SECONDS}
+seconds=${2:-120}
+root=$(cd "$(dirname "$0")/../.." && pwd)
+bin=$build/fuzz-ravac
+mkdir -p "$build/fuzz-corpus" "$build/fuzz-crashes"
+regressions=$(ls "$root/tests/fuzz/regressions" 2>/dev/null | wc -l)
+if [ "$regressions" -gt 0 ]; then
+    "$bin" -runs=1 "$root"/tests/fuzz/regressions/* >"$build/fuzz-replay.log" 2>&1 ||
+        { tail -n 30 "$build/fuzz-replay.log"; echo "fuzz: a regression input fails"; exit 1; }
+fi
+echo "fuzz: $regressions regression inputs replayed"
+python3 "$root/tests/fuzz/make_seeds.py" "$build/fuzz-seeds" "${RAVAC_DATA:-$root/../shared/data}"
+status=0
+"$bin" -max_total_time="$seconds" -timeout=60 -rss_limit_mb=2048 -max_len=65536 \
+    -print_final_stats=1 -artifact_prefix="$build/fuzz-crashes/" \
+    "$build/fuzz-corpus" "$build/fuzz-seeds" >"$build/fuzz.log" 2>&1 || status=$?
+runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$build/fuzz.log")
+crashes=$(ls "$build/fuzz-crashes" | wc -l)
+echo "fuzz: ${runs:-?} runs in $seconds s, corpus $(ls "$build/fuzz-corpus" | wc -l) inputs, $crashes crash inputs"
+if [ "$status" -ne 0 ] || [ "$crashes" -ne 0 ]; then
+    grep -E "ERROR|SUMMARY|Test unit written" "$build/fuzz.log" | head -n 20
+    exit 1
+fi
