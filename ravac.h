@@ -399,7 +399,9 @@ typedef struct ravac_correspondence ravac_correspondence;
    partial map with a confidence per pair; parts with no counterpart stay unmatched. Shapes
    may differ in scale. The first 32 extremities of each shape take part (maxima first).
    Then (unless RAVAC_NO_DENSE) the dense map of section 7 and (unless RAVAC_NO_FULL_MAP)
-   the full vertex map. Progress stages: "ranking", "voting" (16 steps), "combining",
+   the full vertex map. On shapes of several components, pairs agree on which extremities
+   reach each other (a pair that does not, with a more confident one, is dropped). Progress
+   stages: "ranking", "voting" (16 steps), "combining",
    "dense", "vertex map". The voting and dense matching loops run through parallel_for,
    with the same result bit for bit.
      INVALID_ARGUMENT      NULL pointer or an option out of range
@@ -4155,6 +4157,24 @@ static uint32_t ravac__blend_extremities(const ravac__voting *V, ravac__match_pa
     return count;
 }
 
+/* Beyond the paper, for shapes of several components: two pairs agree only if their
+   sources reach each other exactly when their targets do. In order of confidence, a pair
+   that disagrees with one kept before it is dropped (two copies of a body matched to one:
+   the pairs then come from one copy). Returns the count kept; the order is unchanged. */
+static uint32_t ravac__reachability_filter(const ravac__side *S, const ravac__side *T,
+                                           ravac__match_pair *m, uint32_t count)
+{
+    uint32_t i, j, kept = 0;
+    for (i = 0; i < count; ++i) {
+        for (j = 0; j < kept; ++j)
+            if ((ravac__g(S, m[i].source, m[j].source) == INFINITY) !=
+                (ravac__g(T, m[i].target, m[j].target) == INFINITY))
+                break;
+        if (j == kept) m[kept++] = m[i];
+    }
+    return kept;
+}
+
 /* Ranking, voting and combining into c (the scratch pool holds every temporary). */
 static ravac_status ravac__match_run(const ravac_shape *source, const ravac_shape *target,
                                      const ravac_match_options *o, const ravac__match_config *cfg,
@@ -4205,6 +4225,7 @@ static ravac_status ravac__match_run(const ravac_shape *source, const ravac_shap
     if (!(cfg->flags & (RAVAC_INTRINSIC_ONLY | RAVAC_ABLATE_VOTING)))
         status = ravac__resolve_flips(S, T, gamma, cfg->flip_tolerance, matches, count, scratch);
     if (status != RAVAC_OK) return status;
+    count = ravac__reachability_filter(S, T, matches, count);
     c->pairs = RAVAC__ALLOC(&c->pool, ravac_pair, count ? count : 1);
     if (!c->pairs) return RAVAC_ERROR_OUT_OF_MEMORY;
     for (i = 0; i < count; ++i) {
