@@ -390,6 +390,8 @@ typedef struct ravac_match_stats {
     size_t dense_triplets;     /* extremity triplets resampled for the dense map (7) */
     size_t dense_pairs;        /* pairs of the dense map */
     size_t mapped_vertices;    /* source vertices (the caller's) with a target in the vertex map */
+    size_t peak_bytes;         /* the most bytes the match held at once (its temporaries at
+                                  their peak plus the result; the shapes not counted) */
 } ravac_match_stats;
 
 /* The result of one match. Immutable; keeps the allocator of the options it was made with. */
@@ -435,6 +437,29 @@ RAVAC_API const uint32_t *ravac_correspondence_vertex_map(const ravac_correspond
 /* Copies the figures of the match into *stats. */
 RAVAC_API ravac_status ravac_correspondence_stats(const ravac_correspondence *c,
                                                   ravac_match_stats *stats);
+
+/* ---- memory budget ------------------------------------------------------------------------ */
+
+/* Bytes a shape holds (all its allocations, headers included); 0 for NULL. */
+RAVAC_API size_t ravac_shape_memory(const ravac_shape *shape);
+
+/* Estimated peak bytes of ravac_shape_create on a mesh of these counts that ends up with
+   extremity_count extremities (unknown before: 16 is typical for a body, 32 a lot), with or
+   without a parallel_for. An upper estimate calibrated on meshes of 3K to 60K vertices:
+     V = vertex_count, T = triangle_count, N = extremity_count:
+     bytes = 420 V + 48 T + 4 N V (+ 8 x 8 V with parallel_for)                       */
+RAVAC_API size_t ravac_estimate_shape_memory(size_t vertex_count, size_t triangle_count,
+                                             size_t extremity_count, int parallel);
+
+/* Estimated peak bytes of ravac_match(source, target, options) on top of the two shapes
+   (ravac_match_stats.peak_bytes measures it): with S = the parallel tasks (8 with a
+   parallel_for, else 1), V = both welded vertex counts added, N = the smaller extremity
+   count (at most 12),
+     bytes = 3.8 MiB x S + 64 V x S + (150 + 60 N) V + 24 x 3 x max_generators
+   (the last term smaller when few extremities bound the generators). An upper estimate,
+   within 1.5 times the measured peak on pairs of 3.4K to 60K vertices (bench-memory). */
+RAVAC_API size_t ravac_estimate_match_memory(const ravac_shape *source, const ravac_shape *target,
+                                             const ravac_match_options *options);
 
 
 #ifdef __cplusplus
@@ -502,6 +527,7 @@ static int ravac__mul(size_t a, size_t b, size_t *out)
 typedef union ravac__block {
     struct {
         union ravac__block *prev, *next;
+        size_t bytes;       /* of the whole allocation, this header included */
     } links;
     long double align_ld;
     double align_d;
@@ -511,6 +537,7 @@ typedef union ravac__block {
 typedef struct ravac__pool {
     ravac_allocator allocator;
     ravac__block *first;
+    size_t bytes, peak;     /* held now, and the most held at once */
 } ravac__pool;
 
 static void *ravac__raw_alloc(const ravac_allocator *a, size_t size)
@@ -530,6 +557,7 @@ static void ravac__pool_init(ravac__pool *pool, const ravac_allocator *allocator
 {
     pool->allocator = *allocator;
     pool->first = NULL;
+    pool->bytes = pool->peak = 0;
 }
 
 /* count * size bytes (16-aligned, uninitialised), or NULL on overflow or failure. */
@@ -540,6 +568,9 @@ static void *ravac__alloc(ravac__pool *pool, size_t count, size_t size)
     if (!ravac__mul(count, size, &bytes) || bytes > (size_t)-1 - sizeof(ravac__block)) return NULL;
     b = (ravac__block *)ravac__raw_alloc(&pool->allocator, bytes + sizeof(ravac__block));
     if (!b) return NULL;
+    b->links.bytes = bytes + sizeof(ravac__block);
+    pool->bytes += b->links.bytes;
+    if (pool->bytes > pool->peak) pool->peak = pool->bytes;
     b->links.prev = NULL;
     b->links.next = pool->first;
     if (pool->first) pool->first->links.prev = b;
@@ -552,6 +583,7 @@ static void ravac__free(ravac__pool *pool, void *p)
     ravac__block *b;
     if (!p) return;
     b = (ravac__block *)p - 1;
+    pool->bytes -= b->links.bytes;
     if (b->links.prev) b->links.prev->links.next = b->links.next;
     else pool->first = b->links.next;
     if (b->links.next) b->links.next->links.prev = b->links.prev;
@@ -567,6 +599,7 @@ static void ravac__pool_release(ravac__pool *pool)
         b = next;
     }
     pool->first = NULL;
+    pool->bytes = 0;
 }
 
 /* Frees an object that holds its own pool (allocated raw with the pool's allocator). */
@@ -4258,6 +4291,7 @@ RAVAC_API ravac_status ravac_match(const ravac_shape *source, const ravac_shape 
     ravac__pool_init(&c->pool, &o.hooks.allocator);
     ravac__pool_init(&scratch, &o.hooks.allocator);
     status = ravac__match_run(source, target, &o, &cfg, c, &scratch);
+    c->stats.peak_bytes = scratch.peak + c->pool.bytes + sizeof *c;
     ravac__pool_release(&scratch);
     if (status != RAVAC_OK) {
         ravac_correspondence_destroy(c);
@@ -4295,6 +4329,46 @@ RAVAC_API const ravac_pair *ravac_correspondence_dense(const ravac_correspondenc
 RAVAC_API const uint32_t *ravac_correspondence_vertex_map(const ravac_correspondence *c)
 {
     return c ? c->vertex_map : NULL;
+}
+
+RAVAC_API size_t ravac_shape_memory(const ravac_shape *shape)
+{
+    return shape ? shape->pool.bytes + sizeof *shape : 0;
+}
+
+RAVAC_API size_t ravac_estimate_shape_memory(size_t vertex_count, size_t triangle_count,
+                                             size_t extremity_count, int parallel)
+{
+    double v = (double)vertex_count, bytes = 420.0 * v + 48.0 * (double)triangle_count +
+                                             4.0 * (double)extremity_count * v;
+    if (parallel) bytes += 64.0 * v;
+    return bytes >= (double)((size_t)-1) ? (size_t)-1 : (size_t)bytes;
+}
+
+RAVAC_API size_t ravac_estimate_match_memory(const ravac_shape *source, const ravac_shape *target,
+                                             const ravac_match_options *options)
+{
+    double v, slots, keys, bytes;
+    size_t n, cap;
+    if (!source || !target) return 0;
+    v = (double)source->mesh.vertex_count + (double)target->mesh.vertex_count;
+    slots = options && options->hooks.parallel_for ? (double)RAVAC__MU_TASKS : 1.0;
+    n = source->extremity_count < target->extremity_count ? source->extremity_count : target->extremity_count;
+    if (n > RAVAC__MAX_MATCH) n = RAVAC__MAX_MATCH;
+    cap = options && options->max_generators ? options->max_generators : RAVAC_DEFAULT_MAX_GENERATORS;
+    keys = (double)cap * 3.0; /* three tuple sizes */
+    if (n < 12) { /* fewer generators than the cap: C(n, k)^2 k! bounds them */
+        double bound = 0.0, c = 1.0;
+        size_t k;
+        for (k = 1; k <= 5 && k <= n; ++k) {
+            c = c * (double)(n - k + 1) / (double)k;
+            if (k >= 3) bound += c * c * (k == 3 ? 6.0 : k == 4 ? 24.0 : 120.0);
+        }
+        if (bound < keys) keys = bound;
+    }
+    bytes = 3.8 * 1048576.0 * slots + 64.0 * v * slots +
+            (150.0 + 60.0 * (double)(n < RAVAC__DENSE_PAIRS ? n : RAVAC__DENSE_PAIRS)) * v + 24.0 * keys;
+    return bytes >= (double)((size_t)-1) ? (size_t)-1 : (size_t)bytes;
 }
 
 RAVAC_API ravac_status ravac_correspondence_stats(const ravac_correspondence *c,

@@ -379,3 +379,38 @@ TEST_CASE("match: ablations run and keep the output contract")
         if (flags == RAVAC_ABLATE_RANKING) CHECK(st.qualified_pairs == st.source_extremities * st.target_extremities);
     }
 }
+
+TEST_CASE("memory: what shapes hold, the match's peak, and the estimates")
+{
+    KnownPair k(3, 5);
+    CountingAllocator a;
+    ravac_shape_options so;
+    std::memset(&so, 0, sizeof so);
+    so.hooks.allocator = a.get();
+    ShapeHolder s;
+    s.shape = create_shape(k.source, &so);
+    REQUIRE(s.shape);
+    /* exact: everything the shape keeps went through the allocator */
+    CHECK(ravac_shape_memory(s.shape) == a.bytes);
+    CHECK(ravac_shape_memory(nullptr) == 0);
+    size_t estimate = ravac_estimate_shape_memory(k.source.vertex_count(), k.source.triangle_count(),
+                                                  ravac_shape_extremity_count(s.shape), 0);
+    CHECK(a.peak_bytes <= estimate);
+    CHECK(a.peak_bytes * 3 >= estimate); /* an estimate, not a blanket bound */
+    CountingAllocator m;
+    ravac_match_options mo;
+    std::memset(&mo, 0, sizeof mo);
+    mo.hooks.allocator = m.get();
+    CorrespondenceHolder c;
+    REQUIRE(ravac_match(s.shape, k.t.shape, &mo, &c.c) == RAVAC_OK);
+    ravac_match_stats st;
+    REQUIRE(ravac_correspondence_stats(c.c, &st) == RAVAC_OK);
+    CHECK(st.peak_bytes >= m.peak_bytes);       /* the scratch peak plus the whole result */
+    CHECK(st.peak_bytes <= m.peak_bytes + m.bytes);
+    size_t match_estimate = ravac_estimate_match_memory(s.shape, k.t.shape, &mo);
+    CHECK(st.peak_bytes <= match_estimate);
+    CHECK(ravac_estimate_match_memory(nullptr, k.t.shape, &mo) == 0);
+    /* a parallel_for needs more (one set of buffers per task) */
+    mo.hooks.parallel_for = thread_parallel_for;
+    CHECK(ravac_estimate_match_memory(s.shape, k.t.shape, &mo) > match_estimate);
+}
