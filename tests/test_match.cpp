@@ -414,3 +414,108 @@ TEST_CASE("memory: what shapes hold, the match's peak, and the estimates")
     mo.hooks.parallel_for = thread_parallel_for;
     CHECK(ravac_estimate_match_memory(s.shape, k.t.shape, &mo) > match_estimate);
 }
+
+/* The triangles of m grown breadth first from vertex start until `limit` vertices are used,
+   renumbered compactly: a cut-out patch of a real mesh. */
+static TestMesh patch_of(const TestMesh &m, uint32_t start, size_t limit)
+{
+    std::vector<std::vector<uint32_t>> by_vertex(m.vertex_count());
+    for (uint32_t t = 0; t < m.triangle_count(); ++t)
+        for (int k = 0; k < 3; ++k) by_vertex[m.indices[3 * t + k]].push_back(t);
+    std::vector<char> seen_v(m.vertex_count(), 0), seen_t(m.triangle_count(), 0);
+    std::vector<uint32_t> queue{start}, triangles;
+    seen_v[start] = 1;
+    size_t used = 1;
+    for (size_t head = 0; head < queue.size() && used < limit; ++head)
+        for (uint32_t t : by_vertex[queue[head]]) {
+            if (seen_t[t]) continue;
+            seen_t[t] = 1;
+            triangles.push_back(t);
+            for (int k = 0; k < 3; ++k) {
+                uint32_t v = m.indices[3 * t + k];
+                if (!seen_v[v]) seen_v[v] = 1, ++used, queue.push_back(v);
+            }
+        }
+    std::vector<uint32_t> index(m.vertex_count(), RAVAC_NO_MATCH);
+    TestMesh out;
+    for (uint32_t t : triangles)
+        for (int k = 0; k < 3; ++k) {
+            uint32_t v = m.indices[3 * t + k];
+            if (index[v] == RAVAC_NO_MATCH) {
+                index[v] = (uint32_t)out.vertex_count();
+                out.positions.insert(out.positions.end(), &m.positions[3 * v], &m.positions[3 * v] + 3);
+            }
+            out.indices.push_back(index[v]);
+        }
+    return out;
+}
+
+TEST_CASE("match: allocation failure at every allocation of a whole match on a small real pair")
+{
+    TestMesh a, b;
+    if (corpus_dir().empty() || !load_obj("meshes/tosca-lowres/horse0.obj", a) ||
+        !load_obj("meshes/tosca-lowres/horse5.obj", b)) {
+        report_skip("allocation failure through a match of corpus patches");
+        return;
+    }
+    /* two 150-vertex patches of the horses, so that a match is short: every allocation
+       (about 250) is failed once, the whole pipeline each time */
+    TestMesh pa = patch_of(a, 0, 150), pb = patch_of(b, 0, 150);
+    ravac_shape_options so;
+    std::memset(&so, 0, sizeof so);
+    so.sampling_scale = 8.0f;
+    ShapeHolder sa, sb;
+    sa.shape = create_shape(pa, &so);
+    sb.shape = create_shape(pb, &so);
+    REQUIRE(sa.shape);
+    REQUIRE(sb.shape);
+    REQUIRE(ravac_shape_extremity_count(sa.shape) >= 3);
+    REQUIRE(ravac_shape_extremity_count(sb.shape) >= 3);
+    check_every_allocation_failure(
+        [&](ravac_allocator allocator) {
+            ravac_match_options o;
+            std::memset(&o, 0, sizeof o);
+            o.hooks.allocator = allocator;
+            ravac_correspondence *c = nullptr;
+            ravac_status st = ravac_match(sa.shape, sb.shape, &o, &c);
+            bool has = c != nullptr;
+            if (st == RAVAC_OK) {
+                CHECK(ravac_correspondence_dense_count(c) > 0);
+                CHECK(ravac_correspondence_vertex_map(c) != nullptr);
+                ravac_correspondence_destroy(c);
+            }
+            return RunResult{st, has};
+        },
+        100);
+}
+
+TEST_CASE("match: cancellation at every progress call of a match on a small real pair")
+{
+    TestMesh a, b;
+    if (corpus_dir().empty() || !load_obj("meshes/tosca-lowres/horse0.obj", a) ||
+        !load_obj("meshes/tosca-lowres/horse5.obj", b)) {
+        report_skip("cancellation through a match of corpus patches");
+        return;
+    }
+    TestMesh pa = patch_of(a, 0, 300), pb = patch_of(b, 0, 300);
+    ravac_shape_options so;
+    std::memset(&so, 0, sizeof so);
+    so.sampling_scale = 5.0f;
+    ShapeHolder sa, sb;
+    sa.shape = create_shape(pa, &so);
+    sb.shape = create_shape(pb, &so);
+    REQUIRE(sa.shape);
+    REQUIRE(sb.shape);
+    check_every_cancellation(
+        [&](const ravac_hooks &hooks) {
+            ravac_match_options o;
+            std::memset(&o, 0, sizeof o);
+            o.hooks = hooks;
+            ravac_correspondence *c = nullptr;
+            ravac_status st = ravac_match(sa.shape, sb.shape, &o, &c);
+            bool has = c != nullptr;
+            if (st == RAVAC_OK) ravac_correspondence_destroy(c);
+            return RunResult{st, has};
+        },
+        20);
+}
