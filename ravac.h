@@ -116,6 +116,9 @@ extern "C" {
 /* The largest meshes ravac accepts: 2^24 vertices, 2^25 triangles. */
 #define RAVAC_MAX_VERTICES  16777216u
 #define RAVAC_MAX_TRIANGLES 33554432u
+/* The largest coordinate magnitude accepted, so that every length, area and sum of them
+   stays finite in single precision (the fuzzer found 1e38 breaking the diameter). */
+#define RAVAC_MAX_COORDINATE 1e12f
 
 /* The version of the compiled implementation, as RAVAC_VERSION: an FFI caller can check it
    against the header it read. */
@@ -221,8 +224,9 @@ typedef struct ravac_shape ravac_shape;
      INVALID_ARGUMENT  mesh, out_shape, positions or indices NULL; stride in 1..11; more than
                        RAVAC_MAX_VERTICES / RAVAC_MAX_TRIANGLES; an option out of range;
                        allocate without deallocate
-     INVALID_MESH      an index >= vertex_count; a NaN or infinite coordinate; no triangle
-                       with three distinct positions and non-zero area
+     INVALID_MESH      an index >= vertex_count; a NaN or infinite coordinate, or one of
+                       magnitude above RAVAC_MAX_COORDINATE; no triangle with three distinct
+                       positions and non-zero area
      OUT_OF_MEMORY, CANCELLED
    Accepted and handled: degenerate and duplicate triangles (ignored for area, kept as
    edges), isolated vertices (unreachable: distance INFINITY), non-manifold edges, several
@@ -741,7 +745,8 @@ static ravac_status ravac__weld(ravac__mesh *m, const ravac_mesh_desc *desc, siz
         int k;
         memcpy(p, base + (size_t)i * stride, sizeof p);
         for (k = 0; k < 3; ++k) {
-            if (!ravac__finite(p[k])) return RAVAC_ERROR_INVALID_MESH;
+            if (!ravac__finite(p[k]) || p[k] > RAVAC_MAX_COORDINATE || p[k] < -RAVAC_MAX_COORDINATE)
+                return RAVAC_ERROR_INVALID_MESH;
             if (p[k] == 0.0f) p[k] = 0.0f; /* -0 -> +0 */
             memcpy(&keys[i].bits[k], &p[k], sizeof(float));
         }
@@ -1052,8 +1057,8 @@ static ravac_status ravac__component_seeds(ravac__mesh *m, ravac__pool *pool,
         for (k = 0; k < 3; ++k)
             centre[k] = (float)(sum[4 * c + 3] > 0.0 ? sum[4 * c + k] / sum[4 * c + 3] : 0.0);
         d = ravac__distance3(centre, m->positions + 3 * (size_t)v);
-        if (d > far[c]) {
-            far[c] = d;
+        if (d > far[c] || seed[c] == RAVAC_NO_MATCH) { /* a NaN distance still gives a seed */
+            far[c] = d > far[c] ? d : far[c];
             seed[c] = v;
         }
     }

@@ -313,3 +313,29 @@ TEST_CASE("progress reports stages and cancellation returns CANCELLED with nothi
         },
         2);
 }
+
+TEST_CASE("shape: coordinates beyond RAVAC_MAX_COORDINATE are INVALID_MESH (fuzzer finding)")
+{
+    /* 1e38 and -1e38 on one axis made areas and the centroid non-finite, and the diameter
+       sweep then started from no vertex at all (tests/fuzz/regressions/huge-coordinates) */
+    TestMesh m = make_sphere(2, 7);
+    for (size_t i = 0; i < m.positions.size(); ++i) m.positions[i] *= 300.0f;
+    TestMesh huge = m;
+    huge.positions[3 * 5 + 1] = -1.27e38f;
+    huge.positions[3 * 9 + 1] = 7.1e37f;
+    ravac_mesh_desc d = huge.desc();
+    ravac_shape *s = nullptr;
+    CHECK(ravac_shape_create(&d, nullptr, &s) == RAVAC_ERROR_INVALID_MESH);
+    CHECK(s == nullptr);
+    huge.positions[3 * 5 + 1] = -2.0f * RAVAC_MAX_COORDINATE;
+    huge.positions[3 * 9 + 1] = 0.0f;
+    d = huge.desc();
+    CHECK(ravac_shape_create(&d, nullptr, &s) == RAVAC_ERROR_INVALID_MESH);
+    /* large but allowed: a shape, with a finite diameter */
+    for (size_t i = 0; i < m.positions.size(); ++i) m.positions[i] *= 1e9f / 300.0f;
+    d = m.desc();
+    REQUIRE(ravac_shape_create(&d, nullptr, &s) == RAVAC_OK);
+    CHECK(std::isfinite(ravac_shape_diameter(s)));
+    CHECK(ravac_shape_diameter(s) > 1e9f);
+    ravac_shape_destroy(s);
+}
