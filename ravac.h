@@ -2517,7 +2517,10 @@ static ravac_status ravac__generators_grow(const ravac__side *S, const ravac__si
 
 /* G(3..max_tuple). Without pruning (ablation v.2 and v.4) the threshold admits every
    pair. When a level would exceed max_generators, it is rebuilt with a threshold 0.7
-   times smaller, so that the most consistent generators are the ones kept. */
+   times smaller, so that the most consistent generators are the ones kept; after
+   RAVAC__MAX_REBUILDS rebuilds (many exactly equal tuples, such as congruent copies: the
+   fuzzer found tau shrinking to 1e-155) the level keeps the first max_generators found. */
+#define RAVAC__MAX_REBUILDS 12
 static ravac_status ravac__generators(const ravac__side *S, const ravac__side *T,
                                       const ravac__match_config *cfg, ravac__ranking *r,
                                       ravac__pool *pool)
@@ -2527,14 +2530,15 @@ static ravac_status ravac__generators(const ravac__side *S, const ravac__side *T
     int top = cfg->flags & RAVAC_ABLATE_RANKING ? 3 : cfg->max_tuple;
     for (k = 3; k <= top; ++k) {
         double tau = unpruned ? 2.0 : cfg->generator_threshold;
-        for (;;) {
+        int rebuilds;
+        for (rebuilds = 0;; ++rebuilds) {
             int full = 0;
             ravac_status status =
                 k == 3 ? ravac__generators3(S, T, tau, cfg->max_generators, &r->generators[3], &full, pool)
                        : ravac__generators_grow(S, T, &r->generators[k - 1], tau, cfg->max_generators,
                                                 &r->generators[k], &full, pool);
             if (status != RAVAC_OK) return status;
-            if (!full) break;
+            if (!full || rebuilds == RAVAC__MAX_REBUILDS) break;
             ravac__keyset_free(&r->generators[k], pool);
             tau *= 0.7;
         }

@@ -105,7 +105,8 @@ class _Stats(ctypes.Structure):
         (name, _c_size) for name in (
             "qualified_pairs", "maps_voted", "maps_discarded", "maps_mirrored",
             "combining_rounds", "dense_source_samples", "dense_target_samples",
-            "dense_triplets", "dense_pairs", "mapped_vertices")]
+            "dense_triplets", "dense_pairs", "mapped_vertices", "peak_bytes")]
+# (every field of ravac_match_stats, in order: the C call writes the whole struct)
 
 
 def _declare(name, restype, *argtypes):

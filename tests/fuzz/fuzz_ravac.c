@@ -129,6 +129,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         mo.generator_threshold = (float)(tweak[1] % 64) / 100.0f; /* 0 = default */
         mo.max_tuple = tweak[2] % 7;                              /* 0, 1 and 6 are refused */
         mo.vote_scale = (float)(tweak[3] % 16) / 20.0f;
+        /* bounded work per input: a cut-out with 30 boundary tips would otherwise vote
+           with 65536 generators (minutes under the sanitizers) */
+        mo.max_generators = 64u + (size_t)(tweak[1] & 0xC0u) * 4u;
         if (ravac_match(sa, sb, &mo, &c) == RAVAC_OK) {
             const uint32_t *map = ravac_correspondence_vertex_map(c);
             check_pairs(ravac_correspondence_extremities(c), ravac_correspondence_extremity_count(c),

@@ -17,7 +17,7 @@ fi
 echo "fuzz: $regressions regression inputs replayed"
 python3 "$root/tests/fuzz/make_seeds.py" "$build/fuzz-seeds" "${RAVAC_DATA:-$root/../shared/data}"
 status=0
-"$bin" -max_total_time="$seconds" -timeout=60 -rss_limit_mb=2048 -max_len=65536 \
+"$bin" -max_total_time="$seconds" -timeout=120 -rss_limit_mb=2048 -max_len=65536 \
     -print_final_stats=1 -artifact_prefix="$build/fuzz-crashes/" \
     "$build/fuzz-corpus" "$build/fuzz-seeds" >"$build/fuzz.log" 2>&1 || status=$?
 runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$build/fuzz.log")
