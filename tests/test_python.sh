@@ -20,6 +20,26 @@ if ! cmp -s "$tmp/py.tsv" "$tmp/c.tsv"; then
 fi
 if [ "$rows" -lt 3 ]; then echo "FAIL: $rows extremity pairs"; exit 1; fi
 echo "ok: match.py prints the same $(($(wc -l <"$tmp/py.tsv") - 1)) rows as ravac-match ($rows extremity pairs)"
+# the binding's structs must have the C layout: sizes from the compiler and from ctypes
+cat >"$tmp/sizes.c" <<'C'
+#include <stdio.h>
+#include "ravac.h"
+int main(void)
+{
+    printf("%zu %zu %zu %zu %zu %zu %zu\n", sizeof(ravac_mesh_desc), sizeof(ravac_hooks),
+           sizeof(ravac_shape_options), sizeof(ravac_match_options), sizeof(ravac_pair),
+           sizeof(ravac_extremity), sizeof(ravac_match_stats));
+    return 0;
+}
+C
+${CC:-cc} -std=c99 -I"$root" "$tmp/sizes.c" -o "$tmp/sizes"
+c_sizes=$("$tmp/sizes")
+py_sizes=$(python3 -c "import sys, ctypes; sys.path.insert(0, '$root/examples/python'); import ravac as r
+print(*(ctypes.sizeof(t) for t in (r._MeshDesc, r._Hooks, r._ShapeOptions, r._MatchOptions, r.Pair, r.Extremity, r._Stats)))")
+if [ "$c_sizes" != "$py_sizes" ]; then
+    echo "FAIL: struct sizes differ: C $c_sizes, ctypes $py_sizes"; exit 1
+fi
+echo "ok: the 7 structs of the binding have the C sizes ($c_sizes)"
 python3 - "$root/examples/python" "$a" "$b" <<'PY'
 import sys
 sys.path.insert(0, sys.argv[1])
