@@ -16,7 +16,7 @@ TEST_SRC = tests/test_main.cpp tests/test_util.cpp tests/test_shape.cpp \
 TEST_HDR = tests/test_util.h examples/mesh_io.h
 
 PROGRAMS = $(B)/ravac-match $(B)/ravac-tests $(B)/minimal $(B)/ravac-bench $(B)/bench-geodesic \
-           $(B)/bench-assign $(B)/bench-memory $(B)/ravac-make-pair $(B)/libravac.so
+           $(B)/bench-assign $(B)/bench-memory $(B)/bench-hpp $(B)/ravac-make-pair $(B)/libravac.so
 
 .PHONY: all test demo sanitize check-compile clean shared check-symbols install fuzz tsan
 PREFIX  ?= /usr/local
@@ -99,6 +99,9 @@ $(B)/bench-geodesic: examples/bench_geodesic.cpp $(B)/ravac.o
 
 $(B)/bench-assign: examples/bench_assign.cpp $(B)/ravac.o
 	$(CXX) -std=c++17 $(WARN) $(CXXFLAGS) -I. examples/bench_assign.cpp $(B)/ravac.o -o $@
+
+$(B)/bench-hpp: examples/bench_hpp.cpp examples/mesh_io.h ravac.hpp $(B)/ravac.o
+	$(CXX) -std=c++17 $(WARN) $(CXXFLAGS) -I. -Iexamples examples/bench_hpp.cpp $(B)/ravac.o -lpthread -o $@
 
 $(B)/bench-memory: examples/bench_memory.cpp examples/mesh_io.h $(B)/ravac.o
 	$(CXX) -std=c++17 $(WARN) $(CXXFLAGS) -I. -Iexamples examples/bench_memory.cpp $(B)/ravac.o -lpthread -o $@
