@@ -3,6 +3,7 @@
 # then builds tests/consumer against the installed package twice and runs it:
 #   (a) CMake: find_package(ravac) with CMAKE_PREFIX_PATH=<prefix>, ravac::ravac_shared
 #   (b) pkg-config --cflags --libs ravac, compiled with cc
+# and again (c) against the tree of `make install PREFIX=...`.
 # Run from anywhere: sh tests/check_install.sh. Needs cmake, cc, pkg-config. Exit 0 = pass.
 set -eu
 
@@ -69,5 +70,22 @@ echo "pkg-config --modversion ravac: $(pkg-config --modversion ravac)"
 run "$CC" -std=c99 -Wall -Wextra -Wpedantic -Werror "$root/tests/consumer/main.c" $flags \
     -o "$tmp/consumer-pkgconfig"
 run "$tmp/consumer-pkgconfig"
+
+echo "== (c) make install PREFIX=...: the same two consumers against that tree"
+mprefix=$tmp/make-prefix
+quiet make-install.log make -C "$root" --no-print-directory install PREFIX="$mprefix"
+(cd "$mprefix" && find . -type f -o -type l | sort | sed 's|^\./|  installed: |')
+LD_LIBRARY_PATH="$mprefix/lib:$LD_LIBRARY_PATH"
+quiet make-consumer-configure.log cmake -S "$root/tests/consumer" -B "$tmp/make-consumer-cmake" \
+    -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$mprefix"
+quiet make-consumer-build.log cmake --build "$tmp/make-consumer-cmake"
+run "$tmp/make-consumer-cmake/ravac-consumer"
+PKG_CONFIG_PATH="$mprefix/lib/pkgconfig"
+flags=$(pkg-config --cflags --libs ravac)
+echo "pkg-config --cflags --libs ravac: $flags"
+# shellcheck disable=SC2086 # the flags are words
+run "$CC" -std=c99 -Wall -Wextra -Wpedantic -Werror "$root/tests/consumer/main.c" $flags \
+    -o "$tmp/make-consumer-pkgconfig"
+run "$tmp/make-consumer-pkgconfig"
 
 echo "== install check passed"
