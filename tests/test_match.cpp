@@ -450,27 +450,35 @@ static TestMesh patch_of(const TestMesh &m, uint32_t start, size_t limit)
     return out;
 }
 
-TEST_CASE("match: allocation failure at every allocation of a whole match on a small real pair")
+/* Shapes of `limit`-vertex patches of the corpus horses horse0 and horse5 (sampling scale
+   h), or false (and a skip line) without the corpus. */
+static bool horse_patches(size_t limit, float h, ShapeHolder &sa, ShapeHolder &sb, const char *what)
 {
     TestMesh a, b;
     if (corpus_dir().empty() || !load_obj("meshes/tosca-lowres/horse0.obj", a) ||
         !load_obj("meshes/tosca-lowres/horse5.obj", b)) {
-        report_skip("allocation failure through a match of corpus patches");
-        return;
+        report_skip(what);
+        return false;
     }
-    /* two 150-vertex patches of the horses, so that a match is short: every allocation
-       (about 250) is failed once, the whole pipeline each time */
-    TestMesh pa = patch_of(a, 0, 150), pb = patch_of(b, 0, 150);
+    TestMesh pa = patch_of(a, 0, limit), pb = patch_of(b, 0, limit);
     ravac_shape_options so;
     std::memset(&so, 0, sizeof so);
-    so.sampling_scale = 8.0f;
-    ShapeHolder sa, sb;
+    so.sampling_scale = h;
     sa.shape = create_shape(pa, &so);
     sb.shape = create_shape(pb, &so);
     REQUIRE(sa.shape);
     REQUIRE(sb.shape);
     REQUIRE(ravac_shape_extremity_count(sa.shape) >= 3);
     REQUIRE(ravac_shape_extremity_count(sb.shape) >= 3);
+    return true;
+}
+
+TEST_CASE("match: allocation failure at every allocation of a whole match on a small real pair")
+{
+    /* two 150-vertex patches of the horses, so that a match is short: every allocation
+       (about 250) is failed once, the whole pipeline each time */
+    ShapeHolder sa, sb;
+    if (!horse_patches(150, 8.0f, sa, sb, "allocation failure through a match of corpus patches")) return;
     check_every_allocation_failure(
         [&](ravac_allocator allocator) {
             ravac_match_options o;
@@ -491,21 +499,8 @@ TEST_CASE("match: allocation failure at every allocation of a whole match on a s
 
 TEST_CASE("match: cancellation at every progress call of a match on a small real pair")
 {
-    TestMesh a, b;
-    if (corpus_dir().empty() || !load_obj("meshes/tosca-lowres/horse0.obj", a) ||
-        !load_obj("meshes/tosca-lowres/horse5.obj", b)) {
-        report_skip("cancellation through a match of corpus patches");
-        return;
-    }
-    TestMesh pa = patch_of(a, 0, 300), pb = patch_of(b, 0, 300);
-    ravac_shape_options so;
-    std::memset(&so, 0, sizeof so);
-    so.sampling_scale = 5.0f;
     ShapeHolder sa, sb;
-    sa.shape = create_shape(pa, &so);
-    sb.shape = create_shape(pb, &so);
-    REQUIRE(sa.shape);
-    REQUIRE(sb.shape);
+    if (!horse_patches(300, 5.0f, sa, sb, "cancellation through a match of corpus patches")) return;
     check_every_cancellation(
         [&](const ravac_hooks &hooks) {
             ravac_match_options o;

@@ -243,17 +243,17 @@ class Correspondence:
             _corr_destroy(self._handle)
             self._handle = None
 
+    def _pairs(self, count, pairs):
+        n, p = count(self._handle), pairs(self._handle)
+        return [Pair(p[i].source, p[i].target, p[i].confidence) for i in range(n)]
+
     def extremities(self):
         """The one-to-one partial map between extremities, most confident first."""
-        n = _extremity_count(self._handle)
-        p = _extremities(self._handle)
-        return [Pair(p[i].source, p[i].target, p[i].confidence) for i in range(n)]
+        return self._pairs(_extremity_count, _extremities)
 
     def dense(self):
         """The dense map of section 7 (empty with NO_DENSE)."""
-        n = _dense_count(self._handle)
-        p = _dense(self._handle)
-        return [Pair(p[i].source, p[i].target, p[i].confidence) for i in range(n)]
+        return self._pairs(_dense_count, _dense)
 
     def vertex_map(self):
         """Per source vertex its target vertex, or None (no counterpart); None with
