@@ -2,7 +2,8 @@
 # run.sh BUILD SECONDS: a bounded fuzzing run of BUILD/fuzz-ravac. Replays every committed
 # regression input (tests/fuzz/regressions/), writes the seed corpus (tests/fuzz/make_seeds.py,
 # into BUILD/fuzz-seeds), then fuzzes for SECONDS with the corpus kept in BUILD/fuzz-corpus
-# (it grows across runs). Crash inputs land in BUILD/fuzz-crashes. Exit 1 on any crash.
+# (it grows across runs). Crash inputs land in BUILD/fuzz-crashes (with the inputs slower than
+# 10 s, which are kept but do not fail the run). Exit 1 on any crash, leak, OOM or timeout.
 set -eu
 build=${1:?usage: sh tests/fuzz/run.sh BUILD SECONDS}
 seconds=${2:-120}
@@ -21,8 +22,10 @@ status=0
     -print_final_stats=1 -artifact_prefix="$build/fuzz-crashes/" \
     "$build/fuzz-corpus" "$build/fuzz-seeds" >"$build/fuzz.log" 2>&1 || status=$?
 runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$build/fuzz.log")
-crashes=$(ls "$build/fuzz-crashes" | wc -l)
-echo "fuzz: ${runs:-?} runs in $seconds s, corpus $(ls "$build/fuzz-corpus" | wc -l) inputs, $crashes crash inputs"
+# crash-, leak-, oom- and timeout- files are findings; slow-unit- files (over 10 s) are not
+crashes=$(ls "$build/fuzz-crashes" | grep -cE '^(crash|leak|oom|timeout)-' || true)
+slow=$(ls "$build/fuzz-crashes" | grep -c '^slow-unit-' || true)
+echo "fuzz: ${runs:-?} runs in $seconds s, corpus $(ls "$build/fuzz-corpus" | wc -l) inputs, $crashes crash inputs ($slow slow inputs kept)"
 if [ "$status" -ne 0 ] || [ "$crashes" -ne 0 ]; then
     grep -E "ERROR|SUMMARY|Test unit written" "$build/fuzz.log" | head -n 20
     exit 1
