@@ -2520,7 +2520,9 @@ static ravac_status ravac__generators_grow(const ravac__side *S, const ravac__si
    times smaller, so that the most consistent generators are the ones kept; after
    RAVAC__MAX_REBUILDS rebuilds (many exactly equal tuples, such as congruent copies: the
    fuzzer found tau shrinking to 1e-155) the level keeps the first max_generators found. */
+#ifndef RAVAC__MAX_REBUILDS
 #define RAVAC__MAX_REBUILDS 12
+#endif
 static ravac_status ravac__generators(const ravac__side *S, const ravac__side *T,
                                       const ravac__match_config *cfg, ravac__ranking *r,
                                       ravac__pool *pool)

@@ -149,3 +149,26 @@ TEST_CASE("degenerate: every triangle duplicated and flipped gives the clean res
     CHECK(same_pairs(clean.dense, twice.dense));
     CHECK(clean.map == twice.map);
 }
+
+TEST_CASE("degenerate: many congruent components keep the ranking bounded (fuzzer finding)")
+{
+    /* copies of one small body: every triplet of extremities has exact twins, so no
+       generator threshold separates them; the level must stop shrinking it (it reached
+       1e-155 before RAVAC__MAX_REBUILDS, and then 0 with an empty level) and keep max_generators */
+    TestMesh one = make_hedgehog(2, 4, nullptr, 51), many = one;
+    for (int copy = 1; copy < 10; ++copy) append_mesh(many, one, 4.0f * (float)copy);
+    ShapeHolder s;
+    s.shape = create_shape(many);
+    REQUIRE(s.shape);
+    REQUIRE(ravac_shape_extremity_count(s.shape) >= 30);
+    ravac_match_options o;
+    std::memset(&o, 0, sizeof o);
+    o.max_generators = 16; /* fewer than the exact ties (56 here) */
+    ravac_correspondence *c = nullptr;
+    REQUIRE(ravac_match(s.shape, s.shape, &o, &c) == RAVAC_OK);
+    ravac_match_stats st;
+    REQUIRE(ravac_correspondence_stats(c, &st) == RAVAC_OK);
+    CHECK(st.generators[3] == 16); /* full: the first 16 kept, not an ever smaller threshold */
+    CHECK(ravac_correspondence_extremity_count(c) >= 3);
+    ravac_correspondence_destroy(c);
+}
