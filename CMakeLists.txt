@@ -157,6 +157,12 @@ if(RAVAC_BUILD_TESTS)
     C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
   target_compile_options(ravac-minimal PRIVATE ${RAVAC_WARNINGS})
   add_test(NAME minimal-example COMMAND ravac-minimal)
+
+  # The shared library exports the public API and nothing else (make test runs it too).
+  if(RAVAC_BUILD_SHARED)
+    add_test(NAME check-symbols COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/tests/check_symbols.sh"
+      "$<TARGET_FILE:ravac_shared>")
+  endif()
 endif()
 
 # --- install ----------------------------------------------------------------------------
