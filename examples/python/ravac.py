@@ -169,6 +169,19 @@ def _progress_hook(progress):
     return _progress_fn(lambda f, stage, user: 1 if progress(f, stage.decode()) else 0)
 
 
+def _options(struct, what, options, progress):
+    """A ravac_*_options struct from keyword options, and its progress callback (to keep
+    alive during the call)."""
+    o = struct()
+    for key, value in options.items():
+        if not hasattr(o, key) or key == "hooks":
+            raise TypeError("unknown %s option %r" % (what, key))
+        setattr(o, key, value)
+    keep = _progress_hook(progress)
+    o.hooks.progress = keep
+    return o, keep
+
+
 class Shape:
     """ravac_shape: a mesh analysed once (extremities, geodesic graph), matched many times.
 
@@ -183,13 +196,7 @@ class Shape:
         pos = (ctypes.c_float * len(positions))(*positions)
         idx = (ctypes.c_uint32 * len(indices))(*indices)
         desc = _MeshDesc(pos, len(positions) // 3, 0, idx, len(indices) // 3)
-        o = _ShapeOptions()
-        for key, value in options.items():
-            if not hasattr(o, key) or key == "hooks":
-                raise TypeError("unknown shape option %r" % key)
-            setattr(o, key, value)
-        keep = _progress_hook(progress)
-        o.hooks.progress = keep
+        o, keep = _options(_ShapeOptions, "shape", options, progress)
         handle = _P()
         _check(_shape_create(ctypes.byref(desc), ctypes.byref(o), ctypes.byref(handle)),
                "ravac_shape_create")
@@ -273,13 +280,7 @@ class Correspondence:
 def match(source, target, progress=None, **options):
     """Matches two Shapes (ravac_match). Keyword options are the fields of
     ravac_match_options (flags: NO_DENSE, NO_FULL_MAP, ABLATE_* ...)."""
-    o = _MatchOptions()
-    for key, value in options.items():
-        if not hasattr(o, key) or key == "hooks":
-            raise TypeError("unknown match option %r" % key)
-        setattr(o, key, value)
-    keep = _progress_hook(progress)
-    o.hooks.progress = keep
+    o, keep = _options(_MatchOptions, "match", options, progress)
     handle = _P()
     _check(_match(source._handle, target._handle, ctypes.byref(o), ctypes.byref(handle)),
            "ravac_match")
