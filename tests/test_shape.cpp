@@ -267,17 +267,25 @@ TEST_CASE("components: distances across components are infinite")
     for (float x : d) CHECK(std::isfinite(x));
 }
 
+/* One creation of mesh with the given hooks, the shape destroyed again. */
+static RunResult create_once(const TestMesh &mesh, const ravac_hooks &hooks)
+{
+    ravac_shape_options o;
+    std::memset(&o, 0, sizeof o);
+    o.hooks = hooks;
+    ravac_status st;
+    ravac_shape *t = create_shape(mesh, &o, &st);
+    ravac_shape_destroy(t);
+    return RunResult{st, t != nullptr};
+}
+
 static void fail_every_allocation(const TestMesh &mesh)
 {
     check_every_allocation_failure(
         [&](ravac_allocator allocator) {
-            ravac_shape_options o;
-            std::memset(&o, 0, sizeof o);
-            o.hooks.allocator = allocator;
-            ravac_status st;
-            ravac_shape *t = create_shape(mesh, &o, &st);
-            ravac_shape_destroy(t);
-            return RunResult{st, t != nullptr};
+            ravac_hooks hooks{};
+            hooks.allocator = allocator;
+            return create_once(mesh, hooks);
         },
         6);
 }
@@ -301,17 +309,7 @@ TEST_CASE("allocation failure at every allocation of a shape creation (corpus me
 TEST_CASE("progress reports stages and cancellation returns CANCELLED with nothing leaked")
 {
     TestMesh m = make_sphere(3, 8);
-    check_every_cancellation(
-        [&](const ravac_hooks &hooks) {
-            ravac_shape_options o;
-            std::memset(&o, 0, sizeof o);
-            o.hooks = hooks;
-            ravac_status st;
-            ravac_shape *t = create_shape(m, &o, &st);
-            ravac_shape_destroy(t);
-            return RunResult{st, t != nullptr};
-        },
-        2);
+    check_every_cancellation([&](const ravac_hooks &hooks) { return create_once(m, hooks); }, 2);
 }
 
 TEST_CASE("shape: coordinates beyond RAVAC_MAX_COORDINATE are INVALID_MESH (fuzzer finding)")
