@@ -332,6 +332,13 @@ RAVAC_API ravac_status ravac_geodesic_errors(const ravac_shape *target, const ra
 #define RAVAC_DENSE_MEAN     0x80u /* blend a dense sample's candidates as the paper does (the
                                       target vertex nearest their mean position) instead of
                                       taking their medoid */
+#define RAVAC_HANDEDNESS     0x100u /* not in the paper: the dense matching of the voting also
+                                      compares the surface's handedness (the turn from one
+                                      extremity's distance gradient to the next about the
+                                      outward normal), so that a map onto the mirror image of
+                                      a region costs more. Needs consistently wound triangles.
+                                      Helps shapes whose fine parts are not mirror-symmetric
+                                      (hands with thumbs); hurts where they are (see README) */
 
 #define RAVAC_DEFAULT_GENERATOR_THRESHOLD 0.15f
 #define RAVAC_DEFAULT_MAX_TUPLE 5
@@ -695,6 +702,49 @@ static double ravac__triangle_area(const float *a, const float *b, const float *
     n[1] = u[2] * v[0] - u[0] * v[2];
     n[2] = u[0] * v[1] - u[1] * v[0];
     return 0.5 * sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+}
+
+/* Area-weighted vertex normals (unit, or zero where undefined), each component turned
+   outward: its signed volume about its centroid is made positive, so that a mesh wound
+   clockwise throughout gets the same normals as one wound counterclockwise. work holds
+   5 doubles per component. */
+static void ravac__vertex_normals(const ravac__mesh *m, float *normal, double *work)
+{
+    uint32_t t, v;
+    int k, l;
+    memset(normal, 0, (size_t)m->vertex_count * 3 * sizeof *normal);
+    memset(work, 0, (size_t)m->component_count * 5 * sizeof *work);
+    for (v = 0; v < m->vertex_count; ++v) { /* centroids: sum of positions, count */
+        double *w = work + 5 * (size_t)m->component[v];
+        for (k = 0; k < 3; ++k) w[k] += m->positions[3 * (size_t)v + k];
+        w[3] += 1.0;
+    }
+    for (t = 0; t < m->triangle_count; ++t) {
+        const uint32_t *tri = m->triangles + 3 * (size_t)t;
+        const float *a = m->positions + 3 * (size_t)tri[0], *b = m->positions + 3 * (size_t)tri[1],
+                    *c = m->positions + 3 * (size_t)tri[2];
+        double u[3], w[3], n[3], *o = work + 5 * (size_t)m->component[tri[0]];
+        for (k = 0; k < 3; ++k) {
+            u[k] = (double)b[k] - a[k];
+            w[k] = (double)c[k] - a[k];
+        }
+        n[0] = u[1] * w[2] - u[2] * w[1];
+        n[1] = u[2] * w[0] - u[0] * w[2];
+        n[2] = u[0] * w[1] - u[1] * w[0];
+        for (k = 0; k < 3; ++k) o[4] += ((double)a[k] - o[k] / o[3]) * n[k]; /* 6 x volume */
+        for (l = 0; l < 3; ++l)
+            for (k = 0; k < 3; ++k) normal[3 * (size_t)tri[l] + k] += (float)n[k];
+    }
+    for (v = 0; v < m->vertex_count; ++v) {
+        float *n = normal + 3 * (size_t)v;
+        double len = sqrt((double)n[0] * n[0] + (double)n[1] * n[1] + (double)n[2] * n[2]), f;
+        if (!(len > 0.0) || len == INFINITY) {
+            n[0] = n[1] = n[2] = 0.0f;
+            continue;
+        }
+        f = (work[5 * (size_t)m->component[v] + 4] < 0.0 ? -1.0 : 1.0) / len;
+        for (k = 0; k < 3; ++k) n[k] = (float)(n[k] * f);
+    }
 }
 
 /* Checks the description and options-independent limits; fills the resolved stride. */
@@ -2269,6 +2319,7 @@ typedef struct ravac__side {
     int is_max[RAVAC__MAX_MATCH];
     const float *field[RAVAC__MAX_MATCH];        /* g(extremity, welded vertex) */
     double g[RAVAC__MAX_MATCH * RAVAC__MAX_MATCH];
+    float *normal;                               /* with RAVAC_HANDEDNESS, else NULL */
 } ravac__side;
 
 static void ravac__side_init(ravac__side *side, const ravac_shape *s)
@@ -2278,6 +2329,7 @@ static void ravac__side_init(ravac__side *side, const ravac_shape *s)
     size_t v = s->mesh.vertex_count;
     side->shape = s;
     side->n = n;
+    side->normal = NULL;
     for (i = 0; i < n; ++i) {
         side->vertex[i] = s->extremity_welded[i];
         side->is_max[i] = s->extremities[i].is_maximum;
@@ -2865,6 +2917,65 @@ static void ravac__source_region_task(size_t task, void *context)
     }
 }
 
+/* RAVAC_HANDEDNESS: at vertex v, the summed sines of the turns from the tangent gradient
+   of field f[l] to that of f[l + 1] (cyclically) about the outward normal. The gradients
+   are least-squares fits over the mesh edges at v. The value keeps its sign under any
+   bending and changes it under a reflection; 0 where undefined. */
+static double ravac__handedness(const ravac__side *side, uint32_t v, const float *const *f)
+{
+    const ravac__mesh *m = &side->shape->mesh;
+    const ravac__graph *g = &m->graph;
+    const float *n = side->normal + 3 * (size_t)v, *p = m->positions + 3 * (size_t)v;
+    double u[3], w[3], r[3][2], grad[3][2], xx = 0.0, xy = 0.0, yy = 0.0, det, len, out = 0.0;
+    uint32_t j;
+    int l;
+    if (fabs(n[0]) < 0.9f) { /* a tangent basis (u, w) with u x w = n */
+        u[0] = 0.0, u[1] = -n[2], u[2] = n[1];
+    } else {
+        u[0] = n[2], u[1] = 0.0, u[2] = -n[0];
+    }
+    len = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+    if (!(len > 0.0)) return 0.0;
+    for (l = 0; l < 3; ++l) u[l] /= len;
+    w[0] = n[1] * u[2] - n[2] * u[1];
+    w[1] = n[2] * u[0] - n[0] * u[2];
+    w[2] = n[0] * u[1] - n[1] * u[0];
+    memset(r, 0, sizeof r);
+    for (l = 0; l < 3; ++l)
+        if (f[l][v] == INFINITY) return 0.0;
+    for (j = g->offsets[v]; j < g->edge_end[v]; ++j) {
+        const float *q = m->positions + 3 * (size_t)g->targets[j];
+        double d[3], x, y;
+        for (l = 0; l < 3; ++l) d[l] = (double)q[l] - p[l];
+        x = d[0] * u[0] + d[1] * u[1] + d[2] * u[2];
+        y = d[0] * w[0] + d[1] * w[1] + d[2] * w[2];
+        xx += x * x, xy += x * y, yy += y * y;
+        for (l = 0; l < 3; ++l) {
+            double dv = (double)f[l][g->targets[j]] - f[l][v];
+            if (f[l][g->targets[j]] == INFINITY) return 0.0;
+            r[l][0] += x * dv, r[l][1] += y * dv;
+        }
+    }
+    det = xx * yy - xy * xy;
+    if (!(fabs(det) > 0.0)) return 0.0;
+    for (l = 0; l < 3; ++l) {
+        grad[l][0] = (yy * r[l][0] - xy * r[l][1]) / det;
+        grad[l][1] = (xx * r[l][1] - xy * r[l][0]) / det;
+    }
+    for (l = 0; l < 3; ++l) {
+        const double *a = grad[l], *b = grad[(l + 1) % 3];
+        double la = sqrt(a[0] * a[0] + a[1] * a[1]), lb = sqrt(b[0] * b[0] + b[1] * b[1]);
+        if (la > 0.0 && lb > 0.0) out += (a[0] * b[1] - a[1] * b[0]) / (la * lb);
+    }
+    return out;
+}
+
+/* The weight of the handedness term: a cost of RAVAC__HANDEDNESS_WEIGHT g_lmax for the
+   largest difference (6). Measured on 7 suites at 0.05 and 0.15 (see the README). */
+#ifndef RAVAC__HANDEDNESS_WEIGHT
+#define RAVAC__HANDEDNESS_WEIGHT 0.05
+#endif
+
 /* The dense matching of one map and its three votes (sections 5.3, 5.4). The cost of a
    pair of samples is the distortion over the map's three pairs, target distances scaled
    by kappa; the three extremity pairs are forced. Votes are exp(-distortion of the pair
@@ -2895,6 +3006,14 @@ static void ravac__vote_map(ravac__voting *V, size_t task, const ravac__source_r
             for (l = 0; l < 3; ++l) d += fabs(fs[l][R->samples[p]] - kappa * ft[l][ts[q]]);
             c[(size_t)p * nt + q] = (float)(d / 3.0);
         }
+    if (V->S->normal && V->T->normal) { /* RAVAC_HANDEDNESS */
+        double *hs = V->xyz[task], *ht = hs + RAVAC__MAX_DENSE;
+        double weight = RAVAC__HANDEDNESS_WEIGHT * R->g_lmax / 6.0;
+        for (p = 0; p < ns; ++p) hs[p] = ravac__handedness(V->S, R->samples[p], fs);
+        for (q = 0; q < nt; ++q) ht[q] = ravac__handedness(V->T, ts[q], ft);
+        for (p = 0; p < ns; ++p)
+            for (q = 0; q < nt; ++q) c[(size_t)p * nt + q] += (float)(weight * fabs(hs[p] - ht[q]));
+    }
     cost.data = c;
     cost.rows = ns;
     cost.cols = nt;
@@ -4238,6 +4357,17 @@ static ravac_status ravac__match_run(const ravac_shape *source, const ravac_shap
     ravac__side_init(S, source);
     ravac__side_init(T, target);
     if (S->n < 3 || T->n < 3) return RAVAC_ERROR_TOO_FEW_EXTREMITIES;
+    if (cfg->flags & RAVAC_HANDEDNESS) {
+        int q;
+        for (q = 0; q < 2; ++q) {
+            const ravac__mesh *m = &S[q].shape->mesh;
+            double *work = RAVAC__ALLOC(scratch, double, 5 * (size_t)m->component_count);
+            S[q].normal = RAVAC__ALLOC(scratch, float, 3 * (size_t)m->vertex_count);
+            if (!work || !S[q].normal) return RAVAC_ERROR_OUT_OF_MEMORY;
+            ravac__vertex_normals(m, S[q].normal, work);
+            ravac__free(scratch, work);
+        }
+    }
     memset(rank, 0, sizeof *rank);
     c->stats.source_extremities = S->n;
     c->stats.target_extremities = T->n;
@@ -4379,6 +4509,7 @@ RAVAC_API size_t ravac_estimate_match_memory(const ravac_shape *source, const ra
     }
     bytes = 3.8 * 1048576.0 * slots + 64.0 * v * slots +
             (150.0 + 60.0 * (double)(n < RAVAC__DENSE_PAIRS ? n : RAVAC__DENSE_PAIRS)) * v + 24.0 * keys;
+    if (options && (options->flags & RAVAC_HANDEDNESS)) bytes += 12.0 * v; /* the normals */
     return bytes >= (double)((size_t)-1) ? (size_t)-1 : (size_t)bytes;
 }
 

@@ -40,7 +40,7 @@ static const char kUsage[] =
     "usage: " PROG " SOURCE TARGET [--out PAIRS.tsv] [--vertex-map MAP.txt] [--ply PREFIX]\n"
     "                   [--png FILE]\n"
     "                   [--source-scale H] [--target-scale H] [--ablate voting|pruning|ranking]\n"
-    "                   [--threads N] [--quiet] [--help]\n"
+    "                   [--handedness] [--threads N] [--quiet] [--help]\n"
     "  SOURCE, TARGET    meshes (.obj, .off, .ply); output indices follow their vertex order\n"
     "  --out FILE        write the pairs TSV to FILE (default: stdout; '-' is stdout)\n"
     "  --vertex-map FILE write the full vertex map: per source vertex its target or -1\n"
@@ -52,6 +52,8 @@ static const char kUsage[] =
     "  --target-scale H  sampling scale h of the target (default 0 = library default)\n"
     "  --ablate WHAT     switch off a stage: voting, pruning or ranking (repeatable)\n"
     "  --threads N       worker threads (default 1); the result does not depend on N\n"
+    "  --handedness      tell left from right by the surface's handedness\n"
+    "                    (RAVAC_HANDEDNESS; see the README)\n"
     "  --quiet           no progress line, no summary\n"
     "  --help            this text\n";
 
@@ -188,6 +190,7 @@ static int parse_option(int argc, char **argv, int *i, cli_args *a)
         if (eq) return bad_usage("option takes no value", argv[*i]);
         if (strcmp(name, "help") == 0) return PARSE_HELP;
         if (strcmp(name, "quiet") == 0) a->quiet = 1;
+        else if (strcmp(name, "handedness") == 0) a->flags |= RAVAC_HANDEDNESS;
         else return bad_usage("unknown option", argv[*i]);
         return PARSE_OK;
     }

@@ -121,6 +121,10 @@ corpus_checks() {
     if [ "$rc" -ne 0 ]; then fail "--ablate voting" "exit status $rc ($(first_err))"
     else check_tsv "--ablate voting" "$tmp/out"
     fi
+    run "$horses/horse0.obj" "$horses/horse5.obj" --handedness --quiet
+    if [ "$rc" -ne 0 ]; then fail "--handedness" "exit status $rc ($(first_err))"
+    else check_tsv "--handedness" "$tmp/out"
+    fi
 }
 
 # make_files: small meshes for the error cases.

@@ -361,7 +361,7 @@ TEST_CASE("match: ablations run and keep the output contract")
     KnownPair k(3, 5); /* 642 vertices, 5 spikes: many runs */
     for (unsigned flags : {RAVAC_ABLATE_VOTING, RAVAC_ABLATE_PRUNING,
                            RAVAC_ABLATE_VOTING | RAVAC_ABLATE_PRUNING, RAVAC_ABLATE_RANKING,
-                           RAVAC_VOTE_SUM, RAVAC_INTRINSIC_ONLY}) {
+                           RAVAC_VOTE_SUM, RAVAC_INTRINSIC_ONLY, RAVAC_HANDEDNESS}) {
         ravac_match_options o;
         std::memset(&o, 0, sizeof o);
         o.flags = flags;
@@ -513,4 +513,43 @@ TEST_CASE("match: cancellation at every progress call of a match on a small real
             return RunResult{st, has};
         },
         20);
+}
+
+/* RAVAC_HANDEDNESS on a real pair where the default picks mirror twins: FAUST tr_reg_000 ->
+   tr_reg_007 (one template, so the truth is the identity). Measured: extremity D_grd 0.074
+   by default, 0.003 with the flag. The same holds with every triangle wound the other way
+   (the normals are turned outward per component). */
+TEST_CASE("match: RAVAC_HANDEDNESS tells left from right on a real pair")
+{
+    TestMesh a, b;
+    if (corpus_dir().empty() || !load_obj("meshes/faust/tr_reg_000.obj", a) ||
+        !load_obj("meshes/faust/tr_reg_007.obj", b)) {
+        report_skip("RAVAC_HANDEDNESS on FAUST");
+        return;
+    }
+    for (int reversed = 0; reversed < 2; ++reversed) {
+        CAPTURE(reversed);
+        if (reversed)
+            for (TestMesh *m : {&a, &b})
+                for (size_t t = 0; t < m->triangle_count(); ++t) std::swap(m->indices[3 * t + 1], m->indices[3 * t + 2]);
+        ShapeHolder s, t;
+        s.shape = create_shape(a);
+        t.shape = create_shape(b);
+        REQUIRE(s.shape);
+        REQUIRE(t.shape);
+        ravac_match_options o;
+        std::memset(&o, 0, sizeof o);
+        o.flags = RAVAC_HANDEDNESS | RAVAC_NO_DENSE;
+        CorrespondenceHolder c;
+        REQUIRE(ravac_match(s.shape, t.shape, &o, &c.c) == RAVAC_OK);
+        std::vector<uint32_t> truth(a.vertex_count());
+        for (uint32_t v = 0; v < truth.size(); ++v) truth[v] = v;
+        size_t n = ravac_correspondence_extremity_count(c.c), used = 0;
+        double error = 1.0;
+        REQUIRE(ravac_geodesic_error(t.shape, ravac_correspondence_extremities(c.c), n, truth.data(),
+                                     &error, &used) == RAVAC_OK);
+        CHECK(n >= 8);
+        CHECK(used == n);
+        CHECK(error < 0.02);
+    }
 }
