@@ -185,7 +185,7 @@ typedef enum ravac_geodesic_graph {
 #define RAVAC_DEFAULT_SAMPLING_SCALE 20.0f
 #define RAVAC_DEFAULT_SMOOTHING_ITERATIONS 3
 #define RAVAC_DEFAULT_BASE_VERTEX_COUNT 128
-#define RAVAC_DEFAULT_EXTREMUM_RADIUS 0.04f
+#define RAVAC_DEFAULT_EXTREMUM_RADIUS 0.01f /* measured against 0.005-0.04: see the README */
 
 /* Which local minima of mu (points near a centre) become extremities. */
 typedef enum ravac_minima {

@@ -83,10 +83,12 @@ const char *const kUsage =
     "  --ablate WHAT    voting (Table 4 v.1), pruning (v.2), v3 (both) or ranking (v.4);\n"
     "                   repeatable\n"
     "  --vote-scale S   ravac_match_options.vote_scale (0 = default)\n"
+    "  --max-maps N     ravac_match_options.max_maps_per_triplet (0 = default)\n"
     "  --flip-tolerance F  ravac_match_options.flip_tolerance (0 = default)\n"
     "  --flags N        extra ravac_match_options.flags bits (e.g. 32 = RAVAC_VOTE_SUM)\n"
     "  --minima N       ravac_shape_options.minima (1 all, 2 central, 3 none; 0 = default)\n"
     "  --extremum-radius R  ravac_shape_options.extremum_radius (0 = default, <0 = 1-ring)\n"
+    "  --base-vertices N    ravac_shape_options.base_vertex_count (0 = default)\n"
     "  --tolerance T    repeatability and landmark-truth radius, fraction of the diameter\n"
     "                   (default 0.05)\n"
     "  --quiet          no progress line\n";
@@ -277,8 +279,10 @@ struct Options {
     bool match = true;         // run ravac_match
     unsigned match_flags = 0;  // ravac_match_options.flags (--ablate, --vote-sum)
     float vote_scale = 0;      // ravac_match_options.vote_scale
+    int max_maps = 0;          // ravac_match_options.max_maps_per_triplet
     float flip_tolerance = 0;  // ravac_match_options.flip_tolerance
     float extremum_radius = 0; // ravac_shape_options.extremum_radius
+    int base_vertices = 0;     // ravac_shape_options.base_vertex_count
     double tolerance = 0.05;
     std::string command_line;
 };
@@ -350,6 +354,12 @@ bool parse_value(const std::string &flag, const char *value, Options &o, std::st
     } else if (flag == "--extremum-radius") {
         ok = parse_real(value, -1, 0.5, x);
         o.extremum_radius = (float)x;
+    } else if (flag == "--max-maps") {
+        ok = parse_real(value, 0, 1e9, x);
+        o.max_maps = (int)x;
+    } else if (flag == "--base-vertices") {
+        ok = parse_real(value, 0, 100000, x);
+        o.base_vertices = (int)x;
     } else if (flag == "--tolerance") {
         ok = parse_real(value, 1e-6, 1, x);
         o.tolerance = x;
@@ -364,7 +374,7 @@ bool parse_value(const std::string &flag, const char *value, Options &o, std::st
 bool is_value_flag(const std::string &a)
 {
     for (const char *f : {"--data", "--suite", "--report", "--tsv", "--limit", "--threads",
-                          "--scale", "--ablate", "--flags", "--vote-scale", "--flip-tolerance", "--minima", "--extremum-radius", "--tolerance"})
+                          "--scale", "--ablate", "--flags", "--vote-scale", "--flip-tolerance", "--minima", "--extremum-radius", "--base-vertices", "--max-maps", "--tolerance"})
         if (a == f) return true;
     return false;
 }
@@ -539,6 +549,7 @@ public:
         options_.sampling_scale = o.scale;
         options_.minima = o.minima;
         options_.extremum_radius = o.extremum_radius;
+        options_.base_vertex_count = o.base_vertices;
         if (o.threads > 1) options_.hooks.parallel_for = thread_parallel_for;
         options_.hooks.progress = on_progress;
         options_.hooks.user = hooks;
@@ -838,6 +849,7 @@ ravac_status match_figures(const PairInput &in, PairFigures &f)
     StageClock clock;
     mo.flags = in.options->match_flags;
     mo.vote_scale = in.options->vote_scale;
+    mo.max_maps_per_triplet = (size_t)in.options->max_maps;
     mo.flip_tolerance = in.options->flip_tolerance;
     mo.hooks.progress = on_match_progress;
     mo.hooks.user = &clock;

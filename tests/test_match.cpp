@@ -515,10 +515,11 @@ TEST_CASE("match: cancellation at every progress call of a match on a small real
         20);
 }
 
-/* RAVAC_HANDEDNESS on a real pair where the default picks mirror twins: FAUST tr_reg_000 ->
-   tr_reg_007 (one template, so the truth is the identity). Measured: extremity D_grd 0.074
-   by default, 0.003 with the flag. The same holds with every triangle wound the other way
-   (the normals are turned outward per component). */
+/* RAVAC_HANDEDNESS on a real pair where the matching picks mirror twins without it: FAUST
+   tr_reg_000 -> tr_reg_007 (one template, so the truth is the identity) sampled with
+   extremum_radius 0.04 (fewer, larger parts). Measured: extremity D_grd 0.074 without the
+   flag, 0.003 with it. The same holds with every triangle wound the other way (the normals
+   are turned outward per component). */
 TEST_CASE("match: RAVAC_HANDEDNESS tells left from right on a real pair")
 {
     TestMesh a, b;
@@ -532,9 +533,12 @@ TEST_CASE("match: RAVAC_HANDEDNESS tells left from right on a real pair")
         if (reversed)
             for (TestMesh *m : {&a, &b})
                 for (size_t t = 0; t < m->triangle_count(); ++t) std::swap(m->indices[3 * t + 1], m->indices[3 * t + 2]);
+        ravac_shape_options so;
+        std::memset(&so, 0, sizeof so);
+        so.extremum_radius = 0.04f;
         ShapeHolder s, t;
-        s.shape = create_shape(a);
-        t.shape = create_shape(b);
+        s.shape = create_shape(a, &so);
+        t.shape = create_shape(b, &so);
         REQUIRE(s.shape);
         REQUIRE(t.shape);
         ravac_match_options o;
@@ -552,4 +556,35 @@ TEST_CASE("match: RAVAC_HANDEDNESS tells left from right on a real pair")
         CHECK(used == n);
         CHECK(error < 0.02);
     }
+}
+
+/* The default sampling on a real pair whose left and right feet were swapped with the
+   former default extremum_radius 0.04: SCAPE mesh000 -> mesh001 (one template: the truth is
+   the identity). Measured: extremity D_grd 0.419 with 0.04, 0.010 with the default 0.01. */
+TEST_CASE("match: the default sampling keeps the feet apart on a real SCAPE pair")
+{
+    TestMesh a, b;
+    if (corpus_dir().empty() || !load_obj("meshes/scape/mesh000.obj", a) ||
+        !load_obj("meshes/scape/mesh001.obj", b)) {
+        report_skip("SCAPE mesh000 -> mesh001");
+        return;
+    }
+    ShapeHolder s, t;
+    s.shape = create_shape(a);
+    t.shape = create_shape(b);
+    REQUIRE(s.shape);
+    REQUIRE(t.shape);
+    ravac_match_options o;
+    std::memset(&o, 0, sizeof o);
+    o.flags = RAVAC_NO_DENSE;
+    CorrespondenceHolder c;
+    REQUIRE(ravac_match(s.shape, t.shape, &o, &c.c) == RAVAC_OK);
+    std::vector<uint32_t> truth(a.vertex_count());
+    for (uint32_t v = 0; v < truth.size(); ++v) truth[v] = v;
+    size_t n = ravac_correspondence_extremity_count(c.c), used = 0;
+    double error = 1.0;
+    REQUIRE(ravac_geodesic_error(t.shape, ravac_correspondence_extremities(c.c), n, truth.data(),
+                                 &error, &used) == RAVAC_OK);
+    CHECK(n >= 5);
+    CHECK(error < 0.05);
 }
