@@ -347,7 +347,7 @@ RAVAC_API ravac_status ravac_geodesic_errors(const ravac_shape *target, const ra
 #define RAVAC_DEFAULT_CONFIDENCE_JUMP 1.5f
 #define RAVAC_DEFAULT_OUTLIER_JUMP 3.0f
 #define RAVAC_DEFAULT_MAX_GENERATORS 65536u
-#define RAVAC_DEFAULT_MAX_MAPS_PER_TRIPLET 8u
+#define RAVAC_DEFAULT_MAX_MAPS_PER_TRIPLET 4u /* 8 costs twice the voting for the same accuracy */
 #define RAVAC_DEFAULT_VOTE_SCALE 0.1f
 #define RAVAC_DEFAULT_VOTE_PRIOR 5.0f
 #define RAVAC_DEFAULT_FLIP_TOLERANCE 0.15f

@@ -517,8 +517,8 @@ TEST_CASE("match: cancellation at every progress call of a match on a small real
 
 /* RAVAC_HANDEDNESS on a real pair where the matching picks mirror twins without it: FAUST
    tr_reg_000 -> tr_reg_007 (one template, so the truth is the identity) sampled with
-   extremum_radius 0.04 (fewer, larger parts). Measured: extremity D_grd 0.074 without the
-   flag, 0.003 with it. The same holds with every triangle wound the other way (the normals
+   extremum_radius 0.04 (fewer, larger parts) and 8 maps per source triplet. Measured:
+   extremity D_grd 0.074 without the flag, 0.003 with it. The same holds with every triangle wound the other way (the normals
    are turned outward per component). */
 TEST_CASE("match: RAVAC_HANDEDNESS tells left from right on a real pair")
 {
@@ -544,6 +544,7 @@ TEST_CASE("match: RAVAC_HANDEDNESS tells left from right on a real pair")
         ravac_match_options o;
         std::memset(&o, 0, sizeof o);
         o.flags = RAVAC_HANDEDNESS | RAVAC_NO_DENSE;
+        o.max_maps_per_triplet = 8; /* as measured (with 4: 0.124) */
         CorrespondenceHolder c;
         REQUIRE(ravac_match(s.shape, t.shape, &o, &c.c) == RAVAC_OK);
         std::vector<uint32_t> truth(a.vertex_count());
