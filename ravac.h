@@ -464,11 +464,12 @@ RAVAC_API size_t ravac_estimate_shape_memory(size_t vertex_count, size_t triangl
 
 /* Estimated peak bytes of ravac_match(source, target, options) on top of the two shapes
    (ravac_match_stats.peak_bytes measures it): with S = the parallel tasks (8 with a
-   parallel_for, else 1), V = both welded vertex counts added, N = the smaller extremity
-   count (at most 12),
+   parallel_for, else 1), V = both welded vertex counts added, N = the larger extremity
+   count (at most 32),
      bytes = 3.8 MiB x S + 64 V x S + (150 + 60 N) V + 24 x 3 x max_generators
    (the last term smaller when few extremities bound the generators). An upper estimate,
-   within 1.5 times the measured peak on pairs of 3.4K to 60K vertices (bench-memory). */
+   within 1.6 times the measured peak on 12 pairs of 3.4K to 78K vertices and 7 to 21
+   extremities, with and without a parallel_for (bench-memory). */
 RAVAC_API size_t ravac_estimate_match_memory(const ravac_shape *source, const ravac_shape *target,
                                              const ravac_match_options *options);
 
@@ -4494,7 +4495,7 @@ RAVAC_API size_t ravac_estimate_match_memory(const ravac_shape *source, const ra
     if (!source || !target) return 0;
     v = (double)source->mesh.vertex_count + (double)target->mesh.vertex_count;
     slots = options && options->hooks.parallel_for ? (double)RAVAC__MU_TASKS : 1.0;
-    n = source->extremity_count < target->extremity_count ? source->extremity_count : target->extremity_count;
+    n = source->extremity_count > target->extremity_count ? source->extremity_count : target->extremity_count;
     if (n > RAVAC__MAX_MATCH) n = RAVAC__MAX_MATCH;
     cap = options && options->max_generators ? options->max_generators : RAVAC_DEFAULT_MAX_GENERATORS;
     keys = (double)cap * 3.0; /* three tuple sizes */
@@ -4508,7 +4509,7 @@ RAVAC_API size_t ravac_estimate_match_memory(const ravac_shape *source, const ra
         if (bound < keys) keys = bound;
     }
     bytes = 3.8 * 1048576.0 * slots + 64.0 * v * slots +
-            (150.0 + 60.0 * (double)(n < RAVAC__DENSE_PAIRS ? n : RAVAC__DENSE_PAIRS)) * v + 24.0 * keys;
+            (150.0 + 60.0 * (double)n) * v + 24.0 * keys;
     if (options && (options->flags & RAVAC_HANDEDNESS)) bytes += 12.0 * v; /* the normals */
     return bytes >= (double)((size_t)-1) ? (size_t)-1 : (size_t)bytes;
 }

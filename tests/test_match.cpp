@@ -589,3 +589,29 @@ TEST_CASE("match: the default sampling keeps the feet apart on a real SCAPE pair
     CHECK(n >= 5);
     CHECK(error < 0.05);
 }
+
+/* The match estimate bounds the measured peak on a real pair with many extremities
+   (tosca-lowres centaur0 -> horse0: 16 and 10). With N the smaller count, as before, the
+   estimate was 13.6 MB against a peak of 15.5 MB. */
+TEST_CASE("memory: the match estimate bounds a real pair with many extremities")
+{
+    TestMesh a, b;
+    if (corpus_dir().empty() || !load_obj("meshes/tosca-lowres/centaur0.obj", a) ||
+        !load_obj("meshes/tosca-lowres/horse0.obj", b)) {
+        report_skip("memory estimate on centaur0 -> horse0");
+        return;
+    }
+    ShapeHolder s, t;
+    s.shape = create_shape(a);
+    t.shape = create_shape(b);
+    REQUIRE(s.shape);
+    REQUIRE(t.shape);
+    CHECK(ravac_shape_extremity_count(s.shape) > 12);
+    CorrespondenceHolder c;
+    REQUIRE(ravac_match(s.shape, t.shape, nullptr, &c.c) == RAVAC_OK);
+    ravac_match_stats st;
+    REQUIRE(ravac_correspondence_stats(c.c, &st) == RAVAC_OK);
+    size_t estimate = ravac_estimate_match_memory(s.shape, t.shape, nullptr);
+    CHECK(st.peak_bytes <= estimate);
+    CHECK((double)estimate <= 1.6 * (double)st.peak_bytes);
+}
