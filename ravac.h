@@ -691,9 +691,10 @@ static float ravac__distance3(const float *a, const float *b)
     return (float)sqrt(dx * dx + dy * dy + dz * dz);
 }
 
-static double ravac__triangle_area(const float *a, const float *b, const float *c)
+/* (b - a) x (c - a): twice the area, along the normal of the winding a, b, c. */
+static void ravac__triangle_cross(const float *a, const float *b, const float *c, double *n)
 {
-    double u[3], v[3], n[3];
+    double u[3], v[3];
     int k;
     for (k = 0; k < 3; ++k) {
         u[k] = (double)b[k] - a[k];
@@ -702,6 +703,12 @@ static double ravac__triangle_area(const float *a, const float *b, const float *
     n[0] = u[1] * v[2] - u[2] * v[1];
     n[1] = u[2] * v[0] - u[0] * v[2];
     n[2] = u[0] * v[1] - u[1] * v[0];
+}
+
+static double ravac__triangle_area(const float *a, const float *b, const float *c)
+{
+    double n[3];
+    ravac__triangle_cross(a, b, c, n);
     return 0.5 * sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
 }
 
@@ -722,16 +729,9 @@ static void ravac__vertex_normals(const ravac__mesh *m, float *normal, double *w
     }
     for (t = 0; t < m->triangle_count; ++t) {
         const uint32_t *tri = m->triangles + 3 * (size_t)t;
-        const float *a = m->positions + 3 * (size_t)tri[0], *b = m->positions + 3 * (size_t)tri[1],
-                    *c = m->positions + 3 * (size_t)tri[2];
-        double u[3], w[3], n[3], *o = work + 5 * (size_t)m->component[tri[0]];
-        for (k = 0; k < 3; ++k) {
-            u[k] = (double)b[k] - a[k];
-            w[k] = (double)c[k] - a[k];
-        }
-        n[0] = u[1] * w[2] - u[2] * w[1];
-        n[1] = u[2] * w[0] - u[0] * w[2];
-        n[2] = u[0] * w[1] - u[1] * w[0];
+        const float *a = m->positions + 3 * (size_t)tri[0];
+        double n[3], *o = work + 5 * (size_t)m->component[tri[0]];
+        ravac__triangle_cross(a, m->positions + 3 * (size_t)tri[1], m->positions + 3 * (size_t)tri[2], n);
         for (k = 0; k < 3; ++k) o[4] += ((double)a[k] - o[k] / o[3]) * n[k]; /* 6 x volume */
         for (l = 0; l < 3; ++l)
             for (k = 0; k < 3; ++k) normal[3 * (size_t)tri[l] + k] += (float)n[k];
