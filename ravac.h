@@ -467,7 +467,8 @@ RAVAC_API size_t ravac_estimate_shape_memory(size_t vertex_count, size_t triangl
    parallel_for, else 1), V = both welded vertex counts added, N = the larger extremity
    count (at most 32),
      bytes = 3.8 MiB x S + 64 V x S + (150 + 60 N) V + 24 x 3 x max_generators
-   (the last term smaller when few extremities bound the generators). An upper estimate,
+   (the last term smaller when few extremities bound the generators), plus with
+   RAVAC_HANDEDNESS 12 V + 3 KiB per source extremity triplet. An upper estimate,
    within 1.6 times the measured peak on 12 pairs of 3.4K to 78K vertices and 7 to 21
    extremities, with and without a parallel_for (bench-memory). */
 RAVAC_API size_t ravac_estimate_match_memory(const ravac_shape *source, const ravac_shape *target,
@@ -2837,11 +2838,71 @@ static uint32_t ravac__dense_samples(const ravac_shape *shape, ravac__sampling_w
     return count;
 }
 
+/* RAVAC_HANDEDNESS: at vertex v, the summed sines of the turns from the tangent gradient
+   of field f[l] to that of f[l + 1] (cyclically) about the outward normal. The gradients
+   are least-squares fits over the mesh edges at v. The value keeps its sign under any
+   bending and changes it under a reflection; 0 where undefined. */
+static double ravac__handedness(const ravac__side *side, uint32_t v, const float *const *f)
+{
+    const ravac__mesh *m = &side->shape->mesh;
+    const ravac__graph *g = &m->graph;
+    const float *n = side->normal + 3 * (size_t)v, *p = m->positions + 3 * (size_t)v;
+    double u[3], w[3], r[3][2], grad[3][2], xx = 0.0, xy = 0.0, yy = 0.0, det, len, out = 0.0;
+    uint32_t j;
+    int l;
+    if (fabs(n[0]) < 0.9f) { /* a tangent basis (u, w) with u x w = n */
+        u[0] = 0.0, u[1] = -n[2], u[2] = n[1];
+    } else {
+        u[0] = n[2], u[1] = 0.0, u[2] = -n[0];
+    }
+    len = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+    if (!(len > 0.0)) return 0.0;
+    for (l = 0; l < 3; ++l) u[l] /= len;
+    w[0] = n[1] * u[2] - n[2] * u[1];
+    w[1] = n[2] * u[0] - n[0] * u[2];
+    w[2] = n[0] * u[1] - n[1] * u[0];
+    memset(r, 0, sizeof r);
+    for (l = 0; l < 3; ++l)
+        if (f[l][v] == INFINITY) return 0.0;
+    for (j = g->offsets[v]; j < g->edge_end[v]; ++j) {
+        const float *q = m->positions + 3 * (size_t)g->targets[j];
+        double d[3], x, y;
+        for (l = 0; l < 3; ++l) d[l] = (double)q[l] - p[l];
+        x = d[0] * u[0] + d[1] * u[1] + d[2] * u[2];
+        y = d[0] * w[0] + d[1] * w[1] + d[2] * w[2];
+        xx += x * x, xy += x * y, yy += y * y;
+        for (l = 0; l < 3; ++l) {
+            double dv = (double)f[l][g->targets[j]] - f[l][v];
+            if (f[l][g->targets[j]] == INFINITY) return 0.0;
+            r[l][0] += x * dv, r[l][1] += y * dv;
+        }
+    }
+    det = xx * yy - xy * xy;
+    if (!(fabs(det) > 0.0)) return 0.0;
+    for (l = 0; l < 3; ++l) {
+        grad[l][0] = (yy * r[l][0] - xy * r[l][1]) / det;
+        grad[l][1] = (xx * r[l][1] - xy * r[l][0]) / det;
+    }
+    for (l = 0; l < 3; ++l) {
+        const double *a = grad[l], *b = grad[(l + 1) % 3];
+        double la = sqrt(a[0] * a[0] + a[1] * a[1]), lb = sqrt(b[0] * b[0] + b[1] * b[1]);
+        if (la > 0.0 && lb > 0.0) out += (a[0] * b[1] - a[1] * b[0]) / (la * lb);
+    }
+    return out;
+}
+
+/* The weight of the handedness term: a cost of RAVAC__HANDEDNESS_WEIGHT g_lmax for the
+   largest difference (6). Measured on 7 suites at 0.05 and 0.15 (see the README). */
+#ifndef RAVAC__HANDEDNESS_WEIGHT
+#define RAVAC__HANDEDNESS_WEIGHT 0.05
+#endif
+
 /* A source triplet's region, shared by every map that uses it. */
 typedef struct ravac__source_region {
     uint32_t mask;          /* the triplet */
     double area, g_lmax;
     uint32_t *samples, count;
+    double *handedness;     /* per sample, with RAVAC_HANDEDNESS (else NULL) */
 } ravac__source_region;
 
 /* A vote of one triplet map for its three pairs. */
@@ -2915,67 +2976,14 @@ static void ravac__source_region_task(size_t task, void *context)
         radius = (float)(V->cfg->dense_radius_factor * sqrt(R->area / 3.14159265358979323846));
         for (l = 0; l < 3; ++l) first[l] = V->S->vertex[m[l]];
         R->count = ravac__dense_samples(V->S->shape, w, first, 3, radius, R->samples);
-    }
-}
-
-/* RAVAC_HANDEDNESS: at vertex v, the summed sines of the turns from the tangent gradient
-   of field f[l] to that of f[l + 1] (cyclically) about the outward normal. The gradients
-   are least-squares fits over the mesh edges at v. The value keeps its sign under any
-   bending and changes it under a reflection; 0 where undefined. */
-static double ravac__handedness(const ravac__side *side, uint32_t v, const float *const *f)
-{
-    const ravac__mesh *m = &side->shape->mesh;
-    const ravac__graph *g = &m->graph;
-    const float *n = side->normal + 3 * (size_t)v, *p = m->positions + 3 * (size_t)v;
-    double u[3], w[3], r[3][2], grad[3][2], xx = 0.0, xy = 0.0, yy = 0.0, det, len, out = 0.0;
-    uint32_t j;
-    int l;
-    if (fabs(n[0]) < 0.9f) { /* a tangent basis (u, w) with u x w = n */
-        u[0] = 0.0, u[1] = -n[2], u[2] = n[1];
-    } else {
-        u[0] = n[2], u[1] = 0.0, u[2] = -n[0];
-    }
-    len = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
-    if (!(len > 0.0)) return 0.0;
-    for (l = 0; l < 3; ++l) u[l] /= len;
-    w[0] = n[1] * u[2] - n[2] * u[1];
-    w[1] = n[2] * u[0] - n[0] * u[2];
-    w[2] = n[0] * u[1] - n[1] * u[0];
-    memset(r, 0, sizeof r);
-    for (l = 0; l < 3; ++l)
-        if (f[l][v] == INFINITY) return 0.0;
-    for (j = g->offsets[v]; j < g->edge_end[v]; ++j) {
-        const float *q = m->positions + 3 * (size_t)g->targets[j];
-        double d[3], x, y;
-        for (l = 0; l < 3; ++l) d[l] = (double)q[l] - p[l];
-        x = d[0] * u[0] + d[1] * u[1] + d[2] * u[2];
-        y = d[0] * w[0] + d[1] * w[1] + d[2] * w[2];
-        xx += x * x, xy += x * y, yy += y * y;
-        for (l = 0; l < 3; ++l) {
-            double dv = (double)f[l][g->targets[j]] - f[l][v];
-            if (f[l][g->targets[j]] == INFINITY) return 0.0;
-            r[l][0] += x * dv, r[l][1] += y * dv;
+        if (R->handedness) { /* the map's source fields are the triplet's, in member order */
+            const float *fs[3];
+            uint32_t p;
+            for (l = 0; l < 3; ++l) fs[l] = V->S->field[m[l]];
+            for (p = 0; p < R->count; ++p) R->handedness[p] = ravac__handedness(V->S, R->samples[p], fs);
         }
     }
-    det = xx * yy - xy * xy;
-    if (!(fabs(det) > 0.0)) return 0.0;
-    for (l = 0; l < 3; ++l) {
-        grad[l][0] = (yy * r[l][0] - xy * r[l][1]) / det;
-        grad[l][1] = (xx * r[l][1] - xy * r[l][0]) / det;
-    }
-    for (l = 0; l < 3; ++l) {
-        const double *a = grad[l], *b = grad[(l + 1) % 3];
-        double la = sqrt(a[0] * a[0] + a[1] * a[1]), lb = sqrt(b[0] * b[0] + b[1] * b[1]);
-        if (la > 0.0 && lb > 0.0) out += (a[0] * b[1] - a[1] * b[0]) / (la * lb);
-    }
-    return out;
 }
-
-/* The weight of the handedness term: a cost of RAVAC__HANDEDNESS_WEIGHT g_lmax for the
-   largest difference (6). Measured on 7 suites at 0.05 and 0.15 (see the README). */
-#ifndef RAVAC__HANDEDNESS_WEIGHT
-#define RAVAC__HANDEDNESS_WEIGHT 0.05
-#endif
 
 /* The dense matching of one map and its three votes (sections 5.3, 5.4). The cost of a
    pair of samples is the distortion over the map's three pairs, target distances scaled
@@ -3007,10 +3015,9 @@ static void ravac__vote_map(ravac__voting *V, size_t task, const ravac__source_r
             for (l = 0; l < 3; ++l) d += fabs(fs[l][R->samples[p]] - kappa * ft[l][ts[q]]);
             c[(size_t)p * nt + q] = (float)(d / 3.0);
         }
-    if (V->S->normal && V->T->normal) { /* RAVAC_HANDEDNESS */
-        double *hs = V->xyz[task], *ht = hs + RAVAC__MAX_DENSE;
-        double weight = RAVAC__HANDEDNESS_WEIGHT * R->g_lmax / 6.0;
-        for (p = 0; p < ns; ++p) hs[p] = ravac__handedness(V->S, R->samples[p], fs);
+    if (R->handedness) { /* RAVAC_HANDEDNESS */
+        const double *hs = R->handedness;
+        double *ht = V->xyz[task], weight = RAVAC__HANDEDNESS_WEIGHT * R->g_lmax / 6.0;
         for (q = 0; q < nt; ++q) ht[q] = ravac__handedness(V->T, ts[q], ft);
         for (p = 0; p < ns; ++p)
             for (q = 0; q < nt; ++q) c[(size_t)p * nt + q] += (float)(weight * fabs(hs[p] - ht[q]));
@@ -3221,6 +3228,10 @@ static ravac_status ravac__voting_plan(ravac__voting *V, const ravac__keyset *G3
         V->regions[rank].mask = A;
         V->regions[rank].samples = RAVAC__ALLOC(pool, uint32_t, RAVAC__MAX_DENSE);
         if (!V->regions[rank].samples) return RAVAC_ERROR_OUT_OF_MEMORY;
+        if (V->S->normal && V->T->normal) {
+            V->regions[rank].handedness = RAVAC__ALLOC(pool, double, RAVAC__MAX_DENSE);
+            if (!V->regions[rank].handedness) return RAVAC_ERROR_OUT_OF_MEMORY;
+        }
         V->region_list[V->region_count++] = (uint32_t)rank;
     }
     for (i = 0; i < n; ++i) V->permutations[slot[maps[i].generator]] |= (unsigned char)(1u << maps[i].permutation);
@@ -4510,7 +4521,12 @@ RAVAC_API size_t ravac_estimate_match_memory(const ravac_shape *source, const ra
     }
     bytes = 3.8 * 1048576.0 * slots + 64.0 * v * slots +
             (150.0 + 60.0 * (double)n) * v + 24.0 * keys;
-    if (options && (options->flags & RAVAC_HANDEDNESS)) bytes += 12.0 * v; /* the normals */
+    if (options && (options->flags & RAVAC_HANDEDNESS)) { /* the normals, and per source triplet
+                                                              the handedness of its samples */
+        double ns = (double)(source->extremity_count < RAVAC__MAX_MATCH ? source->extremity_count
+                                                                         : RAVAC__MAX_MATCH);
+        bytes += 12.0 * v + 8.0 * RAVAC__MAX_DENSE * ns * (ns - 1.0) * (ns - 2.0) / 6.0;
+    }
     return bytes >= (double)((size_t)-1) ? (size_t)-1 : (size_t)bytes;
 }
 

@@ -607,11 +607,17 @@ TEST_CASE("memory: the match estimate bounds a real pair with many extremities")
     REQUIRE(s.shape);
     REQUIRE(t.shape);
     CHECK(ravac_shape_extremity_count(s.shape) > 12);
-    CorrespondenceHolder c;
-    REQUIRE(ravac_match(s.shape, t.shape, nullptr, &c.c) == RAVAC_OK);
-    ravac_match_stats st;
-    REQUIRE(ravac_correspondence_stats(c.c, &st) == RAVAC_OK);
-    size_t estimate = ravac_estimate_match_memory(s.shape, t.shape, nullptr);
-    CHECK(st.peak_bytes <= estimate);
-    CHECK((double)estimate <= 1.6 * (double)st.peak_bytes);
+    for (unsigned flags : {0u, RAVAC_HANDEDNESS}) {
+        CAPTURE(flags);
+        ravac_match_options o;
+        std::memset(&o, 0, sizeof o);
+        o.flags = flags;
+        CorrespondenceHolder c;
+        REQUIRE(ravac_match(s.shape, t.shape, &o, &c.c) == RAVAC_OK);
+        ravac_match_stats st;
+        REQUIRE(ravac_correspondence_stats(c.c, &st) == RAVAC_OK);
+        size_t estimate = ravac_estimate_match_memory(s.shape, t.shape, &o);
+        CHECK(st.peak_bytes <= estimate);
+        CHECK((double)estimate <= 1.6 * (double)st.peak_bytes);
+    }
 }
