@@ -515,11 +515,36 @@ TEST_CASE("match: cancellation at every progress call of a match on a small real
         20);
 }
 
+/* Extremity figures of a match of two meshes of one template (the truth is the identity). */
+struct TemplateMatch {
+    size_t pairs = 0, evaluated = 0;
+    double error = 1.0; /* extremity D_grd */
+};
+
+static TemplateMatch match_template_pair(const TestMesh &a, const TestMesh &b,
+                                         const ravac_shape_options *so, const ravac_match_options &o)
+{
+    TemplateMatch r;
+    ShapeHolder s, t;
+    s.shape = create_shape(a, so);
+    t.shape = create_shape(b, so);
+    REQUIRE(s.shape);
+    REQUIRE(t.shape);
+    CorrespondenceHolder c;
+    REQUIRE(ravac_match(s.shape, t.shape, &o, &c.c) == RAVAC_OK);
+    std::vector<uint32_t> truth(a.vertex_count());
+    for (uint32_t v = 0; v < truth.size(); ++v) truth[v] = v;
+    r.pairs = ravac_correspondence_extremity_count(c.c);
+    REQUIRE(ravac_geodesic_error(t.shape, ravac_correspondence_extremities(c.c), r.pairs, truth.data(),
+                                 &r.error, &r.evaluated) == RAVAC_OK);
+    return r;
+}
+
 /* RAVAC_HANDEDNESS on a real pair where the matching picks mirror twins without it: FAUST
    tr_reg_000 -> tr_reg_007 (one template, so the truth is the identity) sampled with
    extremum_radius 0.04 (fewer, larger parts) and 8 maps per source triplet. Measured:
-   extremity D_grd 0.074 without the flag, 0.003 with it. The same holds with every triangle wound the other way (the normals
-   are turned outward per component). */
+   extremity D_grd 0.074 without the flag, 0.003 with it. The same holds with every triangle
+   wound the other way (the normals are turned outward per component). */
 TEST_CASE("match: RAVAC_HANDEDNESS tells left from right on a real pair")
 {
     TestMesh a, b;
@@ -528,34 +553,22 @@ TEST_CASE("match: RAVAC_HANDEDNESS tells left from right on a real pair")
         report_skip("RAVAC_HANDEDNESS on FAUST");
         return;
     }
+    ravac_shape_options so;
+    std::memset(&so, 0, sizeof so);
+    so.extremum_radius = 0.04f;
+    ravac_match_options o;
+    std::memset(&o, 0, sizeof o);
+    o.flags = RAVAC_HANDEDNESS | RAVAC_NO_DENSE;
+    o.max_maps_per_triplet = 8; /* as measured (with 4: 0.124) */
     for (int reversed = 0; reversed < 2; ++reversed) {
         CAPTURE(reversed);
         if (reversed)
             for (TestMesh *m : {&a, &b})
                 for (size_t t = 0; t < m->triangle_count(); ++t) std::swap(m->indices[3 * t + 1], m->indices[3 * t + 2]);
-        ravac_shape_options so;
-        std::memset(&so, 0, sizeof so);
-        so.extremum_radius = 0.04f;
-        ShapeHolder s, t;
-        s.shape = create_shape(a, &so);
-        t.shape = create_shape(b, &so);
-        REQUIRE(s.shape);
-        REQUIRE(t.shape);
-        ravac_match_options o;
-        std::memset(&o, 0, sizeof o);
-        o.flags = RAVAC_HANDEDNESS | RAVAC_NO_DENSE;
-        o.max_maps_per_triplet = 8; /* as measured (with 4: 0.124) */
-        CorrespondenceHolder c;
-        REQUIRE(ravac_match(s.shape, t.shape, &o, &c.c) == RAVAC_OK);
-        std::vector<uint32_t> truth(a.vertex_count());
-        for (uint32_t v = 0; v < truth.size(); ++v) truth[v] = v;
-        size_t n = ravac_correspondence_extremity_count(c.c), used = 0;
-        double error = 1.0;
-        REQUIRE(ravac_geodesic_error(t.shape, ravac_correspondence_extremities(c.c), n, truth.data(),
-                                     &error, &used) == RAVAC_OK);
-        CHECK(n >= 8);
-        CHECK(used == n);
-        CHECK(error < 0.02);
+        TemplateMatch r = match_template_pair(a, b, &so, o);
+        CHECK(r.pairs >= 8);
+        CHECK(r.evaluated == r.pairs);
+        CHECK(r.error < 0.02);
     }
 }
 
@@ -570,24 +583,12 @@ TEST_CASE("match: the default sampling keeps the feet apart on a real SCAPE pair
         report_skip("SCAPE mesh000 -> mesh001");
         return;
     }
-    ShapeHolder s, t;
-    s.shape = create_shape(a);
-    t.shape = create_shape(b);
-    REQUIRE(s.shape);
-    REQUIRE(t.shape);
     ravac_match_options o;
     std::memset(&o, 0, sizeof o);
     o.flags = RAVAC_NO_DENSE;
-    CorrespondenceHolder c;
-    REQUIRE(ravac_match(s.shape, t.shape, &o, &c.c) == RAVAC_OK);
-    std::vector<uint32_t> truth(a.vertex_count());
-    for (uint32_t v = 0; v < truth.size(); ++v) truth[v] = v;
-    size_t n = ravac_correspondence_extremity_count(c.c), used = 0;
-    double error = 1.0;
-    REQUIRE(ravac_geodesic_error(t.shape, ravac_correspondence_extremities(c.c), n, truth.data(),
-                                 &error, &used) == RAVAC_OK);
-    CHECK(n >= 5);
-    CHECK(error < 0.05);
+    TemplateMatch r = match_template_pair(a, b, nullptr, o);
+    CHECK(r.pairs >= 5);
+    CHECK(r.error < 0.05);
 }
 
 /* The match estimate bounds the measured peak on a real pair with many extremities
