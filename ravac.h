@@ -56,12 +56,12 @@
      Each choice was measured with build/ravac-bench on ../shared/data (see README):
      - h = 20 (the paper: 10..20), no minima of mu (their repeatability between poses was
        46%; RAVAC_MINIMA_ALL is the paper's reading), an extremum must beat a geodesic ball
-       of 0.04 g_max, not only its 1-ring.
+       of 0.01 g_max, not only its 1-ring.
      - votes exp(-d / (0.1 g_lmax)), d the pair's distortion over the dense map, g_lmax
        the source triplet's largest geodesic; vote matrix entries are means (the text)
        with a prior of 5 zero votes (sum / (count + 5)), so that rare pairs do not win on
        a few lucky votes (over 68 pairs of 9 suites: mean D_grd 0.207 against 0.224).
-     - of the qualified maps of a source triplet, the 8 with the least summed ranking
+     - of the qualified maps of a source triplet, the 4 with the least summed ranking
        estimates vote (the paper's jump rule qualifies most pairs, and every qualified map
        voting grows as N^6); G(k) levels are capped at 65536 generators, keeping the most
        consistent ones.
@@ -70,7 +70,9 @@
        whose layout fits the source's by a similarity with a proper rotation (relative
        residual plus the mean relative vote given up) wins, over every choice when there
        are at most 20000 (a mirror flip moves several pairs at once), by local search
-       otherwise (RAVAC_INTRINSIC_ONLY turns this off). Over 68 pairs of 9 suites the
+       otherwise (RAVAC_INTRINSIC_ONLY turns this off). The objective also counts the
+       choice's geodesic distortion between all its extremities, so that a pose cannot
+       make a partial swap (two hands, nothing else) win. Over 68 pairs of 9 suites the
        mean D_grd went from 0.224 (plain means, no step) to 0.202, and to 0.197 with the
        vote scale 0.1 (0.03: 0.215, 0.05: 0.202, 0.15: 0.206, 0.2: 0.210).
      - dense sampling covers are measured on the edge graph (they only space the samples).
@@ -1416,20 +1418,29 @@ static void ravac__sap_closest(const ravac__sap *s, const size_t *list, size_t n
     }
 }
 
-/* Relaxes the real columns still remaining from row i. */
-static void ravac__sap_scan(ravac__sap *s, size_t i, size_t nrem, double min_value)
+/* Relaxes the real columns still remaining from row i, and finds the closest of them as
+   ravac__sap_closest does (one pass instead of two): *lowest, *best, *best_list = 0. */
+static void ravac__sap_scan(ravac__sap *s, size_t i, size_t nrem, double min_value,
+                            double *lowest, size_t *best, size_t *best_list)
 {
     const double *row = s->c + i * s->cols;
-    double base = min_value - s->u[i];
-    size_t k;
+    double base = min_value - s->u[i], low = *lowest;
+    size_t k, b = *best;
     for (k = 0; k < nrem; ++k) {
         size_t j = s->remaining[k];
-        double r = base + row[j] - s->v[j];
-        if (r < s->shortest[j]) {
+        double r = base + row[j] - s->v[j], d = s->shortest[j];
+        if (r < d) {
             s->path[j] = i;
-            s->shortest[j] = r;
+            s->shortest[j] = d = r;
+        }
+        if (d < low || (d == low && d != INFINITY && s->row4col[j] == RAVAC__NONE)) {
+            low = d;
+            b = k;
         }
     }
+    if (b != *best) *best_list = 0;
+    *lowest = low;
+    *best = b;
 }
 
 /* One shortest augmenting path from free row start; returns 0 if none exists. Row i's
@@ -1447,14 +1458,13 @@ static int ravac__sap_augment(ravac__sap *s, size_t start)
         double lowest = INFINITY;
         size_t best = RAVAC__NONE, in_dummies = 0;
         s->row_seen[i] = 1;
-        ravac__sap_scan(s, i, nrem, min_value);
+        ravac__sap_scan(s, i, nrem, min_value, &lowest, &best, &in_dummies);
         if (s->dummies) {
             j = ncols + i;
             s->shortest[j] = min_value + s->big - s->u[i] - s->v[j];
             s->path[j] = i;
             s->dummy_remaining[ndum++] = j;
         }
-        ravac__sap_closest(s, s->remaining, nrem, &lowest, &best, &in_dummies);
         ravac__sap_closest(s, s->dummy_remaining, ndum, &lowest, &best, &in_dummies);
         if (best == RAVAC__NONE) return 0;
         if (in_dummies) {
@@ -3368,10 +3378,22 @@ static int ravac__has_outlier(const ravac__match_pair *m, uint32_t n, double jum
    pair and its mirror twin, and combining may mix them. Among the assignments that replace
    matches by near-equal alternatives (votes within flip_tolerance of the chosen one), the
    one whose extremity positions fit by a similarity transform with a proper rotation
-   (no reflection) is kept: an orientation-preserving match, whatever the pose. */
+   (no reflection) is kept: an orientation-preserving match, whatever the pose.
+   The layout alone is fooled by poses: a raised arm fits the other arm's place better, so
+   swapping the two hands of a body, and nothing else, could win. The objective therefore
+   also counts the choice's geodesic distortion between all its extremities (a partial swap
+   distorts them, a whole mirror flip does not), weighted by RAVAC__FLIP_ISOMETRY_WEIGHT.
+   Measured (extremity D_grd, ravac-bench --limit 8 --flags 3): 88 pairs of 16 suites
+   0.0884 -> 0.0858 (weights 0.5, 1: 0.0863); 32 pairs of 7 hi-res suites 0.147 -> 0.139.
+   Six pairs improved by 0.02-0.19 and one worsened (a human to a gorilla, 0.27 -> 0.49),
+   with weight 3. */
+
+#ifndef RAVAC__FLIP_ISOMETRY_WEIGHT
+#define RAVAC__FLIP_ISOMETRY_WEIGHT 3.0
+#endif
 
 typedef struct ravac__flip_search {
-    const ravac__side *T;
+    const ravac__side *S, *T;
     const double *gamma;
     uint32_t n, source[RAVAC__MAX_MATCH];
     double top[RAVAC__MAX_MATCH]; /* the vote of each match's combining choice */
@@ -3388,18 +3410,45 @@ static void ravac__extremity_position(const ravac__side *side, uint32_t e, doubl
     p[2] = q[2];
 }
 
+/* The geodesic distortion of a choice: the summed |g_S - kappa g_T| over all pairs of its
+   matches, kappa the ratio of the summed geodesics, relative to the summed g_S. */
+static double ravac__flip_distortion(const ravac__flip_search *f)
+{
+    double gs = 0.0, gt = 0.0, deviation = 0.0, kappa, a, b;
+    uint32_t i, j;
+    for (i = 0; i < f->n; ++i)
+        for (j = i + 1; j < f->n; ++j) {
+            a = ravac__g(f->S, f->source[i], f->source[j]);
+            b = ravac__g(f->T, f->target[i], f->target[j]);
+            if (a == INFINITY || b == INFINITY) continue; /* other components */
+            gs += a;
+            gt += b;
+        }
+    if (!(gs > 0.0) || !(gt > 0.0)) return 0.0;
+    kappa = gs / gt;
+    for (i = 0; i < f->n; ++i)
+        for (j = i + 1; j < f->n; ++j) {
+            a = ravac__g(f->S, f->source[i], f->source[j]);
+            b = ravac__g(f->T, f->target[i], f->target[j]);
+            if (a != INFINITY && b != INFINITY) deviation += fabs(a - kappa * b);
+        }
+    return deviation / gs;
+}
+
 /* The objective of a choice: the relative residual of the proper fit, plus the mean
-   relative vote given up against the combining choice (so that votes still count). */
+   relative vote given up against the combining choice (so that votes still count), plus
+   the weighted geodesic distortion. */
 static double ravac__flip_fit(const ravac__flip_search *f)
 {
-    double y[3 * RAVAC__MAX_MATCH], loss = 0.0;
+    double y[3 * RAVAC__MAX_MATCH] = {0.0}, loss = 0.0;
     uint32_t k;
     for (k = 0; k < f->n; ++k) {
         ravac__extremity_position(f->T, f->target[k], y + 3 * k);
         if (f->top[k] > 0.0)
             loss += (f->top[k] - f->gamma[f->source[k] * RAVAC__MAX_MATCH + f->target[k]]) / f->top[k];
     }
-    return ravac__fits(f->x, y, f->n, NULL) + loss / f->n;
+    return ravac__fits(f->x, y, f->n, NULL) + loss / f->n +
+           RAVAC__FLIP_ISOMETRY_WEIGHT * ravac__flip_distortion(f);
 }
 
 static int ravac__is_option(const ravac__flip_search *f, uint32_t i, uint32_t t)
@@ -3495,6 +3544,7 @@ static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side
     f = RAVAC__ALLOC(pool, ravac__flip_search, 1);
     if (!f) return RAVAC_ERROR_OUT_OF_MEMORY;
     memset(f, 0, sizeof *f);
+    f->S = S;
     f->T = T;
     f->gamma = gamma;
     f->n = n;

@@ -591,6 +591,27 @@ TEST_CASE("match: the default sampling keeps the feet apart on a real SCAPE pair
     CHECK(r.error < 0.05);
 }
 
+/* The flip resolution weighs the geodesic distortion of its choice: on SCAPE mesh010 ->
+   mesh012 the layout of the extremity positions alone prefers the two hands swapped (a
+   raised arm sits where the other one was) and nothing else. Measured: extremity D_grd
+   0.170 with RAVAC__FLIP_ISOMETRY_WEIGHT 0, 0.012 with the default 3. */
+TEST_CASE("match: the flip resolution does not swap two hands alone on a real SCAPE pair")
+{
+    TestMesh a, b;
+    if (corpus_dir().empty() || !load_obj("meshes/scape/mesh010.obj", a) ||
+        !load_obj("meshes/scape/mesh012.obj", b)) {
+        report_skip("SCAPE mesh010 -> mesh012");
+        return;
+    }
+    ravac_match_options o;
+    std::memset(&o, 0, sizeof o);
+    o.flags = RAVAC_NO_DENSE;
+    TemplateMatch r = match_template_pair(a, b, nullptr, o);
+    CHECK(r.pairs >= 7);
+    CHECK(r.evaluated == r.pairs);
+    CHECK(r.error < 0.05);
+}
+
 /* The match estimate bounds the measured peak on a real pair with many extremities
    (tosca-lowres centaur0 -> horse0: 16 and 10). With N the smaller count, as before, the
    estimate was 13.6 MB against a peak of 15.5 MB. */
