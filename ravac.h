@@ -2747,10 +2747,11 @@ static void ravac__qualify(const ravac__side *S, const ravac__side *T, ravac__ra
 
 /* The region of interest of a triplet (members m[0..3)) as a per-vertex byte mask:
    closer than g_lmax to all three, and not within g(s, s') / 2 of a tip s' outside the
-   triplet (s: the member closest to s'). Returns the area; *g_lmax the triplet's largest
-   geodesic. */
-static double ravac__region(const ravac__side *side, const uint32_t *m, unsigned char *mask,
-                            double *g_lmax)
+   triplet (s: the member closest to s'). The tips are the maximal extremities, or with
+   only non-NULL those e among them with only[e] set. Returns the area; *g_lmax the
+   triplet's largest geodesic. */
+static double ravac__region(const ravac__side *side, const uint32_t *m,
+                            const unsigned char *only, unsigned char *mask, double *g_lmax)
 {
     const ravac__mesh *mesh = &side->shape->mesh;
     uint32_t v, e, n = mesh->vertex_count;
@@ -2766,7 +2767,8 @@ static double ravac__region(const ravac__side *side, const uint32_t *m, unsigned
     for (e = 0; e < side->n; ++e) {
         double near = INFINITY;
         const float *f = side->field[e];
-        if (!side->is_max[e] || e == m[0] || e == m[1] || e == m[2]) continue;
+        if (!side->is_max[e] || e == m[0] || e == m[1] || e == m[2] || (only && !only[e]))
+            continue;
         for (a = 0; a < 3; ++a)
             if (ravac__g(side, m[a], e) < near) near = ravac__g(side, m[a], e);
         if (near == INFINITY) continue;
@@ -2982,7 +2984,7 @@ static void ravac__source_region_task(size_t task, void *context)
         int l;
         float radius;
         ravac__members(R->mask, m);
-        R->area = ravac__region(V->S, m, w->mask, &R->g_lmax);
+        R->area = ravac__region(V->S, m, NULL, w->mask, &R->g_lmax);
         radius = (float)(V->cfg->dense_radius_factor * sqrt(R->area / 3.14159265358979323846));
         for (l = 0; l < 3; ++l) first[l] = V->S->vertex[m[l]];
         R->count = ravac__dense_samples(V->S->shape, w, first, 3, radius, R->samples);
@@ -3100,7 +3102,7 @@ static void ravac__vote_generator(ravac__voting *V, size_t task, size_t g)
         }
         kappa /= 3.0;
         if (!(kappa > 0.0) || kappa == INFINITY || !(R->area > 0.0)) continue;
-        if (t_area < 0.0) t_area = ravac__region(V->T, b, w->mask, &t_lmax);
+        if (t_area < 0.0) t_area = ravac__region(V->T, b, NULL, w->mask, &t_lmax);
         ratio = t_area * kappa * kappa / R->area;
         if (ratio > V->cfg->region_area_ratio || ratio * V->cfg->region_area_ratio < 1.0) {
             out->state = 2;
@@ -3648,6 +3650,9 @@ struct ravac_correspondence {
 #define RAVAC__FIT_ROUNDS 2u      /* passes of the full map, each with the previous images */
 #endif
 #define RAVAC__DESCENT_STEPS 256u /* moves of one descent, at most */
+#ifndef RAVAC__EXTEND_TOLERANCE
+#define RAVAC__EXTEND_TOLERANCE 0.08 /* relative geodesic disagreement of a counterpart */
+#endif
 
 typedef struct ravac__dense_triplet {
     uint32_t pair[3];        /* indices into the final matches */
@@ -3742,9 +3747,46 @@ static void ravac__dense_match_task(size_t task, void *context)
     }
 }
 
+/* Does extremity e of side A have a counterpart on side B: some vertex w of B whose
+   geodesics to the matched pairs agree with e's, mean |g_A(e, a) - k g_B(w, b)| below
+   RAVAC__EXTEND_TOLERANCE times mean g_A(e, a)? (k = kappa when A is the source, 1 / kappa
+   when it is the target.) */
+static int ravac__has_counterpart(const ravac__dense *D, int source_side, uint32_t e)
+{
+    const ravac__side *A = source_side ? D->S : D->T, *B = source_side ? D->T : D->S;
+    double k = source_side ? D->kappa : 1.0 / D->kappa, size = 0.0, best = INFINITY;
+    uint32_t l, w, n = B->shape->mesh.vertex_count;
+    for (l = 0; l < D->pair_count; ++l) {
+        uint32_t a = source_side ? D->pairs[l].source : D->pairs[l].target;
+        if (ravac__g(A, e, a) == INFINITY) return 0;
+        size += ravac__g(A, e, a);
+    }
+    if (!(size > 0.0)) return 0;
+    for (w = 0; w < n; ++w) {
+        double err = 0.0;
+        for (l = 0; l < D->pair_count && err < best; ++l) {
+            uint32_t a = source_side ? D->pairs[l].source : D->pairs[l].target;
+            uint32_t b = source_side ? D->pairs[l].target : D->pairs[l].source;
+            err += fabs(ravac__g(A, e, a) - k * B->field[b][w]);
+        }
+        if (err < best) best = err;
+    }
+    return best < RAVAC__EXTEND_TOLERANCE * size;
+}
+
 /* The triplets of the first min(pair_count, RAVAC__DENSE_PAIRS) pairs, their regions and
    samples (sequential: each region starts from the samples of the earlier ones), and the
-   union of the source regions in covered. *radius gets the mean source sampling radius. */
+   union of the source regions in covered. *radius gets the mean source sampling radius.
+   Unlike the voting's, these regions do not give way to an unmatched tip that has a
+   counterpart (ravac__has_counterpart): a common part the combining dropped (a horse's
+   tail) still needs samples, while a part with no counterpart stays out. Measured against
+   giving way to every tip (ravac-bench --limit 8, full map D_grd and coverage):
+   tosca-hires-horse 0.0109 -> 0.0074 and 0.983 -> 0.998; scape 0.0922 -> 0.0892 and
+   0.967 -> 0.986; tosca-hires-part 0.0381 -> 0.0380, 0.874 -> 0.888, false matches
+   0.232 -> 0.179; scape-part 0.0922 -> 0.0943, 0.908 -> 0.927; 8 full -> crop pairs
+   0.0625 -> 0.0613, false matches 0.502 -> 0.501; the four functional-maps pairs 0.0241 ->
+   0.0229, 0.919 -> 0.985. Without the counterpart test (no unmatched tip given way to) a
+   removed limb is mapped onto a closed target (tests/test_match.cpp: false matches 0.94). */
 static ravac_status ravac__dense_regions(ravac__dense *D, ravac__sample_set *ss,
                                          ravac__sample_set *ts, unsigned char *covered,
                                          double dense_radius_factor, double *radius,
@@ -3755,6 +3797,7 @@ static ravac_status ravac__dense_regions(ravac__dense *D, ravac__sample_set *ss,
     uint32_t a, b, c, v, l;
     size_t t = 0;
     double radius_sum = 0.0;
+    unsigned char matched_s[RAVAC__MAX_MATCH], matched_t[RAVAC__MAX_MATCH];
     ravac__sampling_work ws, wt;
     ravac_status status = ravac__sampling_work_init(&ws, ms->vertex_count, pool);
     if (status == RAVAC_OK) status = ravac__sampling_work_init(&wt, mt->vertex_count, pool);
@@ -3762,10 +3805,18 @@ static ravac_status ravac__dense_regions(ravac__dense *D, ravac__sample_set *ss,
     D->triplet_count = (size_t)n * (n - 1) * (n - 2) / 6;
     D->triplets = RAVAC__ALLOC(pool, ravac__dense_triplet, D->triplet_count + 1);
     if (!D->triplets) return RAVAC_ERROR_OUT_OF_MEMORY;
+    memset(matched_s, 0, sizeof matched_s);
+    memset(matched_t, 0, sizeof matched_t);
     for (a = 0; a < D->pair_count; ++a) { /* every matched extremity is a sample */
         ravac__sample_set_add(ss, D->S->vertex[D->pairs[a].source]);
         ravac__sample_set_add(ts, D->T->vertex[D->pairs[a].target]);
+        matched_s[D->pairs[a].source] = 1;
+        matched_t[D->pairs[a].target] = 1;
     }
+    for (a = 0; a < D->S->n; ++a) /* the tips the regions give way to */
+        matched_s[a] = matched_s[a] || !D->S->is_max[a] || !ravac__has_counterpart(D, 1, a);
+    for (a = 0; a < D->T->n; ++a)
+        matched_t[a] = matched_t[a] || !D->T->is_max[a] || !ravac__has_counterpart(D, 0, a);
     for (a = 0; a < n; ++a)
         for (b = a + 1; b < n; ++b)
             for (c = b + 1; c < n; ++c, ++t) {
@@ -3792,8 +3843,8 @@ static ravac_status ravac__dense_regions(ravac__dense *D, ravac__sample_set *ss,
                 R->target = RAVAC__ALLOC(pool, uint32_t, RAVAC__MAX_DENSE);
                 R->match = RAVAC__ALLOC(pool, uint32_t, RAVAC__MAX_DENSE);
                 if (!R->source || !R->target || !R->match) return RAVAC_ERROR_OUT_OF_MEMORY;
-                area_s = ravac__region(D->S, ms3, ws.mask, &g_s);
-                ravac__region(D->T, mt3, wt.mask, &g_t);
+                area_s = ravac__region(D->S, ms3, matched_s, ws.mask, &g_s);
+                ravac__region(D->T, mt3, matched_t, wt.mask, &g_t);
                 for (v = 0; v < ms->vertex_count; ++v) covered[v] |= ws.mask[v];
                 r = dense_radius_factor * sqrt(area_s / 3.14159265358979323846);
                 radius_sum += r;
@@ -4111,9 +4162,6 @@ static ravac_status ravac__full_map(const ravac__dense *D, const ravac__sample_s
    unmatched source extremity i and unmatched target extremity j whose geodesics to the
    matched pairs agree, mean |g_S(i, s) - kappa g_T(j, t)| below RAVAC__EXTEND_TOLERANCE
    times mean g_S(i, s), join the landmarks, the best first. Returns the new count. */
-#ifndef RAVAC__EXTEND_TOLERANCE
-#define RAVAC__EXTEND_TOLERANCE 0.08
-#endif
 static uint32_t ravac__extend_matches(const ravac__side *S, const ravac__side *T, double kappa,
                                       ravac__match_pair *m, uint32_t count)
 {
