@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <fstream>
 
 namespace {
 
@@ -610,6 +611,48 @@ TEST_CASE("match: the flip resolution does not swap two hands alone on a real SC
     CHECK(r.pairs >= 7);
     CHECK(r.evaluated == r.pairs);
     CHECK(r.error < 0.05);
+}
+
+/* The dense stage samples the common parts that the combining left without an extremity
+   pair: on tosca-lowres horse0 -> horse5 the tail is unmatched, and when the regions gave
+   way to it the rump and tail got no match (coverage 0.754, full map D_grd 0.0138 on what
+   was covered). Measured now: coverage 0.993, D_grd 0.0223. The truth is the corpus's
+   per-vertex map (approximate on tosca-lowres, see the data README). */
+TEST_CASE("dense: the vertex map covers a horse whose tail has no extremity pair")
+{
+    TestMesh a, b;
+    if (corpus_dir().empty() || !load_obj("meshes/tosca-lowres/horse0.obj", a) ||
+        !load_obj("meshes/tosca-lowres/horse5.obj", b)) {
+        report_skip("tosca-lowres horse0 -> horse5 vertex map");
+        return;
+    }
+    std::ifstream in(corpus_dir() + "/truth/tosca-lowres/horse0--horse5.map");
+    std::vector<uint32_t> truth;
+    long x;
+    while (in >> x) truth.push_back(x < 0 ? RAVAC_NO_MATCH : (uint32_t)x);
+    REQUIRE(truth.size() == a.vertex_count());
+    ShapeHolder s, t;
+    s.shape = create_shape(a);
+    t.shape = create_shape(b);
+    REQUIRE(s.shape);
+    REQUIRE(t.shape);
+    CorrespondenceHolder c;
+    REQUIRE(ravac_match(s.shape, t.shape, nullptr, &c.c) == RAVAC_OK);
+    const uint32_t *map = ravac_correspondence_vertex_map(c.c);
+    REQUIRE(map);
+    std::vector<ravac_pair> pairs;
+    size_t with = 0;
+    for (uint32_t v = 0; v < truth.size(); ++v) {
+        if (truth[v] == RAVAC_NO_MATCH) continue;
+        ++with;
+        if (map[v] != RAVAC_NO_MATCH) pairs.push_back({v, map[v], 1.0f});
+    }
+    double error = 1.0;
+    size_t evaluated = 0;
+    REQUIRE(ravac_geodesic_error(t.shape, pairs.data(), pairs.size(), truth.data(), &error,
+                                 &evaluated) == RAVAC_OK);
+    CHECK((double)pairs.size() / (double)with > 0.95);
+    CHECK(error < 0.03);
 }
 
 /* The match estimate bounds the measured peak on a real pair with many extremities
