@@ -3797,7 +3797,7 @@ static ravac_status ravac__dense_regions(ravac__dense *D, ravac__sample_set *ss,
     uint32_t a, b, c, v, l;
     size_t t = 0;
     double radius_sum = 0.0;
-    unsigned char matched_s[RAVAC__MAX_MATCH], matched_t[RAVAC__MAX_MATCH];
+    unsigned char give_way_s[RAVAC__MAX_MATCH], give_way_t[RAVAC__MAX_MATCH];
     ravac__sampling_work ws, wt;
     ravac_status status = ravac__sampling_work_init(&ws, ms->vertex_count, pool);
     if (status == RAVAC_OK) status = ravac__sampling_work_init(&wt, mt->vertex_count, pool);
@@ -3805,18 +3805,19 @@ static ravac_status ravac__dense_regions(ravac__dense *D, ravac__sample_set *ss,
     D->triplet_count = (size_t)n * (n - 1) * (n - 2) / 6;
     D->triplets = RAVAC__ALLOC(pool, ravac__dense_triplet, D->triplet_count + 1);
     if (!D->triplets) return RAVAC_ERROR_OUT_OF_MEMORY;
-    memset(matched_s, 0, sizeof matched_s);
-    memset(matched_t, 0, sizeof matched_t);
-    for (a = 0; a < D->pair_count; ++a) { /* every matched extremity is a sample */
+    memset(give_way_s, 0, sizeof give_way_s);
+    memset(give_way_t, 0, sizeof give_way_t);
+    for (a = 0; a < D->pair_count; ++a) { /* every matched extremity is a sample, and a tip
+                                             the regions give way to */
         ravac__sample_set_add(ss, D->S->vertex[D->pairs[a].source]);
         ravac__sample_set_add(ts, D->T->vertex[D->pairs[a].target]);
-        matched_s[D->pairs[a].source] = 1;
-        matched_t[D->pairs[a].target] = 1;
+        give_way_s[D->pairs[a].source] = 1;
+        give_way_t[D->pairs[a].target] = 1;
     }
-    for (a = 0; a < D->S->n; ++a) /* the tips the regions give way to */
-        matched_s[a] = matched_s[a] || !D->S->is_max[a] || !ravac__has_counterpart(D, 1, a);
+    for (a = 0; a < D->S->n; ++a) /* and so is an unmatched one without a counterpart */
+        give_way_s[a] = give_way_s[a] || !D->S->is_max[a] || !ravac__has_counterpart(D, 1, a);
     for (a = 0; a < D->T->n; ++a)
-        matched_t[a] = matched_t[a] || !D->T->is_max[a] || !ravac__has_counterpart(D, 0, a);
+        give_way_t[a] = give_way_t[a] || !D->T->is_max[a] || !ravac__has_counterpart(D, 0, a);
     for (a = 0; a < n; ++a)
         for (b = a + 1; b < n; ++b)
             for (c = b + 1; c < n; ++c, ++t) {
@@ -3843,8 +3844,8 @@ static ravac_status ravac__dense_regions(ravac__dense *D, ravac__sample_set *ss,
                 R->target = RAVAC__ALLOC(pool, uint32_t, RAVAC__MAX_DENSE);
                 R->match = RAVAC__ALLOC(pool, uint32_t, RAVAC__MAX_DENSE);
                 if (!R->source || !R->target || !R->match) return RAVAC_ERROR_OUT_OF_MEMORY;
-                area_s = ravac__region(D->S, ms3, matched_s, ws.mask, &g_s);
-                ravac__region(D->T, mt3, matched_t, wt.mask, &g_t);
+                area_s = ravac__region(D->S, ms3, give_way_s, ws.mask, &g_s);
+                ravac__region(D->T, mt3, give_way_t, wt.mask, &g_t);
                 for (v = 0; v < ms->vertex_count; ++v) covered[v] |= ws.mask[v];
                 r = dense_radius_factor * sqrt(area_s / 3.14159265358979323846);
                 radius_sum += r;
