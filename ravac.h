@@ -72,7 +72,10 @@
        are at most 20000 (a mirror flip moves several pairs at once), by local search
        otherwise (RAVAC_INTRINSIC_ONLY turns this off). The objective also counts the
        choice's geodesic distortion between all its extremities, so that a pose cannot
-       make a partial swap (two hands, nothing else) win. Over 68 pairs of 9 suites the
+       make a partial swap (two hands, nothing else) win; and an unmatched source
+       extremity may take a match's target the same way (a full body's left foot had won
+       a crop's right foot, its twin: 8 full -> crop pairs, false matches 0.50 -> 0.38).
+       Over 68 pairs of 9 suites the
        mean D_grd went from 0.224 (plain means, no step) to 0.202, and to 0.197 with the
        vote scale 0.1 (0.03: 0.215, 0.05: 0.202, 0.15: 0.206, 0.2: 0.210).
      - dense sampling covers are measured on the edge graph (they only space the samples).
@@ -3532,11 +3535,80 @@ static void ravac__flip_exhaustive(ravac__flip_search *f, uint32_t i, unsigned c
     }
 }
 
+/* The other way round: unmatched source extremities whose votes for matches' targets are
+   within tolerance of the matches' own take their places when that fits better, one or two
+   matches at a time (a heel and a toe move together), the best move first. On a crop
+   without its left foot, the full shape's left heel and toe can win the crop's right ones,
+   their mirror twins, and leave the right foot unmatched. Not with RAVAC_HANDEDNESS: its
+   votes already tell the twins apart, and the layout then moves a fingertip to its twin
+   (FAUST tr_reg_000 -> 007: 0.003 -> 0.074). Measured (extremity D_grd, --flags 3): 88
+   pairs of 16 suites 0.0858 -> 0.0831 (two matches at a time only: 0.0887); 32 hi-res pairs
+   0.1386 -> 0.1375; 8 full -> crop pairs 0.062 -> 0.017, their vertex maps' false matches
+   0.50 -> 0.38. */
+static int ravac__flip_source_ok(const ravac__flip_search *f, const ravac__side *S,
+                                 const unsigned char *used, double tolerance, uint32_t i,
+                                 uint32_t s)
+{
+    return !used[s] && S->is_max[s] == S->is_max[f->source[i]] &&
+           f->gamma[s * RAVAC__MAX_MATCH + f->target[i]] >= f->top[i] * (1.0 - tolerance);
+}
+
+static void ravac__flip_set_source(ravac__flip_search *f, const ravac__side *S, uint32_t i,
+                                   uint32_t s)
+{
+    f->source[i] = s;
+    ravac__extremity_position(S, s, f->x + 3 * i);
+}
+
+static void ravac__flip_sources(ravac__flip_search *f, const ravac__side *S, double tolerance,
+                                double *fit)
+{
+    unsigned char used[RAVAC__MAX_MATCH];
+    uint32_t i, j, s, u, step;
+    memset(used, 0, sizeof used);
+    for (i = 0; i < f->n; ++i) used[f->source[i]] = 1;
+    for (step = 0; step < f->n; ++step) {
+        double best = *fit - 1e-9, x;
+        uint32_t bi = RAVAC_NO_MATCH, bj = RAVAC_NO_MATCH, bs = 0, bu = 0;
+        for (i = 0; i < f->n; ++i) {
+            uint32_t oi = f->source[i];
+            for (s = 0; s < S->n; ++s) {
+                if (!ravac__flip_source_ok(f, S, used, tolerance, i, s)) continue;
+                ravac__flip_set_source(f, S, i, s);
+                used[s] = 1;
+                if ((x = ravac__flip_fit(f)) < best) best = x, bi = i, bj = RAVAC_NO_MATCH, bs = s;
+                for (j = i + 1; j < f->n; ++j) {
+                    uint32_t oj = f->source[j];
+                    for (u = 0; u < S->n; ++u) {
+                        if (!ravac__flip_source_ok(f, S, used, tolerance, j, u)) continue;
+                        ravac__flip_set_source(f, S, j, u);
+                        if ((x = ravac__flip_fit(f)) < best) best = x, bi = i, bj = j, bs = s, bu = u;
+                        ravac__flip_set_source(f, S, j, oj);
+                    }
+                }
+                used[s] = 0;
+                ravac__flip_set_source(f, S, i, oi);
+            }
+        }
+        if (bi == RAVAC_NO_MATCH) break;
+        used[f->source[bi]] = 0;
+        used[bs] = 1;
+        ravac__flip_set_source(f, S, bi, bs);
+        if (bj != RAVAC_NO_MATCH) {
+            used[f->source[bj]] = 0;
+            used[bu] = 1;
+            ravac__flip_set_source(f, S, bj, bu);
+        }
+        *fit = best;
+    }
+}
+
 /* Replaces the targets of the matches by a near-equal choice that fits the layout better:
    every choice when there are at most 20000 (a mirror flip swaps several pairs at once,
-   which single steps cannot reach), else a local search by single moves and swaps. */
+   which single steps cannot reach), else a local search by single moves and swaps; then,
+   unless handedness (RAVAC_HANDEDNESS), the sources (ravac__flip_sources). */
 static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side *T,
-                                         const double *gamma, double tolerance,
+                                         const double *gamma, double tolerance, int handedness,
                                          ravac__match_pair *m, uint32_t n, ravac__pool *pool)
 {
     ravac__flip_search *f;
@@ -3573,9 +3645,11 @@ static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side
     } else {
         for (steps = 0; steps < 4 * RAVAC__MAX_MATCH && ravac__flip_step(f, &fit); ++steps) {}
     }
+    if (!handedness) ravac__flip_sources(f, S, tolerance, &fit);
     for (i = 0; i < n; ++i) {
+        m[i].source = f->source[i];
         m[i].target = f->target[i];
-        m[i].confidence = gamma[m[i].source * RAVAC__MAX_MATCH + f->target[i]];
+        m[i].confidence = gamma[f->source[i] * RAVAC__MAX_MATCH + f->target[i]];
     }
     ravac__sort_matches(m, n);
     ravac__free(pool, f);
@@ -4508,7 +4582,8 @@ static ravac_status ravac__match_run(const ravac_shape *source, const ravac_shap
         if (status != RAVAC_OK) return status;
     }
     if (!(cfg->flags & (RAVAC_INTRINSIC_ONLY | RAVAC_ABLATE_VOTING)))
-        status = ravac__resolve_flips(S, T, gamma, cfg->flip_tolerance, matches, count, scratch);
+        status = ravac__resolve_flips(S, T, gamma, cfg->flip_tolerance,
+                                      (cfg->flags & RAVAC_HANDEDNESS) != 0, matches, count, scratch);
     if (status != RAVAC_OK) return status;
     count = ravac__reachability_filter(S, T, matches, count);
     c->pairs = RAVAC__ALLOC(&c->pool, ravac_pair, count ? count : 1);

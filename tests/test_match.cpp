@@ -613,20 +613,22 @@ TEST_CASE("match: the flip resolution does not swap two hands alone on a real SC
     CHECK(r.error < 0.05);
 }
 
-/* The dense stage samples the common parts that the combining left without an extremity
-   pair: on tosca-lowres horse0 -> horse5 the tail is unmatched, and when the regions gave
-   way to it the rump and tail got no match (coverage 0.754, full map D_grd 0.0138 on what
-   was covered). Measured now: coverage 0.993, D_grd 0.0223. The truth is the corpus's
-   per-vertex map (approximate on tosca-lowres, see the data README). */
-TEST_CASE("dense: the vertex map covers a horse whose tail has no extremity pair")
+/* The vertex map of a corpus pair against its per-vertex truth file (-1: no counterpart):
+   D_grd of the mapped vertices with a counterpart, coverage and false matches. Returns
+   false (and reports the skip) without the corpus. */
+struct CorpusMapFigures {
+    double error = 1.0, coverage = 0.0, false_share = 1.0;
+};
+
+static bool corpus_map_figures(const char *source, const char *target, const char *truth_file,
+                               CorpusMapFigures &f)
 {
     TestMesh a, b;
-    if (corpus_dir().empty() || !load_obj("meshes/tosca-lowres/horse0.obj", a) ||
-        !load_obj("meshes/tosca-lowres/horse5.obj", b)) {
-        report_skip("tosca-lowres horse0 -> horse5 vertex map");
-        return;
+    if (corpus_dir().empty() || !load_obj(source, a) || !load_obj(target, b)) {
+        report_skip(truth_file);
+        return false;
     }
-    std::ifstream in(corpus_dir() + "/truth/tosca-lowres/horse0--horse5.map");
+    std::ifstream in(corpus_dir() + "/" + truth_file);
     std::vector<uint32_t> truth;
     long x;
     while (in >> x) truth.push_back(x < 0 ? RAVAC_NO_MATCH : (uint32_t)x);
@@ -641,18 +643,53 @@ TEST_CASE("dense: the vertex map covers a horse whose tail has no extremity pair
     const uint32_t *map = ravac_correspondence_vertex_map(c.c);
     REQUIRE(map);
     std::vector<ravac_pair> pairs;
-    size_t with = 0;
+    size_t with = 0, without = 0, false_count = 0;
     for (uint32_t v = 0; v < truth.size(); ++v) {
-        if (truth[v] == RAVAC_NO_MATCH) continue;
+        if (truth[v] == RAVAC_NO_MATCH) {
+            ++without;
+            false_count += map[v] != RAVAC_NO_MATCH;
+            continue;
+        }
         ++with;
         if (map[v] != RAVAC_NO_MATCH) pairs.push_back({v, map[v], 1.0f});
     }
-    double error = 1.0;
     size_t evaluated = 0;
-    REQUIRE(ravac_geodesic_error(t.shape, pairs.data(), pairs.size(), truth.data(), &error,
+    REQUIRE(ravac_geodesic_error(t.shape, pairs.data(), pairs.size(), truth.data(), &f.error,
                                  &evaluated) == RAVAC_OK);
-    CHECK((double)pairs.size() / (double)with > 0.95);
-    CHECK(error < 0.03);
+    f.coverage = with ? (double)pairs.size() / (double)with : 0.0;
+    f.false_share = without ? (double)false_count / (double)without : 0.0;
+    return true;
+}
+
+/* The dense stage samples the common parts that the combining left without an extremity
+   pair: on tosca-lowres horse0 -> horse5 the tail is unmatched, and when the regions gave
+   way to it the rump and tail got no match (coverage 0.754, full map D_grd 0.0138 on what
+   was covered). Measured now: coverage 0.993, D_grd 0.0223. The truth is the corpus's
+   per-vertex map (approximate on tosca-lowres, see the data README). */
+TEST_CASE("dense: the vertex map covers a horse whose tail has no extremity pair")
+{
+    CorpusMapFigures f;
+    if (!corpus_map_figures("meshes/tosca-lowres/horse0.obj", "meshes/tosca-lowres/horse5.obj",
+                            "truth/tosca-lowres/horse0--horse5.map", f))
+        return;
+    CHECK(f.coverage > 0.95);
+    CHECK(f.error < 0.03);
+}
+
+/* The flip resolution also lets an unmatched source extremity take a match's target: SCAPE
+   mesh001 -> the crop of mesh000 without its left foot. The full shape's left heel and toe
+   had won the crop's right heel and toe (their mirror twins), so the whole left leg was
+   mapped onto the crop's right leg: false matches 1.0 (all 935 vertices of the removed
+   foot), coverage 0.769. Measured now: false matches 0, coverage 0.878, D_grd 0.030. */
+TEST_CASE("match: a full body to a crop without its left foot keeps the feet apart")
+{
+    CorpusMapFigures f;
+    if (!corpus_map_figures("meshes/scape/mesh001.obj", "meshes/scape-part/crop-of-mesh000-left-foot.obj",
+                            "truth/scape--scape-part/mesh001--crop-of-mesh000-left-foot.map", f))
+        return;
+    CHECK(f.false_share < 0.2);
+    CHECK(f.coverage > 0.8);
+    CHECK(f.error < 0.05);
 }
 
 /* The match estimate bounds the measured peak on a real pair with many extremities
