@@ -576,18 +576,26 @@ TEST_CASE("match: RAVAC_HANDEDNESS tells left from right on a real pair")
 /* The default sampling on a real pair whose left and right feet were swapped with the
    former default extremum_radius 0.04: SCAPE mesh000 -> mesh001 (one template: the truth is
    the identity). Measured: extremity D_grd 0.419 with 0.04, 0.010 with the default 0.01. */
-TEST_CASE("match: the default sampling keeps the feet apart on a real SCAPE pair")
+/* Extremity figures of two corpus meshes of one template at the default options (no dense
+   stages); false (and the skip reported) without the corpus. */
+static bool corpus_template_match(const char *source, const char *target, TemplateMatch &r)
 {
     TestMesh a, b;
-    if (corpus_dir().empty() || !load_obj("meshes/scape/mesh000.obj", a) ||
-        !load_obj("meshes/scape/mesh001.obj", b)) {
-        report_skip("SCAPE mesh000 -> mesh001");
-        return;
+    if (corpus_dir().empty() || !load_obj(source, a) || !load_obj(target, b)) {
+        report_skip(target);
+        return false;
     }
     ravac_match_options o;
     std::memset(&o, 0, sizeof o);
     o.flags = RAVAC_NO_DENSE;
-    TemplateMatch r = match_template_pair(a, b, nullptr, o);
+    r = match_template_pair(a, b, nullptr, o);
+    return true;
+}
+
+TEST_CASE("match: the default sampling keeps the feet apart on a real SCAPE pair")
+{
+    TemplateMatch r;
+    if (!corpus_template_match("meshes/scape/mesh000.obj", "meshes/scape/mesh001.obj", r)) return;
     CHECK(r.pairs >= 5);
     CHECK(r.error < 0.05);
 }
@@ -598,16 +606,8 @@ TEST_CASE("match: the default sampling keeps the feet apart on a real SCAPE pair
    0.170 with RAVAC__FLIP_ISOMETRY_WEIGHT 0, 0.012 with the default 3. */
 TEST_CASE("match: the flip resolution does not swap two hands alone on a real SCAPE pair")
 {
-    TestMesh a, b;
-    if (corpus_dir().empty() || !load_obj("meshes/scape/mesh010.obj", a) ||
-        !load_obj("meshes/scape/mesh012.obj", b)) {
-        report_skip("SCAPE mesh010 -> mesh012");
-        return;
-    }
-    ravac_match_options o;
-    std::memset(&o, 0, sizeof o);
-    o.flags = RAVAC_NO_DENSE;
-    TemplateMatch r = match_template_pair(a, b, nullptr, o);
+    TemplateMatch r;
+    if (!corpus_template_match("meshes/scape/mesh010.obj", "meshes/scape/mesh012.obj", r)) return;
     CHECK(r.pairs >= 7);
     CHECK(r.evaluated == r.pairs);
     CHECK(r.error < 0.05);
