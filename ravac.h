@@ -3545,23 +3545,20 @@ static void ravac__flip_exhaustive(ravac__flip_search *f, uint32_t i, unsigned c
    pairs of 16 suites 0.0858 -> 0.0831 (two matches at a time only: 0.0887); 32 hi-res pairs
    0.1386 -> 0.1375; 8 full -> crop pairs 0.062 -> 0.017, their vertex maps' false matches
    0.50 -> 0.38. */
-static int ravac__flip_source_ok(const ravac__flip_search *f, const ravac__side *S,
-                                 const unsigned char *used, double tolerance, uint32_t i,
-                                 uint32_t s)
+static int ravac__flip_source_ok(const ravac__flip_search *f, const unsigned char *used,
+                                 double tolerance, uint32_t i, uint32_t s)
 {
-    return !used[s] && S->is_max[s] == S->is_max[f->source[i]] &&
+    return !used[s] && f->S->is_max[s] == f->S->is_max[f->source[i]] &&
            f->gamma[s * RAVAC__MAX_MATCH + f->target[i]] >= f->top[i] * (1.0 - tolerance);
 }
 
-static void ravac__flip_set_source(ravac__flip_search *f, const ravac__side *S, uint32_t i,
-                                   uint32_t s)
+static void ravac__flip_set_source(ravac__flip_search *f, uint32_t i, uint32_t s)
 {
     f->source[i] = s;
-    ravac__extremity_position(S, s, f->x + 3 * i);
+    ravac__extremity_position(f->S, s, f->x + 3 * i);
 }
 
-static void ravac__flip_sources(ravac__flip_search *f, const ravac__side *S, double tolerance,
-                                double *fit)
+static void ravac__flip_sources(ravac__flip_search *f, double tolerance, double *fit)
 {
     unsigned char used[RAVAC__MAX_MATCH];
     uint32_t i, j, s, u, step;
@@ -3572,32 +3569,32 @@ static void ravac__flip_sources(ravac__flip_search *f, const ravac__side *S, dou
         uint32_t bi = RAVAC_NO_MATCH, bj = RAVAC_NO_MATCH, bs = 0, bu = 0;
         for (i = 0; i < f->n; ++i) {
             uint32_t oi = f->source[i];
-            for (s = 0; s < S->n; ++s) {
-                if (!ravac__flip_source_ok(f, S, used, tolerance, i, s)) continue;
-                ravac__flip_set_source(f, S, i, s);
+            for (s = 0; s < f->S->n; ++s) {
+                if (!ravac__flip_source_ok(f, used, tolerance, i, s)) continue;
+                ravac__flip_set_source(f, i, s);
                 used[s] = 1;
                 if ((x = ravac__flip_fit(f)) < best) best = x, bi = i, bj = RAVAC_NO_MATCH, bs = s;
                 for (j = i + 1; j < f->n; ++j) {
                     uint32_t oj = f->source[j];
-                    for (u = 0; u < S->n; ++u) {
-                        if (!ravac__flip_source_ok(f, S, used, tolerance, j, u)) continue;
-                        ravac__flip_set_source(f, S, j, u);
+                    for (u = 0; u < f->S->n; ++u) {
+                        if (!ravac__flip_source_ok(f, used, tolerance, j, u)) continue;
+                        ravac__flip_set_source(f, j, u);
                         if ((x = ravac__flip_fit(f)) < best) best = x, bi = i, bj = j, bs = s, bu = u;
-                        ravac__flip_set_source(f, S, j, oj);
+                        ravac__flip_set_source(f, j, oj);
                     }
                 }
                 used[s] = 0;
-                ravac__flip_set_source(f, S, i, oi);
+                ravac__flip_set_source(f, i, oi);
             }
         }
         if (bi == RAVAC_NO_MATCH) break;
         used[f->source[bi]] = 0;
         used[bs] = 1;
-        ravac__flip_set_source(f, S, bi, bs);
+        ravac__flip_set_source(f, bi, bs);
         if (bj != RAVAC_NO_MATCH) {
             used[f->source[bj]] = 0;
             used[bu] = 1;
-            ravac__flip_set_source(f, S, bj, bu);
+            ravac__flip_set_source(f, bj, bu);
         }
         *fit = best;
     }
@@ -3645,7 +3642,7 @@ static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side
     } else {
         for (steps = 0; steps < 4 * RAVAC__MAX_MATCH && ravac__flip_step(f, &fit); ++steps) {}
     }
-    if (!handedness) ravac__flip_sources(f, S, tolerance, &fit);
+    if (!handedness) ravac__flip_sources(f, tolerance, &fit);
     for (i = 0; i < n; ++i) {
         m[i].source = f->source[i];
         m[i].target = f->target[i];

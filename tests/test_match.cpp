@@ -453,14 +453,23 @@ static TestMesh patch_of(const TestMesh &m, uint32_t start, size_t limit)
 
 /* Shapes of `limit`-vertex patches of the corpus horses horse0 and horse5 (sampling scale
    h), or false (and a skip line) without the corpus. */
-static bool horse_patches(size_t limit, float h, ShapeHolder &sa, ShapeHolder &sb, const char *what)
+/* Loads two corpus meshes; false (and the skip reported as what) without the corpus. */
+static bool load_corpus_pair(const char *source, const char *target, TestMesh &a, TestMesh &b,
+                             const char *what)
 {
-    TestMesh a, b;
-    if (corpus_dir().empty() || !load_obj("meshes/tosca-lowres/horse0.obj", a) ||
-        !load_obj("meshes/tosca-lowres/horse5.obj", b)) {
+    if (corpus_dir().empty() || !load_obj(source, a) || !load_obj(target, b)) {
         report_skip(what);
         return false;
     }
+    return true;
+}
+
+static bool horse_patches(size_t limit, float h, ShapeHolder &sa, ShapeHolder &sb, const char *what)
+{
+    TestMesh a, b;
+    if (!load_corpus_pair("meshes/tosca-lowres/horse0.obj", "meshes/tosca-lowres/horse5.obj", a, b,
+                          what))
+        return false;
     TestMesh pa = patch_of(a, 0, limit), pb = patch_of(b, 0, limit);
     ravac_shape_options so;
     std::memset(&so, 0, sizeof so);
@@ -549,11 +558,9 @@ static TemplateMatch match_template_pair(const TestMesh &a, const TestMesh &b,
 TEST_CASE("match: RAVAC_HANDEDNESS tells left from right on a real pair")
 {
     TestMesh a, b;
-    if (corpus_dir().empty() || !load_obj("meshes/faust/tr_reg_000.obj", a) ||
-        !load_obj("meshes/faust/tr_reg_007.obj", b)) {
-        report_skip("RAVAC_HANDEDNESS on FAUST");
+    if (!load_corpus_pair("meshes/faust/tr_reg_000.obj", "meshes/faust/tr_reg_007.obj", a, b,
+                          "RAVAC_HANDEDNESS on FAUST"))
         return;
-    }
     ravac_shape_options so;
     std::memset(&so, 0, sizeof so);
     so.extremum_radius = 0.04f;
@@ -581,10 +588,7 @@ TEST_CASE("match: RAVAC_HANDEDNESS tells left from right on a real pair")
 static bool corpus_template_match(const char *source, const char *target, TemplateMatch &r)
 {
     TestMesh a, b;
-    if (corpus_dir().empty() || !load_obj(source, a) || !load_obj(target, b)) {
-        report_skip(target);
-        return false;
-    }
+    if (!load_corpus_pair(source, target, a, b, target)) return false;
     ravac_match_options o;
     std::memset(&o, 0, sizeof o);
     o.flags = RAVAC_NO_DENSE;
@@ -624,10 +628,7 @@ static bool corpus_map_figures(const char *source, const char *target, const cha
                                CorpusMapFigures &f)
 {
     TestMesh a, b;
-    if (corpus_dir().empty() || !load_obj(source, a) || !load_obj(target, b)) {
-        report_skip(truth_file);
-        return false;
-    }
+    if (!load_corpus_pair(source, target, a, b, truth_file)) return false;
     std::ifstream in(corpus_dir() + "/" + truth_file);
     std::vector<uint32_t> truth;
     long x;
@@ -698,11 +699,9 @@ TEST_CASE("match: a full body to a crop without its left foot keeps the feet apa
 TEST_CASE("memory: the match estimate bounds a real pair with many extremities")
 {
     TestMesh a, b;
-    if (corpus_dir().empty() || !load_obj("meshes/tosca-lowres/centaur0.obj", a) ||
-        !load_obj("meshes/tosca-lowres/horse0.obj", b)) {
-        report_skip("memory estimate on centaur0 -> horse0");
+    if (!load_corpus_pair("meshes/tosca-lowres/centaur0.obj", "meshes/tosca-lowres/horse0.obj", a, b,
+                          "memory estimate on centaur0 -> horse0"))
         return;
-    }
     ShapeHolder s, t;
     s.shape = create_shape(a);
     t.shape = create_shape(b);
