@@ -1426,17 +1426,21 @@ static void ravac__sap_closest(const ravac__sap *s, const size_t *list, size_t n
 static void ravac__sap_scan(ravac__sap *s, size_t i, size_t nrem, double min_value,
                             double *lowest, size_t *best, size_t *best_list)
 {
-    const double *row = s->c + i * s->cols;
+    /* local copies: the stores below cannot then make the compiler reload s's members */
+    const double *row = s->c + i * s->cols, *v = s->v;
+    const size_t *remaining = s->remaining, *row4col = s->row4col;
+    double *shortest = s->shortest;
+    size_t *path = s->path;
     double base = min_value - s->u[i], low = *lowest;
     size_t k, b = *best;
     for (k = 0; k < nrem; ++k) {
-        size_t j = s->remaining[k];
-        double r = base + row[j] - s->v[j], d = s->shortest[j];
+        size_t j = remaining[k];
+        double r = base + row[j] - v[j], d = shortest[j];
         if (r < d) {
-            s->path[j] = i;
-            s->shortest[j] = d = r;
+            path[j] = i;
+            shortest[j] = d = r;
         }
-        if (d < low || (d == low && d != INFINITY && s->row4col[j] == RAVAC__NONE)) {
+        if (d <= low && (d < low || (d != INFINITY && row4col[j] == RAVAC__NONE))) {
             low = d;
             b = k;
         }
