@@ -3686,6 +3686,94 @@ static ravac_status ravac__combine(const double *gamma, uint32_t ns, uint32_t nt
     return RAVAC_OK;
 }
 
+/* The scale of matches: kappa with kappa * target geodesic ~ source geodesic, the ratio of
+   their summed pairwise geodesics (1 without any). */
+static double ravac__pair_scale(const ravac__side *S, const ravac__side *T,
+                                const ravac__match_pair *m, uint32_t count)
+{
+    double gs = 0.0, gt = 0.0;
+    uint32_t a, b;
+    for (a = 0; a < count; ++a)
+        for (b = a + 1; b < count; ++b) {
+            double x = ravac__g(S, m[a].source, m[b].source), y = ravac__g(T, m[a].target, m[b].target);
+            if (x != INFINITY && y != INFINITY) gs += x, gt += y;
+        }
+    return gs > 0.0 && gt > 0.0 ? gs / gt : 1.0;
+}
+
+#ifndef RAVAC__EXTEND_TOLERANCE
+#define RAVAC__EXTEND_TOLERANCE 0.08 /* relative geodesic disagreement of a counterpart */
+#endif
+
+/* Where the geodesics of extremity e of side A (the source when source_side) to the matches
+   m (all but the one at index skip) point on side B: the vertex w of B with the least
+   sum over them of |g_A(e, a) - k g_B(w, b)|, k = kappa when A is the source, else
+   1 / kappa. *error gets that sum over the summed g_A(e, a), *size their mean.
+   RAVAC_NO_MATCH when e does not reach every a, or all of them are at distance 0. */
+static uint32_t ravac__agreeing_vertex(const ravac__side *S, const ravac__side *T, double kappa,
+                                       const ravac__match_pair *m, uint32_t count, uint32_t skip,
+                                       int source_side, uint32_t e, double *error, double *size)
+{
+    const ravac__side *A = source_side ? S : T, *B = source_side ? T : S;
+    double k = source_side ? kappa : 1.0 / kappa, sum = 0.0, best = INFINITY;
+    uint32_t l, w, used = 0, found = RAVAC_NO_MATCH, n = B->shape->mesh.vertex_count;
+    for (l = 0; l < count; ++l) {
+        double g = ravac__g(A, e, source_side ? m[l].source : m[l].target);
+        if (l == skip) continue;
+        if (g == INFINITY) return RAVAC_NO_MATCH;
+        sum += g;
+        ++used;
+    }
+    if (!(sum > 0.0)) return RAVAC_NO_MATCH;
+    for (w = 0; w < n; ++w) {
+        double err = 0.0;
+        for (l = 0; l < count && err < best; ++l) {
+            uint32_t a = source_side ? m[l].source : m[l].target;
+            uint32_t b = source_side ? m[l].target : m[l].source;
+            if (l != skip) err += fabs(ravac__g(A, e, a) - k * B->field[b][w]);
+        }
+        if (err < best) best = err, found = w;
+    }
+    *error = best / sum;
+    *size = sum / used;
+    return found;
+}
+
+#ifndef RAVAC__CUT_FILTER
+#define RAVAC__CUT_FILTER 1
+#endif
+
+/* Beyond the paper: a cut (a crop's removed hand) leaves a stump whose rim holds its mu
+   maximum, so the stump's extremity lies on the mesh boundary, and it can win the removed
+   tip of the other shape (a body's hand) on geodesics that are short by the removed
+   length. A pair with exactly one tip on a boundary is kept only when that tip's geodesics
+   to the other matches point at the other tip: the vertex they agree on best
+   (ravac__agreeing_vertex) within RAVAC__EXTEND_TOLERANCE times their mean of it. A tip
+   beside a small hole passes; a stump matched to a hand does not, and the hand stays
+   without a counterpart. Only with at least 3 other matches. Returns the new count. */
+static uint32_t ravac__cut_filter(const ravac__side *S, const ravac__side *T,
+                                  ravac__match_pair *m, uint32_t count)
+{
+    unsigned char drop[RAVAC__MAX_MATCH];
+    double kappa = ravac__pair_scale(S, T, m, count), error, size;
+    uint32_t i, kept = 0;
+    if (count < 4) return count;
+    for (i = 0; i < count; ++i) {
+        int open_s = S->shape->mesh.boundary[S->vertex[m[i].source]] != 0;
+        int open_t = T->shape->mesh.boundary[T->vertex[m[i].target]] != 0;
+        uint32_t e = open_s ? m[i].source : m[i].target, f = open_s ? m[i].target : m[i].source, w;
+        const ravac__side *B = open_s ? T : S;
+        double k = open_s ? kappa : 1.0 / kappa;
+        drop[i] = 0;
+        if (open_s == open_t) continue;
+        w = ravac__agreeing_vertex(S, T, kappa, m, count, i, open_s, e, &error, &size);
+        if (w != RAVAC_NO_MATCH) drop[i] = k * B->field[f][w] > RAVAC__EXTEND_TOLERANCE * size;
+    }
+    for (i = 0; i < count; ++i)
+        if (!drop[i]) m[kept++] = m[i];
+    return kept;
+}
+
 /* >>dense ============================================================================== */
 
 struct ravac_correspondence {
@@ -3725,10 +3813,6 @@ struct ravac_correspondence {
 #define RAVAC__FIT_ROUNDS 2u      /* passes of the full map, each with the previous images */
 #endif
 #define RAVAC__DESCENT_STEPS 256u /* moves of one descent, at most */
-#ifndef RAVAC__EXTEND_TOLERANCE
-#define RAVAC__EXTEND_TOLERANCE 0.08 /* relative geodesic disagreement of a counterpart */
-#endif
-
 typedef struct ravac__dense_triplet {
     uint32_t pair[3];        /* indices into the final matches */
     uint32_t *source, *target; /* region samples (welded vertices), the extremities first */
@@ -3823,30 +3907,14 @@ static void ravac__dense_match_task(size_t task, void *context)
 }
 
 /* Does extremity e of side A have a counterpart on side B: some vertex w of B whose
-   geodesics to the matched pairs agree with e's, mean |g_A(e, a) - k g_B(w, b)| below
-   RAVAC__EXTEND_TOLERANCE times mean g_A(e, a)? (k = kappa when A is the source, 1 / kappa
-   when it is the target.) */
+   geodesics to the matched pairs agree with e's (ravac__agreeing_vertex), mean
+   |g_A(e, a) - k g_B(w, b)| below RAVAC__EXTEND_TOLERANCE times mean g_A(e, a)? */
 static int ravac__has_counterpart(const ravac__dense *D, int source_side, uint32_t e)
 {
-    const ravac__side *A = source_side ? D->S : D->T, *B = source_side ? D->T : D->S;
-    double k = source_side ? D->kappa : 1.0 / D->kappa, size = 0.0, best = INFINITY;
-    uint32_t l, w, n = B->shape->mesh.vertex_count;
-    for (l = 0; l < D->pair_count; ++l) {
-        uint32_t a = source_side ? D->pairs[l].source : D->pairs[l].target;
-        if (ravac__g(A, e, a) == INFINITY) return 0;
-        size += ravac__g(A, e, a);
-    }
-    if (!(size > 0.0)) return 0;
-    for (w = 0; w < n; ++w) {
-        double err = 0.0;
-        for (l = 0; l < D->pair_count && err < best; ++l) {
-            uint32_t a = source_side ? D->pairs[l].source : D->pairs[l].target;
-            uint32_t b = source_side ? D->pairs[l].target : D->pairs[l].source;
-            err += fabs(ravac__g(A, e, a) - k * B->field[b][w]);
-        }
-        if (err < best) best = err;
-    }
-    return best < RAVAC__EXTEND_TOLERANCE * size;
+    double error, size;
+    return ravac__agreeing_vertex(D->S, D->T, D->kappa, D->pairs, D->pair_count, RAVAC_NO_MATCH,
+                                  source_side, e, &error, &size) != RAVAC_NO_MATCH &&
+           error < RAVAC__EXTEND_TOLERANCE;
 }
 
 /* The triplets of the first min(pair_count, RAVAC__DENSE_PAIRS) pairs, their regions and
@@ -4305,9 +4373,9 @@ static ravac_status ravac__dense_run(const ravac__side *S, const ravac__side *T,
     ravac__dense D;
     ravac__sample_set ss, ts;
     unsigned char *covered;
-    uint32_t *blend, *image = NULL, i, a, b;
+    uint32_t *blend, *image = NULL, i, a;
     float *confidence;
-    double radius = 0.0, gs = 0.0, gt = 0.0;
+    double radius = 0.0;
     size_t t, slots;
     ravac_status status;
     int full = !(cfg->flags & RAVAC_NO_FULL_MAP);
@@ -4318,13 +4386,7 @@ static ravac_status ravac__dense_run(const ravac__side *S, const ravac__side *T,
     D.T = T;
     D.pairs = matches;
     D.pair_count = count;
-    for (a = 0; a < count; ++a)
-        for (b = a + 1; b < count; ++b) {
-            double x = ravac__g(S, matches[a].source, matches[b].source);
-            double y = ravac__g(T, matches[a].target, matches[b].target);
-            if (x != INFINITY && y != INFINITY) gs += x, gt += y;
-        }
-    D.kappa = gs > 0.0 && gt > 0.0 ? gs / gt : 1.0;
+    D.kappa = ravac__pair_scale(S, T, matches, count);
     memcpy(landmarks, matches, count * sizeof *matches);
     count = ravac__extend_matches(S, T, D.kappa, landmarks, count);
     D.pairs = matches = landmarks;
@@ -4587,6 +4649,7 @@ static ravac_status ravac__match_run(const ravac_shape *source, const ravac_shap
                                       (cfg->flags & RAVAC_HANDEDNESS) != 0, matches, count, scratch);
     if (status != RAVAC_OK) return status;
     count = ravac__reachability_filter(S, T, matches, count);
+    if (RAVAC__CUT_FILTER) count = ravac__cut_filter(S, T, matches, count);
     c->pairs = RAVAC__ALLOC(&c->pool, ravac_pair, count ? count : 1);
     if (!c->pairs) return RAVAC_ERROR_OUT_OF_MEMORY;
     for (i = 0; i < count; ++i) {

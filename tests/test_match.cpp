@@ -693,6 +693,23 @@ TEST_CASE("match: a full body to a crop without its left foot keeps the feet apa
     CHECK(f.error < 0.05);
 }
 
+/* A cut leaves a stump whose extremity lies on the mesh boundary: SCAPE mesh012 -> the crop
+   of mesh012 without its left foot. The full shape's left heel and toe had won the crop's
+   two stump extremities, and the full map then laid the removed foot onto the crop's lower
+   leg: false matches 0.837 (1043 of the 1246 vertices without a counterpart), coverage
+   0.932, D_grd 0.046. The cut filter drops such pairs. Measured now: false matches 0,
+   coverage 0.904, D_grd 0.005. */
+TEST_CASE("match: a full body to a crop without its left foot leaves the foot unmatched")
+{
+    CorpusMapFigures f;
+    if (!corpus_map_figures("meshes/scape/mesh012.obj", "meshes/scape-part/crop-of-mesh012-left-foot.obj",
+                            "truth/scape--scape-part/mesh012--crop-of-mesh012-left-foot.map", f))
+        return;
+    CHECK(f.false_share < 0.2);
+    CHECK(f.coverage > 0.8);
+    CHECK(f.error < 0.03);
+}
+
 /* The match estimate bounds the measured peak on a real pair with many extremities
    (tosca-lowres centaur0 -> horse0: 16 and 10). With N the smaller count, as before, the
    estimate was 13.6 MB against a peak of 15.5 MB. */
