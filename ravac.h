@@ -2752,48 +2752,13 @@ static void ravac__qualify(const ravac__side *S, const ravac__side *T, ravac__ra
 
 #define RAVAC__MAX_DENSE 384u  /* dense samples per region at most */
 
-/* The region of interest of a triplet (members m[0..3)) as a per-vertex byte mask:
-   closer than g_lmax to all three, and not within g(s, s') / 2 of a tip s' outside the
-   triplet (s: the member closest to s'). The tips are the maximal extremities, or with
-   only non-NULL those e among them with only[e] set. Returns the area; *g_lmax the
-   triplet's largest geodesic. */
-static double ravac__region(const ravac__side *side, const uint32_t *m,
-                            const unsigned char *only, unsigned char *mask, double *g_lmax)
-{
-    const ravac__mesh *mesh = &side->shape->mesh;
-    uint32_t v, e, n = mesh->vertex_count;
-    double area = 0.0, big = 0.0;
-    int a, b;
-    for (a = 0; a < 3; ++a)
-        for (b = a + 1; b < 3; ++b)
-            if (ravac__g(side, m[a], m[b]) > big) big = ravac__g(side, m[a], m[b]);
-    *g_lmax = big;
-    for (v = 0; v < n; ++v)
-        mask[v] = side->field[m[0]][v] < big && side->field[m[1]][v] < big &&
-                  side->field[m[2]][v] < big;
-    for (e = 0; e < side->n; ++e) {
-        double near = INFINITY;
-        const float *f = side->field[e];
-        if (!side->is_max[e] || e == m[0] || e == m[1] || e == m[2] || (only && !only[e]))
-            continue;
-        for (a = 0; a < 3; ++a)
-            if (ravac__g(side, m[a], e) < near) near = ravac__g(side, m[a], e);
-        if (near == INFINITY) continue;
-        near *= 0.5;
-        for (v = 0; v < n; ++v)
-            if (mask[v] && f[v] <= near) mask[v] = 0;
-    }
-    for (v = 0; v < n; ++v)
-        if (mask[v]) area += mesh->vertex_areas[v];
-    return area;
-}
-
 /* Per-task buffers for one shape: a Dijkstra workspace and the arrays of sampling. */
 typedef struct ravac__sampling_work {
     ravac__dijkstra dijkstra;
     float *nearest;         /* distance to the nearest sample within the radius, else INFINITY */
     uint32_t *dirty, dirty_count; /* vertices whose nearest is finite */
     unsigned char *mask;    /* region */
+    uint32_t *region, region_count; /* the region's vertices, in index order */
 } ravac__sampling_work;
 
 static ravac_status ravac__sampling_work_init(ravac__sampling_work *w, uint32_t n,
@@ -2803,10 +2768,55 @@ static ravac_status ravac__sampling_work_init(ravac__sampling_work *w, uint32_t 
     w->nearest = RAVAC__ALLOC(pool, float, n);
     w->dirty = RAVAC__ALLOC(pool, uint32_t, (size_t)n * 2); /* one run adds at most n */
     w->mask = RAVAC__ALLOC(pool, unsigned char, n);
-    if (status != RAVAC_OK || !w->nearest || !w->dirty || !w->mask) return RAVAC_ERROR_OUT_OF_MEMORY;
+    w->region = RAVAC__ALLOC(pool, uint32_t, n);
+    if (status != RAVAC_OK || !w->nearest || !w->dirty || !w->mask || !w->region)
+        return RAVAC_ERROR_OUT_OF_MEMORY;
+    w->region_count = 0;
     ravac__fill(w->nearest, n, INFINITY);
     w->dirty_count = 0;
     return RAVAC_OK;
+}
+
+/* The region of interest of a triplet (members m[0..3)) as a per-vertex byte mask in
+   w->mask, and its vertices in w->region (index order): closer than g_lmax to all three,
+   and not within g(s, s') / 2 of a tip s' outside the triplet (s: the member closest to
+   s'). The tips are the maximal extremities, or with only non-NULL those e among them with
+   only[e] set. Returns the area; *g_lmax the triplet's largest geodesic. */
+static double ravac__region(const ravac__side *side, const uint32_t *m,
+                            const unsigned char *only, ravac__sampling_work *w, double *g_lmax)
+{
+    const ravac__mesh *mesh = &side->shape->mesh;
+    const float *f0 = side->field[m[0]], *f1 = side->field[m[1]], *f2 = side->field[m[2]];
+    unsigned char *mask = w->mask;
+    uint32_t v, e, i, kept, n = mesh->vertex_count, *list = w->region;
+    double area = 0.0, big = 0.0;
+    int a, b;
+    for (a = 0; a < 3; ++a)
+        for (b = a + 1; b < 3; ++b)
+            if (ravac__g(side, m[a], m[b]) > big) big = ravac__g(side, m[a], m[b]);
+    *g_lmax = big;
+    for (v = 0, kept = 0; v < n; ++v) {
+        mask[v] = f0[v] < big && f1[v] < big && f2[v] < big;
+        if (mask[v]) list[kept++] = v;
+    }
+    for (e = 0; e < side->n; ++e) {
+        double near = INFINITY;
+        const float *f = side->field[e];
+        if (!side->is_max[e] || e == m[0] || e == m[1] || e == m[2] || (only && !only[e]))
+            continue;
+        for (a = 0; a < 3; ++a)
+            if (ravac__g(side, m[a], e) < near) near = ravac__g(side, m[a], e);
+        if (near == INFINITY) continue;
+        near *= 0.5;
+        for (i = 0, n = kept, kept = 0; i < n; ++i) { /* the list shrinks, in order */
+            v = list[i];
+            if (f[v] <= near) mask[v] = 0;
+            else list[kept++] = v;
+        }
+    }
+    w->region_count = kept;
+    for (i = 0; i < kept; ++i) area += mesh->vertex_areas[list[i]];
+    return area;
 }
 
 /* Adds sample v: an incremental multi-source Dijkstra that only enters vertices closer to
@@ -2842,13 +2852,14 @@ static uint32_t ravac__dense_samples(const ravac_shape *shape, ravac__sampling_w
                                      const uint32_t *first, uint32_t first_count, float radius,
                                      uint32_t *samples)
 {
-    uint32_t v, i, count = 0, n = shape->mesh.vertex_count;
+    uint32_t v, i, count = 0;
     for (count = 0; count < first_count; ++count) {
         samples[count] = first[count];
         ravac__cover(shape, w, first[count], radius);
     }
-    for (v = 0; v < n && count < RAVAC__MAX_DENSE; ++v) {
-        if (!w->mask[v] || w->nearest[v] <= radius) continue;
+    for (i = 0; i < w->region_count && count < RAVAC__MAX_DENSE; ++i) {
+        v = w->region[i];
+        if (w->nearest[v] <= radius) continue;
         samples[count++] = v;
         ravac__cover(shape, w, v, radius);
     }
@@ -2991,7 +3002,7 @@ static void ravac__source_region_task(size_t task, void *context)
         int l;
         float radius;
         ravac__members(R->mask, m);
-        R->area = ravac__region(V->S, m, NULL, w->mask, &R->g_lmax);
+        R->area = ravac__region(V->S, m, NULL, w, &R->g_lmax);
         radius = (float)(V->cfg->dense_radius_factor * sqrt(R->area / 3.14159265358979323846));
         for (l = 0; l < 3; ++l) first[l] = V->S->vertex[m[l]];
         R->count = ravac__dense_samples(V->S->shape, w, first, 3, radius, R->samples);
@@ -3109,7 +3120,7 @@ static void ravac__vote_generator(ravac__voting *V, size_t task, size_t g)
         }
         kappa /= 3.0;
         if (!(kappa > 0.0) || kappa == INFINITY || !(R->area > 0.0)) continue;
-        if (t_area < 0.0) t_area = ravac__region(V->T, b, NULL, w->mask, &t_lmax);
+        if (t_area < 0.0) t_area = ravac__region(V->T, b, NULL, w, &t_lmax);
         ratio = t_area * kappa * kappa / R->area;
         if (ratio > V->cfg->region_area_ratio || ratio * V->cfg->region_area_ratio < 1.0) {
             out->state = 2;
@@ -3657,22 +3668,36 @@ static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side
     return RAVAC_OK;
 }
 
+#ifndef RAVAC__UNMATCHED_COST
+#define RAVAC__UNMATCHED_COST 0.0
+#endif
+
 static ravac_status ravac__combine(const double *gamma, uint32_t ns, uint32_t nt,
                                    const ravac__match_config *cfg, ravac__match_pair *out,
                                    uint32_t *out_count, size_t *rounds, ravac__pool *pool)
 {
-    float cost[RAVAC__MAX_MATCH * RAVAC__MAX_MATCH];
-    uint32_t r2c[RAVAC__MAX_MATCH], i, n;
+    float cost[RAVAC__MAX_MATCH * RAVAC__MAX_MATCH], wide[RAVAC__MAX_MATCH * 2 * RAVAC__MAX_MATCH];
+    uint32_t r2c[RAVAC__MAX_MATCH], i, j, n;
     ravac__matrix C;
     ravac__high_confidence(gamma, ns, nt, cfg->confidence_jump, cost);
     C.data = cost;
     C.rows = ns;
     C.cols = nt;
+    if (RAVAC__UNMATCHED_COST > 0.0) { /* each row may stay unmatched at that cost */
+        C.data = wide;
+        C.cols = nt + ns;
+    }
     for (*rounds = 1;; ++*rounds) {
-        ravac_status status = ravac__assign(&C, NULL, 0, r2c, NULL, pool);
+        ravac_status status;
+        if (RAVAC__UNMATCHED_COST > 0.0)
+            for (i = 0; i < ns; ++i)
+                for (j = 0; j < nt + ns; ++j)
+                    wide[i * (nt + ns) + j] = j < nt ? cost[i * nt + j]
+                                                     : (j == nt + i ? (float)RAVAC__UNMATCHED_COST : INFINITY);
+        status = ravac__assign(&C, NULL, 0, r2c, NULL, pool);
         if (status != RAVAC_OK) return status;
         for (i = 0, n = 0; i < ns; ++i) {
-            if (r2c[i] == RAVAC_NO_MATCH) continue;
+            if (r2c[i] == RAVAC_NO_MATCH || r2c[i] >= nt) continue;
             out[n].source = i;
             out[n].target = r2c[i];
             out[n].confidence = gamma[i * RAVAC__MAX_MATCH + r2c[i]];
@@ -3987,8 +4012,8 @@ static ravac_status ravac__dense_regions(ravac__dense *D, ravac__sample_set *ss,
                 R->target = RAVAC__ALLOC(pool, uint32_t, RAVAC__MAX_DENSE);
                 R->match = RAVAC__ALLOC(pool, uint32_t, RAVAC__MAX_DENSE);
                 if (!R->source || !R->target || !R->match) return RAVAC_ERROR_OUT_OF_MEMORY;
-                area_s = ravac__region(D->S, ms3, give_way_s, ws.mask, &g_s);
-                ravac__region(D->T, mt3, give_way_t, wt.mask, &g_t);
+                area_s = ravac__region(D->S, ms3, give_way_s, &ws, &g_s);
+                ravac__region(D->T, mt3, give_way_t, &wt, &g_t);
                 for (v = 0; v < ms->vertex_count; ++v) covered[v] |= ws.mask[v];
                 r = dense_radius_factor * sqrt(area_s / 3.14159265358979323846);
                 radius_sum += r;
