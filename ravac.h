@@ -3668,36 +3668,22 @@ static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side
     return RAVAC_OK;
 }
 
-#ifndef RAVAC__UNMATCHED_COST
-#define RAVAC__UNMATCHED_COST 0.0
-#endif
-
 static ravac_status ravac__combine(const double *gamma, uint32_t ns, uint32_t nt,
                                    const ravac__match_config *cfg, ravac__match_pair *out,
                                    uint32_t *out_count, size_t *rounds, ravac__pool *pool)
 {
-    float cost[RAVAC__MAX_MATCH * RAVAC__MAX_MATCH], wide[RAVAC__MAX_MATCH * 2 * RAVAC__MAX_MATCH];
-    uint32_t r2c[RAVAC__MAX_MATCH], i, j, n;
+    float cost[RAVAC__MAX_MATCH * RAVAC__MAX_MATCH];
+    uint32_t r2c[RAVAC__MAX_MATCH], i, n;
     ravac__matrix C;
     ravac__high_confidence(gamma, ns, nt, cfg->confidence_jump, cost);
     C.data = cost;
     C.rows = ns;
     C.cols = nt;
-    if (RAVAC__UNMATCHED_COST > 0.0) { /* each row may stay unmatched at that cost */
-        C.data = wide;
-        C.cols = nt + ns;
-    }
     for (*rounds = 1;; ++*rounds) {
-        ravac_status status;
-        if (RAVAC__UNMATCHED_COST > 0.0)
-            for (i = 0; i < ns; ++i)
-                for (j = 0; j < nt + ns; ++j)
-                    wide[i * (nt + ns) + j] = j < nt ? cost[i * nt + j]
-                                                     : (j == nt + i ? (float)RAVAC__UNMATCHED_COST : INFINITY);
-        status = ravac__assign(&C, NULL, 0, r2c, NULL, pool);
+        ravac_status status = ravac__assign(&C, NULL, 0, r2c, NULL, pool);
         if (status != RAVAC_OK) return status;
         for (i = 0, n = 0; i < ns; ++i) {
-            if (r2c[i] == RAVAC_NO_MATCH || r2c[i] >= nt) continue;
+            if (r2c[i] == RAVAC_NO_MATCH) continue;
             out[n].source = i;
             out[n].target = r2c[i];
             out[n].confidence = gamma[i * RAVAC__MAX_MATCH + r2c[i]];
@@ -3767,36 +3753,79 @@ static uint32_t ravac__agreeing_vertex(const ravac__side *S, const ravac__side *
 #ifndef RAVAC__CUT_FILTER
 #define RAVAC__CUT_FILTER 1
 #endif
+#ifndef RAVAC__CUT_RIM
+#define RAVAC__CUT_RIM 0.05 /* a rim reaching this share of the diameter from its tip: a cut */
+#endif
+
+/* Does extremity e lie on a cut: on the mesh boundary, with boundary vertices connected to
+   it (through graph links between boundary vertices) as far as RAVAC__CUT_RIM times the
+   shape's diameter from it? A crop's cut limb has a rim of about the limb's width (SCAPE
+   crops: 0.08); the small holes of the corpus meshes, some at a tip, reach at most 0.03.
+   seen and stack: scratch of vertex_count entries; seen all 0, and left so. */
+static int ravac__on_cut(const ravac__side *side, uint32_t e, unsigned char *seen, uint32_t *stack)
+{
+    const ravac__mesh *mesh = &side->shape->mesh;
+    const ravac__graph *g = &mesh->graph;
+    const float *f = side->field[e];
+    float reach = (float)RAVAC__CUT_RIM * side->shape->diameter;
+    uint32_t top = 0, count = 0, v = side->vertex[e], j, i;
+    int cut = 0;
+    if (!mesh->boundary[v]) return 0;
+    seen[v] = 1;
+    stack[top++] = v;
+    while (top && !cut) {
+        v = stack[--top];
+        stack[mesh->vertex_count - 1 - count++] = v; /* visited, from the back, to clear */
+        if (f[v] >= reach) cut = 1;
+        for (j = g->offsets[v]; j < g->edge_end[v]; ++j) {
+            uint32_t u = g->targets[j];
+            if (!mesh->boundary[u] || seen[u]) continue;
+            seen[u] = 1;
+            stack[top++] = u;
+        }
+    }
+    for (i = 0; i < top; ++i) seen[stack[i]] = 0;
+    for (i = 0; i < count; ++i) seen[stack[mesh->vertex_count - 1 - i]] = 0;
+    return cut;
+}
 
 /* Beyond the paper: a cut (a crop's removed hand) leaves a stump whose rim holds its mu
-   maximum, so the stump's extremity lies on the mesh boundary, and it can win the removed
-   tip of the other shape (a body's hand) on geodesics that are short by the removed
-   length. A pair with exactly one tip on a boundary is kept only when that tip's geodesics
-   to the other matches point at the other tip: the vertex they agree on best
-   (ravac__agreeing_vertex) within RAVAC__EXTEND_TOLERANCE times their mean of it. A tip
-   beside a small hole passes; a stump matched to a hand does not, and the hand stays
-   without a counterpart. Only with at least 3 other matches. Returns the new count. */
-static uint32_t ravac__cut_filter(const ravac__side *S, const ravac__side *T,
-                                  ravac__match_pair *m, uint32_t count)
+   maximum, so the stump's extremity lies on the cut (ravac__on_cut), and it can win the
+   removed tip of the other shape (a body's hand) on geodesics that are short by the removed
+   length. A pair with exactly one tip on a cut is kept only when that tip's geodesics to the
+   other matches point at the other tip: the vertex they agree on best
+   (ravac__agreeing_vertex) within RAVAC__EXTEND_TOLERANCE times their mean of it. Else the
+   other tip has no counterpart and stays unmatched. Only with at least 3 other matches.
+   Returns the new count. */
+static ravac_status ravac__cut_filter(const ravac__side *S, const ravac__side *T,
+                                      ravac__match_pair *m, uint32_t *count, ravac__pool *pool)
 {
-    unsigned char drop[RAVAC__MAX_MATCH];
-    double kappa = ravac__pair_scale(S, T, m, count), error, size;
-    uint32_t i, kept = 0;
-    if (count < 4) return count;
-    for (i = 0; i < count; ++i) {
-        int open_s = S->shape->mesh.boundary[S->vertex[m[i].source]] != 0;
-        int open_t = T->shape->mesh.boundary[T->vertex[m[i].target]] != 0;
+    unsigned char drop[RAVAC__MAX_MATCH], *seen;
+    double kappa = ravac__pair_scale(S, T, m, *count), error, size;
+    uint32_t i, kept = 0, n = S->shape->mesh.vertex_count > T->shape->mesh.vertex_count
+                                 ? S->shape->mesh.vertex_count : T->shape->mesh.vertex_count, *stack;
+    if (*count < 4) return RAVAC_OK;
+    seen = RAVAC__ALLOC(pool, unsigned char, n);
+    stack = RAVAC__ALLOC(pool, uint32_t, n);
+    if (!seen || !stack) return RAVAC_ERROR_OUT_OF_MEMORY;
+    memset(seen, 0, n);
+    for (i = 0; i < *count; ++i) {
+        int open_s = ravac__on_cut(S, m[i].source, seen, stack);
+        int open_t = ravac__on_cut(T, m[i].target, seen, stack);
         uint32_t e = open_s ? m[i].source : m[i].target, f = open_s ? m[i].target : m[i].source, w;
         const ravac__side *B = open_s ? T : S;
         double k = open_s ? kappa : 1.0 / kappa;
         drop[i] = 0;
         if (open_s == open_t) continue;
-        w = ravac__agreeing_vertex(S, T, kappa, m, count, i, open_s, e, &error, &size);
+        w = ravac__agreeing_vertex(S, T, kappa, m, *count, i, open_s, e, &error, &size);
         if (w != RAVAC_NO_MATCH) drop[i] = k * B->field[f][w] > RAVAC__EXTEND_TOLERANCE * size;
     }
-    for (i = 0; i < count; ++i)
+    for (i = 0; i < *count; ++i)
         if (!drop[i]) m[kept++] = m[i];
-    return kept;
+    *count = kept;
+    ravac__free(pool, stack);
+    ravac__free(pool, seen);
+    return RAVAC_OK;
 }
 
 /* >>dense ============================================================================== */
@@ -4674,7 +4703,8 @@ static ravac_status ravac__match_run(const ravac_shape *source, const ravac_shap
                                       (cfg->flags & RAVAC_HANDEDNESS) != 0, matches, count, scratch);
     if (status != RAVAC_OK) return status;
     count = ravac__reachability_filter(S, T, matches, count);
-    if (RAVAC__CUT_FILTER) count = ravac__cut_filter(S, T, matches, count);
+    if (RAVAC__CUT_FILTER) status = ravac__cut_filter(S, T, matches, &count, scratch);
+    if (status != RAVAC_OK) return status;
     c->pairs = RAVAC__ALLOC(&c->pool, ravac_pair, count ? count : 1);
     if (!c->pairs) return RAVAC_ERROR_OUT_OF_MEMORY;
     for (i = 0; i < count; ++i) {
