@@ -471,8 +471,8 @@ RAVAC_API size_t ravac_estimate_shape_memory(size_t vertex_count, size_t triangl
    (ravac_match_stats.peak_bytes measures it): with S = the parallel tasks (8 with a
    parallel_for, else 1), V = both welded vertex counts added, N = the larger extremity
    count (at most 32),
-     bytes = 3.8 MiB x S + 64 V x S + (150 + 60 N) V + 24 x 3 x max_generators
-   (the last term smaller when few extremities bound the generators), plus with
+     bytes = 3.8 MiB x S + 64 V x S + (150 + 60 N) V + 24 x 3 x max_generators + 16 C(N, 5)
+   (the fourth term smaller when few extremities bound the generators), plus with
    RAVAC_HANDEDNESS 12 V + 3 KiB per source extremity triplet. An upper estimate,
    within 1.6 times the measured peak on 12 pairs of 3.4K to 78K vertices and 7 to 21
    extremities, with and without a parallel_for (bench-memory). */
@@ -2520,6 +2520,59 @@ static ravac_status ravac__consistencies(const ravac__side *s, const uint32_t *m
     return RAVAC_OK;
 }
 
+/* Binomial coefficients C(m, j) for the colex rank of a subset: the sum over its members
+   m_0 < m_1 < ... of C(m_i, i + 1), a bijection from the k-subsets of n onto 0..C(n, k)-1. */
+typedef struct ravac__binomials {
+    size_t c[RAVAC__MAX_MATCH + 1][RAVAC__MAX_K + 2];
+} ravac__binomials;
+
+static void ravac__binomials_init(ravac__binomials *b)
+{
+    uint32_t m, j;
+    for (m = 0; m <= RAVAC__MAX_MATCH; ++m)
+        for (j = 0; j < RAVAC__MAX_K + 2; ++j)
+            b->c[m][j] = j == 0 ? 1 : m == 0 ? 0 : b->c[m - 1][j - 1] + b->c[m - 1][j];
+}
+
+/* The consistency of every k-subset of one side at its colex rank (-1: degenerate), so that
+   growing a generator looks the values up instead of recomputing them on every rebuild. */
+static ravac_status ravac__consistency_table(const ravac__side *s, int k, const ravac__binomials *b,
+                                             double **out, ravac__pool *pool)
+{
+    uint32_t *masks = NULL, m[RAVAC__MAX_K];
+    size_t count = 0, i, rank;
+    int l, n;
+    ravac_status status = ravac__subsets(s->n, k, &masks, &count, pool);
+    if (status != RAVAC_OK) return status;
+    *out = RAVAC__ALLOC(pool, double, count + 1);
+    if (!*out) return RAVAC_ERROR_OUT_OF_MEMORY;
+    for (i = 0; i < count; ++i) {
+        n = ravac__members(masks[i], m);
+        for (l = 0, rank = 0; l < n; ++l) rank += b->c[m[l]][l + 1];
+        (*out)[rank] = ravac__mask_consistency(s, masks[i]);
+    }
+    ravac__free(pool, masks);
+    return RAVAC_OK;
+}
+
+/* rank[t]: the colex rank of mask | 1 << t, for every t < n outside mask. */
+static void ravac__grown_ranks(uint32_t mask, uint32_t n, const ravac__binomials *b, size_t *rank)
+{
+    uint32_t m[RAVAC__MAX_K], t;
+    int k = ravac__members(mask, m), j;
+    size_t low = 0, high = 0; /* members below t keep their places, those above move up one */
+    for (j = 0; j < k; ++j) high += b->c[m[j]][j + 2];
+    for (t = 0, j = 0; t < n; ++t) {
+        if (j < k && m[j] == t) {
+            high -= b->c[t][j + 2];
+            low += b->c[t][j + 1];
+            ++j;
+            continue;
+        }
+        rank[t] = low + b->c[t][j + 1] + high;
+    }
+}
+
 /* G(3): every pair of triplets whose consistency values differ by less than tau. Sets
    *full when the cap is reached (the caller then retries with a smaller tau). */
 static ravac_status ravac__generators3(const ravac__side *S, const ravac__side *T, double tau,
@@ -2553,24 +2606,28 @@ static ravac_status ravac__generators3(const ravac__side *S, const ravac__side *
 }
 
 /* G(k+1) from G(k): a generator grows by one source and one target extremity and is kept
-   when the grown tuples are consistent; the set removes the many ways to reach one. */
+   when the grown tuples are consistent; the set removes the many ways to reach one.
+   cons_s, cons_t: the consistency tables of the (k+1)-subsets (ravac__consistency_table). */
 static ravac_status ravac__generators_grow(const ravac__side *S, const ravac__side *T,
                                            const ravac__keyset *prev, double tau, size_t cap,
-                                           ravac__keyset *out, int *full, ravac__pool *pool)
+                                           const ravac__binomials *bin, const double *cons_s,
+                                           const double *cons_t, ravac__keyset *out, int *full,
+                                           ravac__pool *pool)
 {
-    size_t g;
+    size_t g, rs[RAVAC__MAX_MATCH], rt[RAVAC__MAX_MATCH];
     ravac_status status = RAVAC_OK;
     for (g = 0; g < prev->count && status == RAVAC_OK && !*full; ++g) {
         uint32_t A = RAVAC__SOURCE_MASK(prev->list[g]), B = RAVAC__TARGET_MASK(prev->list[g]);
         double ct[RAVAC__MAX_MATCH];
         uint32_t s, t;
         int added;
-        for (t = 0; t < T->n; ++t)
-            ct[t] = (B >> t & 1u) ? -1.0 : ravac__mask_consistency(T, B | 1u << t);
+        ravac__grown_ranks(A, S->n, bin, rs);
+        ravac__grown_ranks(B, T->n, bin, rt);
+        for (t = 0; t < T->n; ++t) ct[t] = (B >> t & 1u) ? -1.0 : cons_t[rt[t]];
         for (s = 0; s < S->n && status == RAVAC_OK && !*full; ++s) {
             double cs;
             if (A >> s & 1u) continue;
-            cs = ravac__mask_consistency(S, A | 1u << s);
+            cs = cons_s[rs[s]];
             if (cs < 0.0) continue;
             for (t = 0; t < T->n; ++t) {
                 if (ct[t] < 0.0 || fabs(cs - ct[t]) >= tau) continue;
@@ -2601,20 +2658,29 @@ static ravac_status ravac__generators(const ravac__side *S, const ravac__side *T
     int k;
     int unpruned = (cfg->flags & (RAVAC_ABLATE_PRUNING | RAVAC_ABLATE_RANKING)) != 0;
     int top = cfg->flags & RAVAC_ABLATE_RANKING ? 3 : cfg->max_tuple;
+    ravac__binomials bin;
+    ravac__binomials_init(&bin);
     for (k = 3; k <= top; ++k) {
-        double tau = unpruned ? 2.0 : cfg->generator_threshold;
+        double tau = unpruned ? 2.0 : cfg->generator_threshold, *cons_s = NULL, *cons_t = NULL;
         int rebuilds;
-        for (rebuilds = 0;; ++rebuilds) {
+        ravac_status status = RAVAC_OK;
+        if (k > 3) {
+            if ((uint32_t)k > S->n || (uint32_t)k > T->n) break; /* no k-tuple */
+            status = ravac__consistency_table(S, k, &bin, &cons_s, pool);
+            if (status == RAVAC_OK) status = ravac__consistency_table(T, k, &bin, &cons_t, pool);
+        }
+        for (rebuilds = 0; status == RAVAC_OK; ++rebuilds) {
             int full = 0;
-            ravac_status status =
-                k == 3 ? ravac__generators3(S, T, tau, cfg->max_generators, &r->generators[3], &full, pool)
-                       : ravac__generators_grow(S, T, &r->generators[k - 1], tau, cfg->max_generators,
-                                                &r->generators[k], &full, pool);
-            if (status != RAVAC_OK) return status;
-            if (!full || rebuilds == RAVAC__MAX_REBUILDS) break;
+            status = k == 3 ? ravac__generators3(S, T, tau, cfg->max_generators, &r->generators[3], &full, pool)
+                            : ravac__generators_grow(S, T, &r->generators[k - 1], tau, cfg->max_generators,
+                                                     &bin, cons_s, cons_t, &r->generators[k], &full, pool);
+            if (status != RAVAC_OK || !full || rebuilds == RAVAC__MAX_REBUILDS) break;
             ravac__keyset_free(&r->generators[k], pool);
             tau *= 0.7;
         }
+        ravac__free(pool, cons_t);
+        ravac__free(pool, cons_s);
+        if (status != RAVAC_OK) return status;
     }
     return RAVAC_OK;
 }
@@ -4814,6 +4880,8 @@ RAVAC_API size_t ravac_estimate_match_memory(const ravac_shape *source, const ra
     }
     bytes = 3.8 * 1048576.0 * slots + 64.0 * v * slots +
             (150.0 + 60.0 * (double)n) * v + 24.0 * keys;
+    if (n >= 5) /* the ranking's consistency tables of the 5-subsets, one per shape */
+        bytes += 16.0 * (double)n * (double)(n - 1) * (double)(n - 2) * (double)(n - 3) * (double)(n - 4) / 120.0;
     if (options && (options->flags & RAVAC_HANDEDNESS)) { /* the normals, and per source triplet
                                                               the handedness of its samples */
         double ns = (double)(source->extremity_count < RAVAC__MAX_MATCH ? source->extremity_count
