@@ -3477,6 +3477,19 @@ static int ravac__has_outlier(const ravac__match_pair *m, uint32_t n, double jum
 #ifndef RAVAC__FLIP_ISOMETRY_WEIGHT
 #define RAVAC__FLIP_ISOMETRY_WEIGHT 3.0
 #endif
+/* The proper fit can still be the better of two poor ones while the choice as a whole fits
+   better by a reflection (SCAPE crop-of-mesh012-left-foot -> mesh040: proper residual 0.237,
+   mirrored 0.204): a mirror image. The objective adds RAVAC__FLIP_MIRROR_WEIGHT times the
+   excess of the proper residual over the mirrored one: the triplet maps' orientation test
+   (ravac__vote_map) applied to the whole map. Measured (extremity D_grd, --flags 3):
+   - 88 pairs 0.0804 -> 0.0773 with weight 3 (1: 0.0803; 2, 5: 0.0773, 0.0774; 10: 0.0786);
+   - 32 hi-res pairs 0.1375 -> 0.1271 (1: 0.1375; 2, 5: 0.1271; 10: 0.1317);
+   - pairs changed with 3: that crop 0.360 -> 0.093, hi-res gorilla1 -> victoria0 0.352 ->
+     0.045, centaur1 -> michael1 0.329 -> 0.192; one worse, gorilla1 -> michael0 0.436 ->
+     0.548. */
+#ifndef RAVAC__FLIP_MIRROR_WEIGHT
+#define RAVAC__FLIP_MIRROR_WEIGHT 3.0
+#endif
 
 typedef struct ravac__flip_search {
     const ravac__side *S, *T;
@@ -3523,18 +3536,20 @@ static double ravac__flip_distortion(const ravac__flip_search *f)
 
 /* The objective of a choice: the relative residual of the proper fit, plus the mean
    relative vote given up against the combining choice (so that votes still count), plus
-   the weighted geodesic distortion. */
+   the weighted geodesic distortion, plus the weighted excess of the proper residual over
+   the mirrored one. */
 static double ravac__flip_fit(const ravac__flip_search *f)
 {
-    double y[3 * RAVAC__MAX_MATCH] = {0.0}, loss = 0.0;
+    double y[3 * RAVAC__MAX_MATCH] = {0.0}, loss = 0.0, proper, mirrored;
     uint32_t k;
     for (k = 0; k < f->n; ++k) {
         ravac__extremity_position(f->T, f->target[k], y + 3 * k);
         if (f->top[k] > 0.0)
             loss += (f->top[k] - f->gamma[f->source[k] * RAVAC__MAX_MATCH + f->target[k]]) / f->top[k];
     }
-    return ravac__fits(f->x, y, f->n, NULL) + loss / f->n +
-           RAVAC__FLIP_ISOMETRY_WEIGHT * ravac__flip_distortion(f);
+    proper = ravac__fits(f->x, y, f->n, &mirrored);
+    return proper + loss / f->n + RAVAC__FLIP_ISOMETRY_WEIGHT * ravac__flip_distortion(f) +
+           (proper > mirrored ? RAVAC__FLIP_MIRROR_WEIGHT * (proper - mirrored) : 0.0);
 }
 
 static int ravac__is_option(const ravac__flip_search *f, uint32_t i, uint32_t t)

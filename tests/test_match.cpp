@@ -617,6 +617,42 @@ TEST_CASE("match: the flip resolution does not swap two hands alone on a real SC
     CHECK(r.error < 0.05);
 }
 
+/* The flip resolution rejects choices that fit the extremity layout better by a reflection
+   than by a rotation (mirror images): the crop of SCAPE mesh012 without its left foot ->
+   mesh040. Measured: extremity D_grd 0.360 with RAVAC__FLIP_MIRROR_WEIGHT 0 (the chosen map
+   fitted better mirrored), 0.093 with the default 3. The truth is the corpus's per-vertex
+   map. */
+TEST_CASE("match: the flip resolution keeps the map orientation-preserving on a real crop")
+{
+    const char *truth_file = "truth/scape-part--scape/crop-of-mesh012-left-foot--mesh040.map";
+    TestMesh a, b;
+    if (!load_corpus_pair("meshes/scape-part/crop-of-mesh012-left-foot.obj", "meshes/scape/mesh040.obj", a,
+                          b, truth_file))
+        return;
+    std::ifstream in(corpus_dir() + "/" + truth_file);
+    std::vector<uint32_t> truth;
+    long x;
+    while (in >> x) truth.push_back(x < 0 ? RAVAC_NO_MATCH : (uint32_t)x);
+    REQUIRE(truth.size() == a.vertex_count());
+    ShapeHolder s, t;
+    s.shape = create_shape(a);
+    t.shape = create_shape(b);
+    REQUIRE(s.shape);
+    REQUIRE(t.shape);
+    ravac_match_options o;
+    std::memset(&o, 0, sizeof o);
+    o.flags = RAVAC_NO_DENSE;
+    CorrespondenceHolder c;
+    REQUIRE(ravac_match(s.shape, t.shape, &o, &c.c) == RAVAC_OK);
+    size_t n = ravac_correspondence_extremity_count(c.c), evaluated = 0;
+    double error = 1.0;
+    REQUIRE(ravac_geodesic_error(t.shape, ravac_correspondence_extremities(c.c), n, truth.data(), &error,
+                                 &evaluated) == RAVAC_OK);
+    CHECK(n >= 5);
+    CHECK(evaluated == n);
+    CHECK(error < 0.2);
+}
+
 /* The vertex map of a corpus pair against its per-vertex truth file (-1: no counterpart):
    D_grd of the mapped vertices with a counterpart, coverage and false matches. Returns
    false (and reports the skip) without the corpus. */
