@@ -617,45 +617,56 @@ TEST_CASE("match: the flip resolution does not swap two hands alone on a real SC
     CHECK(r.error < 0.05);
 }
 
+/* A corpus pair matched with options o (NULL: the defaults), with its per-vertex truth file
+   (-1: no counterpart). Returns false (and reports the skip) without the corpus. */
+struct CorpusMatch {
+    std::vector<uint32_t> truth;
+    ShapeHolder s, t;
+    CorrespondenceHolder c;
+};
+
+static bool corpus_map_match(const char *source, const char *target, const char *truth_file,
+                             const ravac_match_options *o, CorpusMatch &m)
+{
+    TestMesh a, b;
+    if (!load_corpus_pair(source, target, a, b, truth_file)) return false;
+    std::ifstream in(corpus_dir() + "/" + truth_file);
+    long x;
+    while (in >> x) m.truth.push_back(x < 0 ? RAVAC_NO_MATCH : (uint32_t)x);
+    REQUIRE(m.truth.size() == a.vertex_count());
+    m.s.shape = create_shape(a);
+    m.t.shape = create_shape(b);
+    REQUIRE(m.s.shape);
+    REQUIRE(m.t.shape);
+    REQUIRE(ravac_match(m.s.shape, m.t.shape, o, &m.c.c) == RAVAC_OK);
+    return true;
+}
+
 /* The flip resolution rejects choices that fit the extremity layout better by a reflection
    than by a rotation (mirror images): the crop of SCAPE mesh012 without its left foot ->
    mesh040. Measured: extremity D_grd 0.360 with RAVAC__FLIP_MIRROR_WEIGHT 0 (the chosen map
-   fitted better mirrored), 0.093 with the default 3. The truth is the corpus's per-vertex
-   map. */
+   fitted better mirrored), 0.093 with the default 3. */
 TEST_CASE("match: the flip resolution keeps the map orientation-preserving on a real crop")
 {
-    const char *truth_file = "truth/scape-part--scape/crop-of-mesh012-left-foot--mesh040.map";
-    TestMesh a, b;
-    if (!load_corpus_pair("meshes/scape-part/crop-of-mesh012-left-foot.obj", "meshes/scape/mesh040.obj", a,
-                          b, truth_file))
-        return;
-    std::ifstream in(corpus_dir() + "/" + truth_file);
-    std::vector<uint32_t> truth;
-    long x;
-    while (in >> x) truth.push_back(x < 0 ? RAVAC_NO_MATCH : (uint32_t)x);
-    REQUIRE(truth.size() == a.vertex_count());
-    ShapeHolder s, t;
-    s.shape = create_shape(a);
-    t.shape = create_shape(b);
-    REQUIRE(s.shape);
-    REQUIRE(t.shape);
     ravac_match_options o;
     std::memset(&o, 0, sizeof o);
     o.flags = RAVAC_NO_DENSE;
-    CorrespondenceHolder c;
-    REQUIRE(ravac_match(s.shape, t.shape, &o, &c.c) == RAVAC_OK);
-    size_t n = ravac_correspondence_extremity_count(c.c), evaluated = 0;
+    CorpusMatch m;
+    if (!corpus_map_match("meshes/scape-part/crop-of-mesh012-left-foot.obj", "meshes/scape/mesh040.obj",
+                          "truth/scape-part--scape/crop-of-mesh012-left-foot--mesh040.map", &o, m))
+        return;
+    size_t n = ravac_correspondence_extremity_count(m.c.c), evaluated = 0;
     double error = 1.0;
-    REQUIRE(ravac_geodesic_error(t.shape, ravac_correspondence_extremities(c.c), n, truth.data(), &error,
-                                 &evaluated) == RAVAC_OK);
+    REQUIRE(ravac_geodesic_error(m.t.shape, ravac_correspondence_extremities(m.c.c), n, m.truth.data(),
+                                 &error, &evaluated) == RAVAC_OK);
     CHECK(n >= 5);
     CHECK(evaluated == n);
     CHECK(error < 0.2);
 }
 
-/* The vertex map of a corpus pair against its per-vertex truth file (-1: no counterpart):
-   D_grd of the mapped vertices with a counterpart, coverage and false matches. Returns
-   false (and reports the skip) without the corpus. */
+/* The vertex map of a corpus pair against its per-vertex truth file: D_grd of the mapped
+   vertices with a counterpart, coverage and false matches. Returns false (and reports the
+   skip) without the corpus. */
 struct CorpusMapFigures {
     double error = 1.0, coverage = 0.0, false_share = 1.0;
 };
@@ -663,26 +674,14 @@ struct CorpusMapFigures {
 static bool corpus_map_figures(const char *source, const char *target, const char *truth_file,
                                CorpusMapFigures &f)
 {
-    TestMesh a, b;
-    if (!load_corpus_pair(source, target, a, b, truth_file)) return false;
-    std::ifstream in(corpus_dir() + "/" + truth_file);
-    std::vector<uint32_t> truth;
-    long x;
-    while (in >> x) truth.push_back(x < 0 ? RAVAC_NO_MATCH : (uint32_t)x);
-    REQUIRE(truth.size() == a.vertex_count());
-    ShapeHolder s, t;
-    s.shape = create_shape(a);
-    t.shape = create_shape(b);
-    REQUIRE(s.shape);
-    REQUIRE(t.shape);
-    CorrespondenceHolder c;
-    REQUIRE(ravac_match(s.shape, t.shape, nullptr, &c.c) == RAVAC_OK);
-    const uint32_t *map = ravac_correspondence_vertex_map(c.c);
+    CorpusMatch m;
+    if (!corpus_map_match(source, target, truth_file, nullptr, m)) return false;
+    const uint32_t *map = ravac_correspondence_vertex_map(m.c.c);
     REQUIRE(map);
     std::vector<ravac_pair> pairs;
     size_t with = 0, without = 0, false_count = 0;
-    for (uint32_t v = 0; v < truth.size(); ++v) {
-        if (truth[v] == RAVAC_NO_MATCH) {
+    for (uint32_t v = 0; v < m.truth.size(); ++v) {
+        if (m.truth[v] == RAVAC_NO_MATCH) {
             ++without;
             false_count += map[v] != RAVAC_NO_MATCH;
             continue;
@@ -691,7 +690,7 @@ static bool corpus_map_figures(const char *source, const char *target, const cha
         if (map[v] != RAVAC_NO_MATCH) pairs.push_back({v, map[v], 1.0f});
     }
     size_t evaluated = 0;
-    REQUIRE(ravac_geodesic_error(t.shape, pairs.data(), pairs.size(), truth.data(), &f.error,
+    REQUIRE(ravac_geodesic_error(m.t.shape, pairs.data(), pairs.size(), m.truth.data(), &f.error,
                                  &evaluated) == RAVAC_OK);
     f.coverage = with ? (double)pairs.size() / (double)with : 0.0;
     f.false_share = without ? (double)false_count / (double)without : 0.0;
