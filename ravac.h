@@ -3490,6 +3490,14 @@ static int ravac__has_outlier(const ravac__match_pair *m, uint32_t n, double jum
 #ifndef RAVAC__FLIP_MIRROR_WEIGHT
 #define RAVAC__FLIP_MIRROR_WEIGHT 3.0
 #endif
+/* With more choices than the exhaustive search takes, the local search also starts from
+   every match's first alternative: on tosca-hires michael0 -> michael1 (16 matches) the
+   search from the combining choice ends in the whole mirror image (extremity D_grd 0.506),
+   the second start in the right map (0.015). Measured: 32 hi-res pairs 0.1271 -> 0.1118;
+   the 88 pairs of sets 1 and 2 unchanged (0.0773). */
+#ifndef RAVAC__FLIP_SECOND_START
+#define RAVAC__FLIP_SECOND_START 1
+#endif
 
 typedef struct ravac__flip_search {
     const ravac__side *S, *T;
@@ -3735,6 +3743,40 @@ static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side
         memcpy(best, f->target, n * sizeof *best);
         ravac__flip_exhaustive(f, 0, used, &fit, best);
         memcpy(f->target, best, n * sizeof *best);
+    } else if (RAVAC__FLIP_SECOND_START) {
+        /* two local searches: from the combining choice, and from the choice where every
+           match takes its first alternative where free (a mirror flip swaps many pairs at
+           once, which single moves and swaps reach only through worse choices) */
+        uint32_t first[RAVAC__MAX_MATCH], k;
+        unsigned char used[RAVAC__MAX_MATCH];
+        double fit_first, fit_second;
+        for (steps = 0; steps < 4 * RAVAC__MAX_MATCH && ravac__flip_step(f, &fit); ++steps) {}
+        memcpy(first, f->target, n * sizeof *first);
+        fit_first = fit;
+        memset(used, 0, sizeof used);
+        for (i = 0; i < n; ++i) {
+            f->target[i] = RAVAC_NO_MATCH;
+            for (k = f->option_count[i] > 1 ? 1 : 0; k < f->option_count[i]; ++k)
+                if (!used[f->options[i][k]]) break;
+            if (k == f->option_count[i]) k = 0; /* taken: the combining choice, if free */
+            if (!used[f->options[i][k]]) f->target[i] = f->options[i][k];
+            if (f->target[i] != RAVAC_NO_MATCH) used[f->target[i]] = 1;
+        }
+        for (i = 0; i < n; ++i) /* what is left: the first free option, else the original */
+            if (f->target[i] == RAVAC_NO_MATCH) {
+                for (k = 0; k < f->option_count[i] && used[f->options[i][k]]; ++k) {}
+                f->target[i] = k < f->option_count[i] ? f->options[i][k] : RAVAC_NO_MATCH;
+                if (f->target[i] != RAVAC_NO_MATCH) used[f->target[i]] = 1;
+            }
+        for (i = 0; i < n && f->target[i] != RAVAC_NO_MATCH; ++i) {}
+        if (i == n) {
+            fit_second = ravac__flip_fit(f);
+            for (steps = 0; steps < 4 * RAVAC__MAX_MATCH && ravac__flip_step(f, &fit_second); ++steps) {}
+        } else {
+            fit_second = INFINITY;
+        }
+        if (!(fit_second < fit_first)) memcpy(f->target, first, n * sizeof *first);
+        else fit = fit_second;
     } else {
         for (steps = 0; steps < 4 * RAVAC__MAX_MATCH && ravac__flip_step(f, &fit); ++steps) {}
     }

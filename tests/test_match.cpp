@@ -664,6 +664,27 @@ TEST_CASE("match: the flip resolution keeps the map orientation-preserving on a 
     CHECK(error < 0.2);
 }
 
+/* The flip resolution's local search (more choices than the exhaustive search takes) also
+   starts from every match's first alternative: tosca-hires michael0 -> michael1 (52K
+   vertices, 16 matches; one template, so the truth is the identity). Measured: extremity
+   D_grd 0.506 (the whole mirror image) from the combining choice alone, 0.015 now. Threads
+   give the same bits and halve the time. */
+TEST_CASE("match: the flip resolution reaches the right map from a mirror image on a real pair")
+{
+    TestMesh a, b;
+    if (!load_corpus_pair("meshes/tosca-hires/michael0.obj", "meshes/tosca-hires/michael1.obj", a, b,
+                          "meshes/tosca-hires/michael1.obj"))
+        return;
+    ravac_match_options o;
+    std::memset(&o, 0, sizeof o);
+    o.flags = RAVAC_NO_DENSE;
+    o.hooks.parallel_for = thread_parallel_for;
+    o.hooks.user = (void *)(intptr_t)2;
+    TemplateMatch r = match_template_pair(a, b, nullptr, o);
+    CHECK(r.pairs >= 10);
+    CHECK(r.error < 0.05);
+}
+
 /* The vertex map of a corpus pair against its per-vertex truth file: D_grd of the mapped
    vertices with a counterpart, coverage and false matches. Returns false (and reports the
    skip) without the corpus. */
