@@ -3704,6 +3704,39 @@ static void ravac__flip_sources(ravac__flip_search *f, double tolerance, double 
     }
 }
 
+/* The local search: steps while one lowers the fit (at most 4 RAVAC__MAX_MATCH). */
+static void ravac__flip_local(ravac__flip_search *f, double *fit)
+{
+    uint32_t steps;
+    for (steps = 0; steps < 4 * RAVAC__MAX_MATCH && ravac__flip_step(f, fit); ++steps) {}
+}
+
+/* The second start of the local search (RAVAC__FLIP_SECOND_START): every match takes its
+   first free alternative (an option after its combining choice), else its combining choice
+   if free; then a match left without a target takes its first option still free. A mirror
+   flip swaps many pairs at once, which single moves and swaps reach only through worse
+   choices. Returns 0 when some match is left without a target. */
+static int ravac__flip_alternatives(ravac__flip_search *f)
+{
+    unsigned char used[RAVAC__MAX_MATCH];
+    uint32_t i, k, pass;
+    memset(used, 0, sizeof used);
+    for (pass = 0; pass < 2; ++pass)
+        for (i = 0; i < f->n; ++i) {
+            uint32_t count = f->option_count[i];
+            if (pass == 0) f->target[i] = RAVAC_NO_MATCH;
+            else if (f->target[i] != RAVAC_NO_MATCH) continue;
+            for (k = pass == 0 && count > 1 ? 1 : 0; k < count && used[f->options[i][k]]; ++k) {}
+            if (pass == 0 && k == count && !used[f->options[i][0]]) k = 0;
+            if (k == count) continue;
+            f->target[i] = f->options[i][k];
+            used[f->target[i]] = 1;
+        }
+    for (i = 0; i < f->n; ++i)
+        if (f->target[i] == RAVAC_NO_MATCH) return 0;
+    return 1;
+}
+
 /* Replaces the targets of the matches by a near-equal choice that fits the layout better:
    every choice when there are at most 20000 (a mirror flip swaps several pairs at once,
    which single steps cannot reach), else a local search by single moves and swaps; then,
@@ -3713,7 +3746,7 @@ static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side
                                          ravac__match_pair *m, uint32_t n, ravac__pool *pool)
 {
     ravac__flip_search *f;
-    uint32_t i, j, steps;
+    uint32_t i, j;
     double fit, combinations;
     if (n < 4) return RAVAC_OK; /* three points always fit a proper rotation */
     f = RAVAC__ALLOC(pool, ravac__flip_search, 1);
@@ -3743,42 +3776,19 @@ static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side
         memcpy(best, f->target, n * sizeof *best);
         ravac__flip_exhaustive(f, 0, used, &fit, best);
         memcpy(f->target, best, n * sizeof *best);
-    } else if (RAVAC__FLIP_SECOND_START) {
-        /* two local searches: from the combining choice, and from the choice where every
-           match takes its first alternative where free (a mirror flip swaps many pairs at
-           once, which single moves and swaps reach only through worse choices) */
-        uint32_t first[RAVAC__MAX_MATCH], k;
-        unsigned char used[RAVAC__MAX_MATCH];
-        double fit_first, fit_second;
-        for (steps = 0; steps < 4 * RAVAC__MAX_MATCH && ravac__flip_step(f, &fit); ++steps) {}
-        memcpy(first, f->target, n * sizeof *first);
-        fit_first = fit;
-        memset(used, 0, sizeof used);
-        for (i = 0; i < n; ++i) {
-            f->target[i] = RAVAC_NO_MATCH;
-            for (k = f->option_count[i] > 1 ? 1 : 0; k < f->option_count[i]; ++k)
-                if (!used[f->options[i][k]]) break;
-            if (k == f->option_count[i]) k = 0; /* taken: the combining choice, if free */
-            if (!used[f->options[i][k]]) f->target[i] = f->options[i][k];
-            if (f->target[i] != RAVAC_NO_MATCH) used[f->target[i]] = 1;
-        }
-        for (i = 0; i < n; ++i) /* what is left: the first free option, else the original */
-            if (f->target[i] == RAVAC_NO_MATCH) {
-                for (k = 0; k < f->option_count[i] && used[f->options[i][k]]; ++k) {}
-                f->target[i] = k < f->option_count[i] ? f->options[i][k] : RAVAC_NO_MATCH;
-                if (f->target[i] != RAVAC_NO_MATCH) used[f->target[i]] = 1;
-            }
-        for (i = 0; i < n && f->target[i] != RAVAC_NO_MATCH; ++i) {}
-        if (i == n) {
-            fit_second = ravac__flip_fit(f);
-            for (steps = 0; steps < 4 * RAVAC__MAX_MATCH && ravac__flip_step(f, &fit_second); ++steps) {}
-        } else {
-            fit_second = INFINITY;
-        }
-        if (!(fit_second < fit_first)) memcpy(f->target, first, n * sizeof *first);
-        else fit = fit_second;
     } else {
-        for (steps = 0; steps < 4 * RAVAC__MAX_MATCH && ravac__flip_step(f, &fit); ++steps) {}
+        ravac__flip_local(f, &fit);
+        if (RAVAC__FLIP_SECOND_START) { /* the second start, and the better end */
+            uint32_t first[RAVAC__MAX_MATCH];
+            double second = INFINITY;
+            memcpy(first, f->target, n * sizeof *first);
+            if (ravac__flip_alternatives(f)) {
+                second = ravac__flip_fit(f);
+                ravac__flip_local(f, &second);
+            }
+            if (second < fit) fit = second;
+            else memcpy(f->target, first, n * sizeof *first);
+        }
     }
     if (!handedness) ravac__flip_sources(f, tolerance, &fit);
     for (i = 0; i < n; ++i) {
@@ -3918,8 +3928,8 @@ static int ravac__on_cut(const ravac__side *side, uint32_t e, unsigned char *see
    length. A pair with exactly one tip on a cut is kept only when that tip's geodesics to the
    other matches point at the other tip: the vertex they agree on best
    (ravac__agreeing_vertex) within RAVAC__EXTEND_TOLERANCE times their mean of it. Else the
-   other tip has no counterpart and stays unmatched. Only with at least 3 other matches.
-   Returns the new count. */
+   other tip has no counterpart and stays unmatched. Only with at least 3 other matches;
+   *count gets the new count. */
 static ravac_status ravac__cut_filter(const ravac__side *S, const ravac__side *T,
                                       ravac__match_pair *m, uint32_t *count, ravac__pool *pool)
 {
