@@ -738,15 +738,22 @@ TEST_CASE("dense: the vertex map covers a horse whose tail has no extremity pair
    had won the crop's right heel and toe (their mirror twins), so the whole left leg was
    mapped onto the crop's right leg: false matches 1.0 (all 935 vertices of the removed
    foot), coverage 0.769. Measured now: false matches 0, coverage 0.878, D_grd 0.030. */
-TEST_CASE("match: a full body to a crop without its left foot keeps the feet apart")
+/* A full body to its crop: false matches below 0.2, coverage above 0.8, D_grd below
+   max_error (nothing checked without the corpus). */
+static void check_full_to_crop(const char *source, const char *target, const char *truth_file,
+                               double max_error)
 {
     CorpusMapFigures f;
-    if (!corpus_map_figures("meshes/scape/mesh001.obj", "meshes/scape-part/crop-of-mesh000-left-foot.obj",
-                            "truth/scape--scape-part/mesh001--crop-of-mesh000-left-foot.map", f))
-        return;
+    if (!corpus_map_figures(source, target, truth_file, f)) return;
     CHECK(f.false_share < 0.2);
     CHECK(f.coverage > 0.8);
-    CHECK(f.error < 0.05);
+    CHECK(f.error < max_error);
+}
+
+TEST_CASE("match: a full body to a crop without its left foot keeps the feet apart")
+{
+    check_full_to_crop("meshes/scape/mesh001.obj", "meshes/scape-part/crop-of-mesh000-left-foot.obj",
+                       "truth/scape--scape-part/mesh001--crop-of-mesh000-left-foot.map", 0.05);
 }
 
 /* A cut leaves a stump whose extremity lies on the mesh boundary: SCAPE mesh012 -> the crop
@@ -757,13 +764,8 @@ TEST_CASE("match: a full body to a crop without its left foot keeps the feet apa
    coverage 0.904, D_grd 0.005. */
 TEST_CASE("match: a full body to a crop without its left foot leaves the foot unmatched")
 {
-    CorpusMapFigures f;
-    if (!corpus_map_figures("meshes/scape/mesh012.obj", "meshes/scape-part/crop-of-mesh012-left-foot.obj",
-                            "truth/scape--scape-part/mesh012--crop-of-mesh012-left-foot.map", f))
-        return;
-    CHECK(f.false_share < 0.2);
-    CHECK(f.coverage > 0.8);
-    CHECK(f.error < 0.03);
+    check_full_to_crop("meshes/scape/mesh012.obj", "meshes/scape-part/crop-of-mesh012-left-foot.obj",
+                       "truth/scape--scape-part/mesh012--crop-of-mesh012-left-foot.map", 0.03);
 }
 
 /* The match estimate bounds the measured peak on a real pair with many extremities
