@@ -2772,13 +2772,24 @@ static ravac_status ravac__estimates(const ravac__side *S, const ravac__side *T,
 
 /* Section 4.2: per source extremity, sort its estimates; the first significant jump is the
    first consecutive difference larger than (d2 - d1) + (d3 - d2); the pairs before it
-   qualify. Rows with fewer than three finite estimates qualify them all. */
+   qualify. Rows with fewer than three finite estimates qualify them all.
+   Beyond the paper: a jump must also exceed RAVAC__QUALIFY_FLOOR (estimates are relative
+   distortions). Left and right limbs give a row near-equal first estimates, so that
+   (d2 - d1) + (d3 - d2) is noise, and a gap of 0.006 could cut the true pair off behind its
+   mirror twins (SCAPE mesh001 -> mesh012: the right heel's estimates 0.006, 0.006, 0.008
+   for the twins, 0.014 for the truth, which then never voted). Measured (extremity D_grd,
+   ravac-bench --threads 1 --limit 8 --flags 3): 88 pairs of sets 1 and 2 0.0773 -> 0.0719
+   with 0.01 (0.005: 0.0718; 0.02: 0.0719); 32 hi-res pairs 0.1118 -> 0.0985; the 47 pairs
+   of the partial suites unchanged. */
+#ifndef RAVAC__QUALIFY_FLOOR
+#define RAVAC__QUALIFY_FLOOR 0.01
+#endif
 static void ravac__qualify(const ravac__side *S, const ravac__side *T, ravac__ranking *r,
                            int everything)
 {
     uint32_t i, j;
     for (i = 0; i < S->n; ++i) {
-        double d[RAVAC__MAX_MATCH];
+        double d[RAVAC__MAX_MATCH], noise;
         uint32_t idx[RAVAC__MAX_MATCH], n = 0, a, b, keep;
         for (j = 0; j < T->n; ++j) {
             double e = r->estimate[i * RAVAC__MAX_MATCH + j];
@@ -2794,9 +2805,10 @@ static void ravac__qualify(const ravac__side *S, const ravac__side *T, ravac__ra
         }
         if (everything) continue;
         keep = n;
+        noise = n >= 3 && d[2] - d[0] > RAVAC__QUALIFY_FLOOR ? d[2] - d[0] : RAVAC__QUALIFY_FLOOR;
         if (n >= 3)
             for (a = 2; a + 1 < n; ++a)
-                if (d[a + 1] - d[a] > d[2] - d[0]) {
+                if (d[a + 1] - d[a] > noise) {
                     keep = a + 1;
                     break;
                 }

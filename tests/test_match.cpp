@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <sstream>
 
 namespace {
 
@@ -683,6 +684,59 @@ TEST_CASE("match: the flip resolution reaches the right map from a mirror image 
     TemplateMatch r = match_template_pair(a, b, nullptr, o);
     CHECK(r.pairs >= 10);
     CHECK(r.error < 0.05);
+}
+
+/* The truth of a pair with sparse landmarks ("a b [name]" lines), as the harness spreads
+   it: every source vertex takes the image of its geodesically nearest landmark within
+   0.05 of the source's diameter, else has none. */
+static std::vector<uint32_t> landmark_truth(const ravac_shape *source, const char *truth_file)
+{
+    size_t n = ravac_shape_vertex_count(source);
+    std::vector<uint32_t> truth(n, RAVAC_NO_MATCH);
+    std::vector<float> best(n, INFINITY), field(n);
+    float radius = 0.05f * ravac_shape_diameter(source);
+    std::ifstream in(corpus_dir() + "/" + truth_file);
+    std::string line;
+    while (std::getline(in, line)) {
+        std::istringstream fields(line);
+        uint32_t a = 0, b = 0;
+        if (!(fields >> a >> b)) continue;
+        REQUIRE(a < n);
+        REQUIRE(ravac_shape_geodesics_bounded(source, &a, 1, radius, field.data()) == RAVAC_OK);
+        for (size_t v = 0; v < n; ++v)
+            if (field[v] <= radius && field[v] < best[v]) best[v] = field[v], truth[v] = b;
+    }
+    return truth;
+}
+
+/* The ranking's jump test ignores gaps below RAVAC__QUALIFY_FLOOR: tosca-hires gorilla1 ->
+   michael0 (25K and 52K vertices, landmark truth). Measured: extremity D_grd 0.548 (the
+   gorilla's limbs on the man's mirror twins) when any gap could count, 0.044 now. */
+TEST_CASE("match: the ranking's jump test is not cut by noise on a real gorilla -> man pair")
+{
+    TestMesh a, b;
+    const char *truth_file = "truth/tosca-hires/gorilla1--michael0.pairs";
+    if (!load_corpus_pair("meshes/tosca-hires/gorilla1.obj", "meshes/tosca-hires/michael0.obj", a, b,
+                          truth_file))
+        return;
+    ravac_match_options o;
+    std::memset(&o, 0, sizeof o);
+    o.flags = RAVAC_NO_DENSE;
+    o.hooks.parallel_for = thread_parallel_for;
+    o.hooks.user = (void *)(intptr_t)2;
+    ShapeHolder s(create_shape(a)), t(create_shape(b));
+    REQUIRE(s.shape);
+    REQUIRE(t.shape);
+    std::vector<uint32_t> truth = landmark_truth(s.shape, truth_file);
+    CorrespondenceHolder c;
+    REQUIRE(ravac_match(s.shape, t.shape, &o, &c.c) == RAVAC_OK);
+    size_t n = ravac_correspondence_extremity_count(c.c), evaluated = 0;
+    double error = 1.0;
+    REQUIRE(ravac_geodesic_error(t.shape, ravac_correspondence_extremities(c.c), n, truth.data(), &error,
+                                 &evaluated) == RAVAC_OK);
+    CHECK(n >= 8);
+    CHECK(evaluated >= 5);
+    CHECK(error < 0.1);
 }
 
 /* The vertex map of a corpus pair against its per-vertex truth file: D_grd of the mapped
