@@ -3510,6 +3510,32 @@ static int ravac__has_outlier(const ravac__match_pair *m, uint32_t n, double jum
 #ifndef RAVAC__FLIP_SECOND_START
 #define RAVAC__FLIP_SECOND_START 1
 #endif
+/* The alternatives of a match are not only its near-equal votes: the target extremities
+   the ranking qualified for its source with an estimate within RAVAC__FLIP_ESTIMATE_SLACK of
+   the chosen pair's (and of the same kind, tip or centre) are alternatives too. The votes
+   of mirror twins can differ widely where the estimates do not: on SCAPE mesh002 -> mesh020
+   the true hands got votes 0.13 and 0 against 0.47 and 0.51 for the swapped ones, from few
+   maps, with estimates 0.025 and 0.023 against 0.018 and 0.015. The vote given up still
+   counts in the objective. Not with RAVAC_HANDEDNESS (estimates cannot tell left from right,
+   its votes can). Measured with the chirality term below (extremity D_grd, ravac-bench
+   --threads 1 --limit 8 --flags 3; --limit 20 and the dense stages for the partial suites):
+   - 88 pairs of sets 1 and 2: 0.0719 -> 0.0648 (the slack alone 0.0678, the chirality
+     alone 0.0803: FAUST tr_reg_007 -> 000 flips whole);
+   - 32 hi-res pairs: 0.0985 -> 0.0970 (the slack alone 0.0918);
+   - 47 partial pairs: 17 full -> crop 0.036 -> 0.065 (full map 0.051 -> 0.057, false
+     matches 0.316 -> 0.292), scape-part 0.083 -> 0.077, tosca-hires-part 0.051 -> 0.028.
+   In the full -> crop pairs that got worse the removed foot's extremities had won the
+   crop's other foot before, and the rest of the map now follows them: a consistent mirror
+   image, where before only the pairs without truth were wrong. */
+/* The weight of the chirality term of the objective (ravac__chirality); 0 with
+   RAVAC_HANDEDNESS. Measured with the estimate slack (88 pairs): 0.25 -> 0.0648; without the
+   least-squares mirror penalty (RAVAC__FLIP_MIRROR_WEIGHT 0) 0.0660. */
+#ifndef RAVAC__FLIP_CHIRALITY_WEIGHT
+#define RAVAC__FLIP_CHIRALITY_WEIGHT 0.25
+#endif
+#ifndef RAVAC__FLIP_ESTIMATE_SLACK
+#define RAVAC__FLIP_ESTIMATE_SLACK 0.01
+#endif
 
 typedef struct ravac__flip_search {
     const ravac__side *S, *T;
@@ -3519,6 +3545,7 @@ typedef struct ravac__flip_search {
     uint32_t options[RAVAC__MAX_MATCH][RAVAC__MAX_MATCH], option_count[RAVAC__MAX_MATCH];
     uint32_t target[RAVAC__MAX_MATCH];
     double x[3 * RAVAC__MAX_MATCH];
+    double chirality;       /* the weight of the chirality term (0 with RAVAC_HANDEDNESS) */
 } ravac__flip_search;
 
 static void ravac__extremity_position(const ravac__side *side, uint32_t e, double *p)
@@ -3554,13 +3581,61 @@ static double ravac__flip_distortion(const ravac__flip_search *f)
     return deviation / gs;
 }
 
+/* The signed volume of the tetrahedron (a, b, c, d), times 6. */
+static double ravac__volume4(const double *a, const double *b, const double *c, const double *d)
+{
+    double u[3], v[3], w[3];
+    int k;
+    for (k = 0; k < 3; ++k) u[k] = b[k] - a[k], v[k] = c[k] - a[k], w[k] = d[k] - a[k];
+    return u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) +
+           u[2] * (v[0] * w[1] - v[1] * w[0]);
+}
+
+/* The chirality agreement of n matched points x -> y, in [-1, 1]: over every four matches,
+   +1 when the two tetrahedra have the same orientation, -1 when not, weighted by the smaller
+   of their volumes (relative to the cube of each set's spread: flat quadruples hardly
+   count). A proper map of a rigid layout gives 1, a mirror image -1; an articulated limb
+   turns only the quadruples that contain it, which is why this survives poses that fool a
+   single fit of the whole layout. */
+static double ravac__chirality(const double *x, const double *y, uint32_t n)
+{
+    double cx[3] = {0.0, 0.0, 0.0}, cy[3] = {0.0, 0.0, 0.0}, sx = 0.0, sy = 0.0;
+    double agree = 0.0, total = 0.0;
+    uint32_t i, j, l, q;
+    int k;
+    for (i = 0; i < n; ++i)
+        for (k = 0; k < 3; ++k) cx[k] += x[3 * i + k] / n, cy[k] += y[3 * i + k] / n;
+    for (i = 0; i < n; ++i)
+        for (k = 0; k < 3; ++k) {
+            sx += (x[3 * i + k] - cx[k]) * (x[3 * i + k] - cx[k]);
+            sy += (y[3 * i + k] - cy[k]) * (y[3 * i + k] - cy[k]);
+        }
+    if (!(sx > 0.0) || !(sy > 0.0)) return 0.0;
+    sx = pow(sx / n, 1.5);
+    sy = pow(sy / n, 1.5);
+    for (i = 0; i < n; ++i)
+        for (j = i + 1; j < n; ++j)
+            for (l = j + 1; l < n; ++l)
+                for (q = l + 1; q < n; ++q) {
+                    double vs = ravac__volume4(x + 3 * i, x + 3 * j, x + 3 * l, x + 3 * q) / sx;
+                    double vt = ravac__volume4(y + 3 * i, y + 3 * j, y + 3 * l, y + 3 * q) / sy;
+                    double w = fabs(vs) < fabs(vt) ? fabs(vs) : fabs(vt);
+                    agree += vs * vt > 0.0 ? w : -w;
+                    total += w;
+                }
+    return total > 0.0 ? agree / total : 0.0;
+}
+
 /* The objective of a choice: the relative residual of the proper fit, plus the mean
    relative vote given up against the combining choice (so that votes still count), plus
    the weighted geodesic distortion, plus the weighted excess of the proper residual over
-   the mirrored one. */
-static double ravac__flip_fit(const ravac__flip_search *f)
+   the mirrored one, plus the weighted chirality disagreement (1 - chirality) / 2. The
+   chirality term is not negative and costs O(n^4): it is added only when the rest is
+   below bound (the caller's best so far), else the rest is returned, which the caller
+   rejects all the same. */
+static double ravac__flip_fit(const ravac__flip_search *f, double bound)
 {
-    double y[3 * RAVAC__MAX_MATCH] = {0.0}, loss = 0.0, proper, mirrored;
+    double y[3 * RAVAC__MAX_MATCH] = {0.0}, loss = 0.0, proper, mirrored, fit;
     uint32_t k;
     for (k = 0; k < f->n; ++k) {
         ravac__extremity_position(f->T, f->target[k], y + 3 * k);
@@ -3568,8 +3643,11 @@ static double ravac__flip_fit(const ravac__flip_search *f)
             loss += (f->top[k] - f->gamma[f->source[k] * RAVAC__MAX_MATCH + f->target[k]]) / f->top[k];
     }
     proper = ravac__fits(f->x, y, f->n, &mirrored);
-    return proper + loss / f->n + RAVAC__FLIP_ISOMETRY_WEIGHT * ravac__flip_distortion(f) +
-           (proper > mirrored ? RAVAC__FLIP_MIRROR_WEIGHT * (proper - mirrored) : 0.0);
+    fit = proper + loss / f->n + RAVAC__FLIP_ISOMETRY_WEIGHT * ravac__flip_distortion(f) +
+          (proper > mirrored ? RAVAC__FLIP_MIRROR_WEIGHT * (proper - mirrored) : 0.0);
+    if (f->chirality > 0.0 && fit < bound)
+        fit += f->chirality * 0.5 * (1.0 - ravac__chirality(f->x, y, f->n));
+    return fit;
 }
 
 static int ravac__is_option(const ravac__flip_search *f, uint32_t i, uint32_t t)
@@ -3595,7 +3673,7 @@ static int ravac__flip_step(ravac__flip_search *f, double *fit)
         for (k = 0; k < f->option_count[i]; ++k) {
             if (used[f->options[i][k]]) continue;
             f->target[i] = f->options[i][k];
-            if ((x = ravac__flip_fit(f)) < best) {
+            if ((x = ravac__flip_fit(f, best)) < best) {
                 best = x;
                 kind = 1;
                 best_i = i;
@@ -3607,7 +3685,7 @@ static int ravac__flip_step(ravac__flip_search *f, double *fit)
             if (!ravac__is_option(f, i, f->target[j]) || !ravac__is_option(f, j, old)) continue;
             f->target[i] = f->target[j];
             f->target[j] = old;
-            if ((x = ravac__flip_fit(f)) < best) {
+            if ((x = ravac__flip_fit(f, best)) < best) {
                 best = x;
                 kind = 2;
                 best_i = i;
@@ -3634,7 +3712,7 @@ static void ravac__flip_exhaustive(ravac__flip_search *f, uint32_t i, unsigned c
 {
     uint32_t k;
     if (i == f->n) {
-        double fit = ravac__flip_fit(f);
+        double fit = ravac__flip_fit(f, *best_fit - 1e-12);
         if (fit < *best_fit - 1e-12) {
             *best_fit = fit;
             memcpy(best, f->target, f->n * sizeof *best);
@@ -3689,13 +3767,13 @@ static void ravac__flip_sources(ravac__flip_search *f, double tolerance, double 
                 if (!ravac__flip_source_ok(f, used, tolerance, i, s)) continue;
                 ravac__flip_set_source(f, i, s);
                 used[s] = 1;
-                if ((x = ravac__flip_fit(f)) < best) best = x, bi = i, bj = RAVAC_NO_MATCH, bs = s;
+                if ((x = ravac__flip_fit(f, best)) < best) best = x, bi = i, bj = RAVAC_NO_MATCH, bs = s;
                 for (j = i + 1; j < f->n; ++j) {
                     uint32_t oj = f->source[j];
                     for (u = 0; u < f->S->n; ++u) {
                         if (!ravac__flip_source_ok(f, used, tolerance, j, u)) continue;
                         ravac__flip_set_source(f, j, u);
-                        if ((x = ravac__flip_fit(f)) < best) best = x, bi = i, bj = j, bs = s, bu = u;
+                        if ((x = ravac__flip_fit(f, best)) < best) best = x, bi = i, bj = j, bs = s, bu = u;
                         ravac__flip_set_source(f, j, oj);
                     }
                 }
@@ -3749,12 +3827,14 @@ static int ravac__flip_alternatives(ravac__flip_search *f)
     return 1;
 }
 
-/* Replaces the targets of the matches by a near-equal choice that fits the layout better:
+/* Replaces the targets of the matches by a near-equal choice (near-equal votes, or near-equal
+   estimates when rank is given: RAVAC__FLIP_ESTIMATE_SLACK) that fits the layout better:
    every choice when there are at most 20000 (a mirror flip swaps several pairs at once,
    which single steps cannot reach), else a local search by single moves and swaps; then,
    unless handedness (RAVAC_HANDEDNESS), the sources (ravac__flip_sources). */
 static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side *T,
-                                         const double *gamma, double tolerance, int handedness,
+                                         const double *gamma, const ravac__ranking *rank,
+                                         double tolerance, int handedness,
                                          ravac__match_pair *m, uint32_t n, ravac__pool *pool)
 {
     ravac__flip_search *f;
@@ -3768,6 +3848,7 @@ static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side
     f->T = T;
     f->gamma = gamma;
     f->n = n;
+    f->chirality = handedness ? 0.0 : RAVAC__FLIP_CHIRALITY_WEIGHT;
     for (i = 0; i < n; ++i) {
         double g = gamma[m[i].source * RAVAC__MAX_MATCH + m[i].target];
         ravac__extremity_position(S, m[i].source, f->x + 3 * i);
@@ -3775,11 +3856,16 @@ static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side
         f->source[i] = m[i].source;
         f->top[i] = g;
         f->options[i][f->option_count[i]++] = m[i].target;
-        for (j = 0; j < T->n; ++j)
-            if (j != m[i].target && gamma[m[i].source * RAVAC__MAX_MATCH + j] >= g * (1.0 - tolerance))
+        for (j = 0; j < T->n; ++j) {
+            size_t x = (size_t)m[i].source * RAVAC__MAX_MATCH;
+            if (j == m[i].target) continue;
+            if (gamma[x + j] >= g * (1.0 - tolerance) ||
+                (rank && rank->qualified[x + j] && T->is_max[j] == S->is_max[m[i].source] &&
+                 rank->estimate[x + j] <= rank->estimate[x + m[i].target] + RAVAC__FLIP_ESTIMATE_SLACK))
                 f->options[i][f->option_count[i]++] = j;
+        }
     }
-    fit = ravac__flip_fit(f);
+    fit = ravac__flip_fit(f, INFINITY);
     for (i = 0, combinations = 1.0; i < n; ++i) combinations *= f->option_count[i];
     if (combinations <= 20000.0) {
         unsigned char used[RAVAC__MAX_MATCH];
@@ -3795,7 +3881,7 @@ static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side
             double second = INFINITY;
             memcpy(first, f->target, n * sizeof *first);
             if (ravac__flip_alternatives(f)) {
-                second = ravac__flip_fit(f);
+                second = ravac__flip_fit(f, INFINITY);
                 ravac__flip_local(f, &second);
             }
             if (second < fit) fit = second;
@@ -4844,7 +4930,9 @@ static ravac_status ravac__match_run(const ravac_shape *source, const ravac_shap
         if (status != RAVAC_OK) return status;
     }
     if (!(cfg->flags & (RAVAC_INTRINSIC_ONLY | RAVAC_ABLATE_VOTING)))
-        status = ravac__resolve_flips(S, T, gamma, cfg->flip_tolerance,
+        status = ravac__resolve_flips(S, T, gamma,
+                                      (cfg->flags & (RAVAC_ABLATE_RANKING | RAVAC_HANDEDNESS)) ? NULL : rank,
+                                      cfg->flip_tolerance,
                                       (cfg->flags & RAVAC_HANDEDNESS) != 0, matches, count, scratch);
     if (status != RAVAC_OK) return status;
     count = ravac__reachability_filter(S, T, matches, count);
