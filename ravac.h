@@ -3528,8 +3528,9 @@ static int ravac__has_outlier(const ravac__match_pair *m, uint32_t n, double jum
    crop's other foot before, and the rest of the map now follows them: a consistent mirror
    image, where before only the pairs without truth were wrong. */
 /* The weight of the chirality term of the objective (ravac__chirality); 0 with
-   RAVAC_HANDEDNESS. Measured with the estimate slack (88 pairs): 0.25 -> 0.0648; without the
-   least-squares mirror penalty (RAVAC__FLIP_MIRROR_WEIGHT 0) 0.0660. */
+   RAVAC_HANDEDNESS. Measured with the estimate slack (88 pairs): 0.15 -> 0.0677, 0.25 ->
+   0.0648, 0.4 -> 0.0688; 0.25 without the least-squares mirror penalty
+   (RAVAC__FLIP_MIRROR_WEIGHT 0) 0.0660. */
 #ifndef RAVAC__FLIP_CHIRALITY_WEIGHT
 #define RAVAC__FLIP_CHIRALITY_WEIGHT 0.25
 #endif
