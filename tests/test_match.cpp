@@ -609,13 +609,31 @@ TEST_CASE("match: the default sampling keeps the feet apart on a real SCAPE pair
    mesh012 the layout of the extremity positions alone prefers the two hands swapped (a
    raised arm sits where the other one was) and nothing else. Measured: extremity D_grd
    0.170 with RAVAC__FLIP_ISOMETRY_WEIGHT 0, 0.012 with the default 3. */
-TEST_CASE("match: the flip resolution does not swap two hands alone on a real SCAPE pair")
+/* A corpus pair of one template at the default options: at least min_pairs extremity pairs,
+   all evaluated, extremity D_grd below 0.05. */
+static void check_template_pair(const char *source, const char *target, size_t min_pairs)
 {
     TemplateMatch r;
-    if (!corpus_template_match("meshes/scape/mesh010.obj", "meshes/scape/mesh012.obj", r)) return;
-    CHECK(r.pairs >= 7);
+    if (!corpus_template_match(source, target, r)) return;
+    CHECK(r.pairs >= min_pairs);
     CHECK(r.evaluated == r.pairs);
     CHECK(r.error < 0.05);
+}
+
+TEST_CASE("match: the flip resolution does not swap two hands alone on a real SCAPE pair")
+{
+    check_template_pair("meshes/scape/mesh010.obj", "meshes/scape/mesh012.obj", 7);
+}
+
+/* The flip resolution's alternatives include the ranking's near-equal estimates, and its
+   objective the chirality of the layout: on SCAPE mesh002 -> mesh020 the two hands were
+   swapped, the true pairs having votes 0.13 and 0 (few maps) against 0.47 and 0.51.
+   Measured: extremity D_grd 0.257 before, 0.257 with either change alone, 0.003 with both.
+   (The former test here, the crop of mesh012 without its left foot -> mesh040, regressed
+   with them from 0.093 to 0.335: its hands are now swapped.) */
+TEST_CASE("match: the flip resolution tells two hands apart by the layout's chirality on a real SCAPE pair")
+{
+    check_template_pair("meshes/scape/mesh002.obj", "meshes/scape/mesh020.obj", 5);
 }
 
 /* A corpus pair matched with options o (NULL: the defaults), with its per-vertex truth file
@@ -643,19 +661,15 @@ static bool corpus_map_match(const char *source, const char *target, const char 
     return true;
 }
 
-/* The flip resolution's alternatives include the ranking's near-equal estimates, and its
-   objective the chirality of the layout: on SCAPE mesh002 -> mesh020 the two hands were
-   swapped, the true pairs having votes 0.13 and 0 (few maps) against 0.47 and 0.51.
-   Measured: extremity D_grd 0.257 before, 0.257 with either change alone, 0.003 with both.
-   (The former test here, the crop of mesh012 without its left foot -> mesh040, regressed
-   with them from 0.093 to 0.335: its hands are now swapped.) */
-TEST_CASE("match: the flip resolution tells two hands apart by the layout's chirality on a real SCAPE pair")
+/* Extremities only (RAVAC_NO_DENSE), through a two-thread parallel_for: the large pairs. */
+static ravac_match_options two_thread_extremity_options()
 {
-    TemplateMatch r;
-    if (!corpus_template_match("meshes/scape/mesh002.obj", "meshes/scape/mesh020.obj", r)) return;
-    CHECK(r.pairs >= 5);
-    CHECK(r.evaluated == r.pairs);
-    CHECK(r.error < 0.05);
+    ravac_match_options o;
+    std::memset(&o, 0, sizeof o);
+    o.flags = RAVAC_NO_DENSE;
+    o.hooks.parallel_for = thread_parallel_for;
+    o.hooks.user = (void *)(intptr_t)2;
+    return o;
 }
 
 /* The flip resolution's local search (more choices than the exhaustive search takes) also
@@ -669,11 +683,7 @@ TEST_CASE("match: the flip resolution reaches the right map from a mirror image 
     if (!load_corpus_pair("meshes/tosca-hires/michael0.obj", "meshes/tosca-hires/michael1.obj", a, b,
                           "meshes/tosca-hires/michael1.obj"))
         return;
-    ravac_match_options o;
-    std::memset(&o, 0, sizeof o);
-    o.flags = RAVAC_NO_DENSE;
-    o.hooks.parallel_for = thread_parallel_for;
-    o.hooks.user = (void *)(intptr_t)2;
+    ravac_match_options o = two_thread_extremity_options();
     TemplateMatch r = match_template_pair(a, b, nullptr, o);
     CHECK(r.pairs >= 10);
     CHECK(r.error < 0.05);
@@ -712,11 +722,7 @@ TEST_CASE("match: the ranking's jump test is not cut by noise on a real gorilla 
     if (!load_corpus_pair("meshes/tosca-hires/gorilla1.obj", "meshes/tosca-hires/michael0.obj", a, b,
                           truth_file))
         return;
-    ravac_match_options o;
-    std::memset(&o, 0, sizeof o);
-    o.flags = RAVAC_NO_DENSE;
-    o.hooks.parallel_for = thread_parallel_for;
-    o.hooks.user = (void *)(intptr_t)2;
+    ravac_match_options o = two_thread_extremity_options();
     ShapeHolder s(create_shape(a)), t(create_shape(b));
     REQUIRE(s.shape);
     REQUIRE(t.shape);
