@@ -3519,23 +3519,24 @@ static int ravac__has_outlier(const ravac__match_pair *m, uint32_t n, double jum
    counts in the objective. Not with RAVAC_HANDEDNESS (estimates cannot tell left from right,
    its votes can). Measured with the chirality term below (extremity D_grd, ravac-bench
    --threads 1 --limit 8 --flags 3; --limit 20 and the dense stages for the partial suites):
-   - 88 pairs of sets 1 and 2: 0.0719 -> 0.0648 (the slack alone 0.0678, the chirality
-     alone 0.0803: FAUST tr_reg_007 -> 000 flips whole);
-   - 32 hi-res pairs: 0.0985 -> 0.0970 (the slack alone 0.0918);
-   - 47 partial pairs: 17 full -> crop 0.036 -> 0.065 (full map 0.051 -> 0.057, false
-     matches 0.316 -> 0.292), scape-part 0.083 -> 0.077, tosca-hires-part 0.051 -> 0.028.
-   In the full -> crop pairs that got worse the removed foot's extremities had won the
-   crop's other foot before, and the rest of the map now follows them: a consistent mirror
-   image, where before only the pairs without truth were wrong. */
+   - 88 pairs of sets 1 and 2: 0.0719 -> 0.0614 with slack 0.02 (0.005: 0.0660, 0.01:
+     0.0648, 0.03: 0.0726, a FAUST pair flips whole; 0.01 without the chirality 0.0678,
+     the chirality alone 0.0803, FAUST tr_reg_007 -> 000 flips whole);
+   - 32 hi-res pairs: 0.0985 -> 0.0973 (0.01: 0.0970; 0.01 without the chirality 0.0918);
+   - 47 partial pairs: 17 full -> crop 0.036 -> 0.039 (full map 0.051 -> 0.049, false
+     matches 0.316 -> 0.292), scape-part 0.083 -> 0.077, tosca-hires-part 0.051 -> 0.028
+     (full map 0.053 -> 0.031). With 0.01 the 17 went to 0.065: where the removed foot's
+     extremities had won the crop's other foot, the rest of the map followed them (a
+     consistent mirror image, where before only the pairs without truth were wrong). */
 /* The weight of the chirality term of the objective (ravac__chirality); 0 with
-   RAVAC_HANDEDNESS. Measured with the estimate slack (88 pairs): 0.15 -> 0.0677, 0.25 ->
-   0.0648, 0.4 -> 0.0688; 0.25 without the least-squares mirror penalty
+   RAVAC_HANDEDNESS. Measured with the estimate slack 0.01 (88 pairs): 0.15 -> 0.0677, 0.25
+   -> 0.0648, 0.4 -> 0.0688; 0.25 without the least-squares mirror penalty
    (RAVAC__FLIP_MIRROR_WEIGHT 0) 0.0660. */
 #ifndef RAVAC__FLIP_CHIRALITY_WEIGHT
 #define RAVAC__FLIP_CHIRALITY_WEIGHT 0.25
 #endif
 #ifndef RAVAC__FLIP_ESTIMATE_SLACK
-#define RAVAC__FLIP_ESTIMATE_SLACK 0.01
+#define RAVAC__FLIP_ESTIMATE_SLACK 0.02
 #endif
 
 typedef struct ravac__flip_search {

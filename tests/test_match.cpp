@@ -628,7 +628,8 @@ TEST_CASE("match: the flip resolution does not swap two hands alone on a real SC
 /* The flip resolution's alternatives include the ranking's near-equal estimates, and its
    objective the chirality of the layout: on SCAPE mesh002 -> mesh020 the two hands were
    swapped, the true pairs having votes 0.13 and 0 (few maps) against 0.47 and 0.51.
-   Measured: extremity D_grd 0.257 before, 0.257 with either change alone, 0.003 with both.
+   Measured: extremity D_grd 0.257 before, 0.257 with either change alone (estimate slack
+   0.01), 0.003 with both (slack 0.01 or 0.02).
    (The former test here, the crop of mesh012 without its left foot -> mesh040, regressed
    with them from 0.093 to 0.335: its hands are now swapped.) */
 TEST_CASE("match: the flip resolution tells two hands apart by the layout's chirality on a real SCAPE pair")
