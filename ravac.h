@@ -3528,15 +3528,15 @@ static int ravac__has_outlier(const ravac__match_pair *m, uint32_t n, double jum
      (full map 0.053 -> 0.031). With 0.01 the 17 went to 0.065: where the removed foot's
      extremities had won the crop's other foot, the rest of the map followed them (a
      consistent mirror image, where before only the pairs without truth were wrong). */
+#ifndef RAVAC__FLIP_ESTIMATE_SLACK
+#define RAVAC__FLIP_ESTIMATE_SLACK 0.02
+#endif
 /* The weight of the chirality term of the objective (ravac__chirality); 0 with
    RAVAC_HANDEDNESS. Measured with the estimate slack 0.01 (88 pairs): 0.15 -> 0.0677, 0.25
    -> 0.0648, 0.4 -> 0.0688; 0.25 without the least-squares mirror penalty
    (RAVAC__FLIP_MIRROR_WEIGHT 0) 0.0660. */
 #ifndef RAVAC__FLIP_CHIRALITY_WEIGHT
 #define RAVAC__FLIP_CHIRALITY_WEIGHT 0.25
-#endif
-#ifndef RAVAC__FLIP_ESTIMATE_SLACK
-#define RAVAC__FLIP_ESTIMATE_SLACK 0.02
 #endif
 
 typedef struct ravac__flip_search {
