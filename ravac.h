@@ -355,7 +355,7 @@ RAVAC_API ravac_status ravac_geodesic_errors(const ravac_shape *target, const ra
 #define RAVAC_DEFAULT_MAX_MAPS_PER_TRIPLET 4u /* 8 costs twice the voting for the same accuracy */
 #define RAVAC_DEFAULT_VOTE_SCALE 0.1f
 #define RAVAC_DEFAULT_VOTE_PRIOR 5.0f
-#define RAVAC_DEFAULT_FLIP_TOLERANCE 0.15f
+#define RAVAC_DEFAULT_FLIP_TOLERANCE 0.25f
 
 /* Options of ravac_match; zero-initialise, then set what you need. Every zero field is the
    paper's setting. */
