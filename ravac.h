@@ -3832,8 +3832,9 @@ static int ravac__flip_alternatives(ravac__flip_search *f)
 /* Replaces the targets of the matches by a near-equal choice (near-equal votes, or near-equal
    estimates when rank is given: RAVAC__FLIP_ESTIMATE_SLACK) that fits the layout better:
    every choice when there are at most 20000 (a mirror flip swaps several pairs at once,
-   which single steps cannot reach), else a local search by single moves and swaps; then,
-   unless handedness (RAVAC_HANDEDNESS), the sources (ravac__flip_sources). */
+   which single steps cannot reach), else a local search by single moves and swaps; then
+   the sources (ravac__flip_sources). With handedness (RAVAC_HANDEDNESS) its votes tell the
+   twins apart: no estimates, no chirality, no moves of the sources. */
 static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side *T,
                                          const double *gamma, const ravac__ranking *rank,
                                          double tolerance, int handedness,
@@ -3851,21 +3852,21 @@ static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side
     f->gamma = gamma;
     f->n = n;
     f->chirality = handedness ? 0.0 : RAVAC__FLIP_CHIRALITY_WEIGHT;
+    if (handedness) rank = NULL;
     for (i = 0; i < n; ++i) {
-        double g = gamma[m[i].source * RAVAC__MAX_MATCH + m[i].target];
+        size_t row = (size_t)m[i].source * RAVAC__MAX_MATCH;
+        double g = gamma[row + m[i].target];
         ravac__extremity_position(S, m[i].source, f->x + 3 * i);
         f->target[i] = m[i].target;
         f->source[i] = m[i].source;
         f->top[i] = g;
         f->options[i][f->option_count[i]++] = m[i].target;
-        for (j = 0; j < T->n; ++j) {
-            size_t x = (size_t)m[i].source * RAVAC__MAX_MATCH;
-            if (j == m[i].target) continue;
-            if (gamma[x + j] >= g * (1.0 - tolerance) ||
-                (rank && rank->qualified[x + j] && T->is_max[j] == S->is_max[m[i].source] &&
-                 rank->estimate[x + j] <= rank->estimate[x + m[i].target] + RAVAC__FLIP_ESTIMATE_SLACK))
+        for (j = 0; j < T->n; ++j)
+            if (j != m[i].target &&
+                (gamma[row + j] >= g * (1.0 - tolerance) ||
+                 (rank && rank->qualified[row + j] && T->is_max[j] == S->is_max[m[i].source] &&
+                  rank->estimate[row + j] <= rank->estimate[row + m[i].target] + RAVAC__FLIP_ESTIMATE_SLACK)))
                 f->options[i][f->option_count[i]++] = j;
-        }
     }
     fit = ravac__flip_fit(f, INFINITY);
     for (i = 0, combinations = 1.0; i < n; ++i) combinations *= f->option_count[i];
@@ -4932,8 +4933,7 @@ static ravac_status ravac__match_run(const ravac_shape *source, const ravac_shap
         if (status != RAVAC_OK) return status;
     }
     if (!(cfg->flags & (RAVAC_INTRINSIC_ONLY | RAVAC_ABLATE_VOTING)))
-        status = ravac__resolve_flips(S, T, gamma,
-                                      (cfg->flags & (RAVAC_ABLATE_RANKING | RAVAC_HANDEDNESS)) ? NULL : rank,
+        status = ravac__resolve_flips(S, T, gamma, (cfg->flags & RAVAC_ABLATE_RANKING) ? NULL : rank,
                                       cfg->flip_tolerance,
                                       (cfg->flags & RAVAC_HANDEDNESS) != 0, matches, count, scratch);
     if (status != RAVAC_OK) return status;

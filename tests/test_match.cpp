@@ -605,10 +605,6 @@ TEST_CASE("match: the default sampling keeps the feet apart on a real SCAPE pair
     CHECK(r.error < 0.05);
 }
 
-/* The flip resolution weighs the geodesic distortion of its choice: on SCAPE mesh010 ->
-   mesh012 the layout of the extremity positions alone prefers the two hands swapped (a
-   raised arm sits where the other one was) and nothing else. Measured: extremity D_grd
-   0.170 with RAVAC__FLIP_ISOMETRY_WEIGHT 0, 0.012 with the default 3. */
 /* A corpus pair of one template at the default options: at least min_pairs extremity pairs,
    all evaluated, extremity D_grd below 0.05. */
 static void check_template_pair(const char *source, const char *target, size_t min_pairs)
@@ -620,6 +616,10 @@ static void check_template_pair(const char *source, const char *target, size_t m
     CHECK(r.error < 0.05);
 }
 
+/* The flip resolution weighs the geodesic distortion of its choice: on SCAPE mesh010 ->
+   mesh012 the layout of the extremity positions alone prefers the two hands swapped (a
+   raised arm sits where the other one was) and nothing else. Measured: extremity D_grd
+   0.170 with RAVAC__FLIP_ISOMETRY_WEIGHT 0, 0.012 with the default 3. */
 TEST_CASE("match: the flip resolution does not swap two hands alone on a real SCAPE pair")
 {
     check_template_pair("meshes/scape/mesh010.obj", "meshes/scape/mesh012.obj", 7);
@@ -635,31 +635,6 @@ TEST_CASE("match: the flip resolution does not swap two hands alone on a real SC
 TEST_CASE("match: the flip resolution tells two hands apart by the layout's chirality on a real SCAPE pair")
 {
     check_template_pair("meshes/scape/mesh002.obj", "meshes/scape/mesh020.obj", 5);
-}
-
-/* A corpus pair matched with options o (NULL: the defaults), with its per-vertex truth file
-   (-1: no counterpart). Returns false (and reports the skip) without the corpus. */
-struct CorpusMatch {
-    std::vector<uint32_t> truth;
-    ShapeHolder s, t;
-    CorrespondenceHolder c;
-};
-
-static bool corpus_map_match(const char *source, const char *target, const char *truth_file,
-                             const ravac_match_options *o, CorpusMatch &m)
-{
-    TestMesh a, b;
-    if (!load_corpus_pair(source, target, a, b, truth_file)) return false;
-    std::ifstream in(corpus_dir() + "/" + truth_file);
-    long x;
-    while (in >> x) m.truth.push_back(x < 0 ? RAVAC_NO_MATCH : (uint32_t)x);
-    REQUIRE(m.truth.size() == a.vertex_count());
-    m.s.shape = create_shape(a);
-    m.t.shape = create_shape(b);
-    REQUIRE(m.s.shape);
-    REQUIRE(m.t.shape);
-    REQUIRE(ravac_match(m.s.shape, m.t.shape, o, &m.c.c) == RAVAC_OK);
-    return true;
 }
 
 /* Extremities only (RAVAC_NO_DENSE), through a two-thread parallel_for: the large pairs. */
@@ -739,9 +714,9 @@ TEST_CASE("match: the ranking's jump test is not cut by noise on a real gorilla 
     CHECK(error < 0.1);
 }
 
-/* The vertex map of a corpus pair against its per-vertex truth file: D_grd of the mapped
-   vertices with a counterpart, coverage and false matches. Returns false (and reports the
-   skip) without the corpus. */
+/* The vertex map of a corpus pair against its per-vertex truth file (-1: no counterpart):
+   D_grd of the mapped vertices with a counterpart, coverage and false matches. Returns
+   false (and reports the skip) without the corpus. */
 struct CorpusMapFigures {
     double error = 1.0, coverage = 0.0, false_share = 1.0;
 };
@@ -749,14 +724,24 @@ struct CorpusMapFigures {
 static bool corpus_map_figures(const char *source, const char *target, const char *truth_file,
                                CorpusMapFigures &f)
 {
-    CorpusMatch m;
-    if (!corpus_map_match(source, target, truth_file, nullptr, m)) return false;
-    const uint32_t *map = ravac_correspondence_vertex_map(m.c.c);
+    TestMesh a, b;
+    if (!load_corpus_pair(source, target, a, b, truth_file)) return false;
+    std::ifstream in(corpus_dir() + "/" + truth_file);
+    std::vector<uint32_t> truth;
+    long x;
+    while (in >> x) truth.push_back(x < 0 ? RAVAC_NO_MATCH : (uint32_t)x);
+    REQUIRE(truth.size() == a.vertex_count());
+    ShapeHolder s(create_shape(a)), t(create_shape(b));
+    REQUIRE(s.shape);
+    REQUIRE(t.shape);
+    CorrespondenceHolder c;
+    REQUIRE(ravac_match(s.shape, t.shape, nullptr, &c.c) == RAVAC_OK);
+    const uint32_t *map = ravac_correspondence_vertex_map(c.c);
     REQUIRE(map);
     std::vector<ravac_pair> pairs;
     size_t with = 0, without = 0, false_count = 0;
-    for (uint32_t v = 0; v < m.truth.size(); ++v) {
-        if (m.truth[v] == RAVAC_NO_MATCH) {
+    for (uint32_t v = 0; v < truth.size(); ++v) {
+        if (truth[v] == RAVAC_NO_MATCH) {
             ++without;
             false_count += map[v] != RAVAC_NO_MATCH;
             continue;
@@ -765,7 +750,7 @@ static bool corpus_map_figures(const char *source, const char *target, const cha
         if (map[v] != RAVAC_NO_MATCH) pairs.push_back({v, map[v], 1.0f});
     }
     size_t evaluated = 0;
-    REQUIRE(ravac_geodesic_error(m.t.shape, pairs.data(), pairs.size(), m.truth.data(), &f.error,
+    REQUIRE(ravac_geodesic_error(t.shape, pairs.data(), pairs.size(), truth.data(), &f.error,
                                  &evaluated) == RAVAC_OK);
     f.coverage = with ? (double)pairs.size() / (double)with : 0.0;
     f.false_share = without ? (double)false_count / (double)without : 0.0;
@@ -787,11 +772,6 @@ TEST_CASE("dense: the vertex map covers a horse whose tail has no extremity pair
     CHECK(f.error < 0.03);
 }
 
-/* The flip resolution also lets an unmatched source extremity take a match's target: SCAPE
-   mesh001 -> the crop of mesh000 without its left foot. The full shape's left heel and toe
-   had won the crop's right heel and toe (their mirror twins), so the whole left leg was
-   mapped onto the crop's right leg: false matches 1.0 (all 935 vertices of the removed
-   foot), coverage 0.769. Measured now: false matches 0, coverage 0.878, D_grd 0.030. */
 /* A full body to its crop: false matches below 0.2, coverage above 0.8, D_grd below
    max_error (nothing checked without the corpus). */
 static void check_full_to_crop(const char *source, const char *target, const char *truth_file,
@@ -804,6 +784,11 @@ static void check_full_to_crop(const char *source, const char *target, const cha
     CHECK(f.error < max_error);
 }
 
+/* The flip resolution also lets an unmatched source extremity take a match's target: SCAPE
+   mesh001 -> the crop of mesh000 without its left foot. The full shape's left heel and toe
+   had won the crop's right heel and toe (their mirror twins), so the whole left leg was
+   mapped onto the crop's right leg: false matches 1.0 (all 935 vertices of the removed
+   foot), coverage 0.769. Measured now: false matches 0, coverage 0.878, D_grd 0.030. */
 TEST_CASE("match: a full body to a crop without its left foot keeps the feet apart")
 {
     check_full_to_crop("meshes/scape/mesh001.obj", "meshes/scape-part/crop-of-mesh000-left-foot.obj",
