@@ -44,6 +44,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <random>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -89,6 +90,9 @@ const char *const kUsage =
     "  --minima N       ravac_shape_options.minima (1 all, 2 central, 3 none; 0 = default)\n"
     "  --extremum-radius R  ravac_shape_options.extremum_radius (0 = default, <0 = 1-ring)\n"
     "  --base-vertices N    ravac_shape_options.base_vertex_count (0 = default)\n"
+    "  --renumber SEED  shuffle every mesh's vertices and triangles (and rotate each\n"
+    "                   triangle's corners) before ravac sees it, the truth carried over;\n"
+    "                   the order comes from SEED and the mesh path (0 = no shuffle)\n"
     "  --tolerance T    repeatability and landmark-truth radius, fraction of the diameter\n"
     "                   (default 0.05)\n"
     "  --quiet          no progress line\n";
@@ -283,6 +287,7 @@ struct Options {
     float flip_tolerance = 0;  // ravac_match_options.flip_tolerance
     float extremum_radius = 0; // ravac_shape_options.extremum_radius
     int base_vertices = 0;     // ravac_shape_options.base_vertex_count
+    unsigned long renumber = 0; // --renumber: the seed of the shuffles (0 = none)
     double tolerance = 0.05;
     std::string command_line;
 };
@@ -360,6 +365,9 @@ bool parse_value(const std::string &flag, const char *value, Options &o, std::st
     } else if (flag == "--base-vertices") {
         ok = parse_real(value, 0, 100000, x);
         o.base_vertices = (int)x;
+    } else if (flag == "--renumber") {
+        ok = parse_real(value, 0, 4294967295.0, x) && x == std::floor(x);
+        o.renumber = (unsigned long)x;
     } else if (flag == "--tolerance") {
         ok = parse_real(value, 1e-6, 1, x);
         o.tolerance = x;
@@ -374,7 +382,7 @@ bool parse_value(const std::string &flag, const char *value, Options &o, std::st
 bool is_value_flag(const std::string &a)
 {
     for (const char *f : {"--data", "--suite", "--report", "--tsv", "--limit", "--threads",
-                          "--scale", "--ablate", "--flags", "--vote-scale", "--flip-tolerance", "--minima", "--extremum-radius", "--base-vertices", "--max-maps", "--tolerance"})
+                          "--scale", "--ablate", "--flags", "--vote-scale", "--flip-tolerance", "--minima", "--extremum-radius", "--base-vertices", "--max-maps", "--renumber", "--tolerance"})
         if (a == f) return true;
     return false;
 }
@@ -488,6 +496,7 @@ struct ShapeDeleter {
 struct ShapeEntry {
     std::string path; // relative to the data directory
     std::unique_ptr<ravac_shape, ShapeDeleter> shape;
+    std::vector<uint32_t> renumbered; // --renumber: new index of file vertex i; else empty
     ShapeFigures fig;
     std::string error; // empty when the shape exists
 };
@@ -510,8 +519,45 @@ void fill_shape_figures(const ravac_shape *shape, double seconds, ShapeFigures &
     fig.create_s = seconds;
 }
 
+// --renumber: a uniform index below n (n > 0) from the generator; the same on every
+// platform (std::uniform_int_distribution and std::shuffle are not).
+uint32_t below(std::mt19937 &rng, uint32_t n)
+{
+    uint64_t limit = (uint64_t)0x100000000ull - (uint64_t)0x100000000ull % n, x;
+    do x = rng();
+    while (x >= limit);
+    return (uint32_t)(x % n);
+}
+
+// --renumber: shuffles the vertices (new index of vertex i: order[i]) and the triangles, and
+// rotates each triangle's corners (the winding kept), with a generator seeded by seed and
+// the mesh path, so that each mesh gets its own order.
+std::vector<uint32_t> renumber_mesh(mesh_io_mesh &mesh, unsigned long seed, const std::string &rel)
+{
+    uint32_t hash = 2166136261u; // FNV-1a
+    for (unsigned char c : rel) hash = (hash ^ c) * 16777619u;
+    std::mt19937 rng((uint32_t)seed ^ hash);
+    uint32_t n = (uint32_t)mesh.vertex_count, m = (uint32_t)mesh.triangle_count;
+    std::vector<uint32_t> order(n);
+    for (uint32_t i = 0; i < n; ++i) order[i] = i;
+    for (uint32_t i = n; i > 1; --i) std::swap(order[i - 1], order[below(rng, i)]);
+    std::vector<float> positions(mesh.positions, mesh.positions + 3 * (size_t)n);
+    for (uint32_t i = 0; i < n; ++i)
+        for (int k = 0; k < 3; ++k) mesh.positions[3 * (size_t)order[i] + k] = positions[3 * (size_t)i + k];
+    for (uint32_t t = m; t > 1; --t) {
+        uint32_t u = below(rng, t);
+        for (int k = 0; k < 3; ++k) std::swap(mesh.indices[3 * (size_t)(t - 1) + k], mesh.indices[3 * (size_t)u + k]);
+    }
+    for (uint32_t t = 0; t < m; ++t) {
+        uint32_t *c = mesh.indices + 3 * (size_t)t, r = below(rng, 3), x[3];
+        for (int k = 0; k < 3; ++k) x[k] = c[(k + r) % 3] < n ? order[c[(k + r) % 3]] : c[(k + r) % 3];
+        for (int k = 0; k < 3; ++k) c[k] = x[k];
+    }
+    return order;
+}
+
 ShapeEntry make_shape(const std::string &full, const std::string &rel,
-                      const ravac_shape_options &options)
+                      const ravac_shape_options &options, unsigned long renumber)
 {
     ShapeEntry e;
     e.path = rel;
@@ -521,6 +567,7 @@ ShapeEntry make_shape(const std::string &full, const std::string &rel,
         e.error = error;
         return e;
     }
+    if (renumber) e.renumbered = renumber_mesh(mesh, renumber, rel);
     ravac_mesh_desc desc = {};
     desc.positions = mesh.positions;
     desc.vertex_count = mesh.vertex_count;
@@ -543,7 +590,7 @@ ShapeEntry make_shape(const std::string &full, const std::string &rel,
 // The shapes of one suite, each mesh loaded once; all freed with the cache.
 class ShapeCache {
 public:
-    ShapeCache(const Options &o, HookContext *hooks) : data_(o.data)
+    ShapeCache(const Options &o, HookContext *hooks) : data_(o.data), renumber_(o.renumber)
     {
         options_ = ravac_shape_options{};
         options_.sampling_scale = o.scale;
@@ -559,7 +606,7 @@ public:
         auto it = map_.find(rel);
         if (it != map_.end()) return it->second;
         std::string full = (fs::path(data_) / rel).string();
-        it = map_.emplace(rel, make_shape(full, rel, options_)).first;
+        it = map_.emplace(rel, make_shape(full, rel, options_, renumber_)).first;
         order_.push_back(&it->second);
         return it->second;
     }
@@ -572,6 +619,7 @@ public:
 
 private:
     std::string data_;
+    unsigned long renumber_;
     ravac_shape_options options_;
     std::map<std::string, ShapeEntry> map_;
     std::vector<const ShapeEntry *> order_;
@@ -669,22 +717,40 @@ ravac_status spread_landmarks(const ravac_shape *source, const Landmarks &marks,
     return RAVAC_OK;
 }
 
+// --renumber: a truth in file indices into the shuffled ones (rs, rt: the new index of each
+// file vertex of the source and the target).
+std::vector<uint32_t> renumber_truth(const std::vector<uint32_t> &truth,
+                                     const std::vector<uint32_t> &rs, const std::vector<uint32_t> &rt)
+{
+    std::vector<uint32_t> out(truth.size(), RAVAC_NO_MATCH);
+    for (size_t i = 0; i < truth.size(); ++i)
+        out[rs[i]] = truth[i] == RAVAC_NO_MATCH ? RAVAC_NO_MATCH : rt[truth[i]];
+    return out;
+}
+
 // truth[source vertex] for a spec that is not "none"; the error message, empty on success.
+// rs, rt: the shapes' --renumber orders (empty: the file order).
 std::string load_truth(const std::string &data, const std::string &spec, const ravac_shape *source,
-                       const ravac_shape *target, double tolerance, std::vector<uint32_t> &truth)
+                       const ravac_shape *target, const std::vector<uint32_t> &rs,
+                       const std::vector<uint32_t> &rt, double tolerance, std::vector<uint32_t> &truth)
 {
     size_t ns = ravac_shape_vertex_count(source), nt = ravac_shape_vertex_count(target);
-    std::string kind = truth_kind(spec), path = (fs::path(data) / spec).string();
-    if (kind == "identity") {
-        if (ns != nt) return strf("identity truth, but %zu and %zu vertices", ns, nt);
-        for (size_t i = 0; i < ns; ++i) truth.push_back((uint32_t)i);
-        return "";
+    std::string kind = truth_kind(spec), path = (fs::path(data) / spec).string(), error;
+    bool renumbered = !rs.empty() && !rt.empty();
+    if (kind == "identity" || kind == "map") {
+        if (kind == "map") error = read_map(path, ns, nt, truth);
+        else if (ns != nt) error = strf("identity truth, but %zu and %zu vertices", ns, nt);
+        else
+            for (size_t i = 0; i < ns; ++i) truth.push_back((uint32_t)i);
+        if (error.empty() && renumbered) truth = renumber_truth(truth, rs, rt);
+        return error;
     }
-    if (kind == "map") return read_map(path, ns, nt, truth);
     if (kind != "pairs") return "unknown truth kind '" + spec + "'";
     Landmarks marks;
-    std::string error = read_landmarks(path, ns, nt, marks);
+    error = read_landmarks(path, ns, nt, marks);
     if (!error.empty()) return error;
+    if (renumbered)
+        for (auto &mark : marks) mark = {rs[mark.first], rt[mark.second]};
     float radius = (float)(tolerance * ravac_shape_diameter(source));
     ravac_status status = spread_landmarks(source, marks, radius, truth);
     return status == RAVAC_OK ? "" : path + ": landmark geodesics: " + ravac_status_string(status);
@@ -990,6 +1056,7 @@ PairRecord run_pair(const Options &o, const PairSpec &spec, ShapeCache &cache)
     bool has_truth = spec.truth != "none";
     if (has_truth) {
         r.error = load_truth(o.data, spec.truth, source.shape.get(), target.shape.get(),
+                             source.renumbered, target.renumbered,
                              o.tolerance, truth);
         if (!r.error.empty()) return r;
     }
