@@ -5,7 +5,8 @@
 // Build and run from the project root:
 //   make build/ravac.o build/ravac-bench
 //   build/ravac-bench [--data DIR] [--suite NAME]... [--all] [--limit N] [--report FILE.md]
-//                     [--tsv FILE] [--threads N] [--scale H] [--tolerance T] [--quiet]
+//                     [--tsv FILE] [--threads N] [--scale H] [--tolerance T] [--renumber SEED]
+//                     [--quiet]   (and the match options of --help)
 //
 // Per pair (source -> target, truth[source vertex] = target vertex or RAVAC_NO_MATCH):
 //   identity: truth[i] = i. .map: one integer per line, -1 = no match. .pairs: sparse
@@ -71,7 +72,7 @@ const char *const kDefaultSuites[] = {
 const char *const kUsage =
     "usage: build/ravac-bench [--data DIR] [--suite NAME]... [--all] [--limit N]\n"
     "                         [--report FILE.md] [--tsv FILE] [--threads N] [--scale H]\n"
-    "                         [--tolerance T] [--quiet]\n"
+    "                         [--tolerance T] [--renumber SEED] [--quiet]\n"
     "  --data DIR       evaluation corpus (default ../shared/data; suites in DIR/pairs)\n"
     "  --suite NAME     run this suite (repeatable; default: a fixed list of 14 suites)\n"
     "  --all            run every suite file\n"
