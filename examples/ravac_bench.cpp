@@ -45,8 +45,8 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <random>
 #include <memory>
+#include <random>
 #include <sstream>
 #include <string>
 #include <system_error>
@@ -551,7 +551,7 @@ std::vector<uint32_t> renumber_mesh(mesh_io_mesh &mesh, unsigned long seed, cons
     }
     for (uint32_t t = 0; t < m; ++t) {
         uint32_t *c = mesh.indices + 3 * (size_t)t, r = below(rng, 3), x[3];
-        for (int k = 0; k < 3; ++k) x[k] = c[(k + r) % 3] < n ? order[c[(k + r) % 3]] : c[(k + r) % 3];
+        for (int k = 0; k < 3; ++k) x[k] = order[c[(k + r) % 3]]; /* mesh_io checked the indices */
         for (int k = 0; k < 3; ++k) c[k] = x[k];
     }
     return order;
