@@ -1394,7 +1394,8 @@ typedef struct ravac__assign_pair {
 
 typedef struct ravac__sap {
     size_t rows, cols;      /* the oriented problem: rows <= cols */
-    double *c;              /* rows x cols, shifted to >= 0; INFINITY where forbidden */
+    float *c;               /* rows x cols as given; INFINITY where forbidden */
+    double lo;              /* the least allowed cost: c - lo >= 0 is the cost solved */
     int dummies;            /* some entry is forbidden: rows may stay unmatched */
     double big;
     double *u, *v, *shortest; /* v, shortest: cols + rows (real then dummy columns) */
@@ -1422,32 +1423,43 @@ static void ravac__sap_closest(const ravac__sap *s, const size_t *list, size_t n
 }
 
 /* Relaxes the real columns still remaining from row i, and finds the closest of them as
-   ravac__sap_closest does (one pass instead of two): *lowest, *best, *best_list = 0. */
+   ravac__sap_closest does: *lowest, *best, *best_list = 0 (the caller starts a scan from
+   lowest INFINITY, best none). Two passes, the same choice as one sequential pass: the
+   relaxation and a minimum over two interleaved lanes, with selects instead of branches
+   (which column improves is unpredictable); then the winner among the columns at that
+   minimum: the last free one, else the first. */
 static void ravac__sap_scan(ravac__sap *s, size_t i, size_t nrem, double min_value,
                             double *lowest, size_t *best, size_t *best_list)
 {
     /* local copies: the stores below cannot then make the compiler reload s's members */
-    const double *row = s->c + i * s->cols, *v = s->v;
+    const float *row = s->c + i * s->cols;
+    const double *v = s->v, lo = s->lo;
     const size_t *remaining = s->remaining, *row4col = s->row4col;
     double *shortest = s->shortest;
     size_t *path = s->path;
-    double base = min_value - s->u[i], low = *lowest;
-    size_t k, b = *best;
+    double base = min_value - s->u[i], low = INFINITY, low1 = INFINITY;
+    size_t k, first = RAVAC__NONE, last_free = RAVAC__NONE;
+    for (k = 0; k < nrem; ++k) {
+        size_t j = remaining[k], keep;
+        double r = base + ((double)row[j] - lo) - v[j], d = shortest[j];
+        keep = (size_t)0 - (size_t)(d <= r); /* all ones: no improvement */
+        path[j] = (path[j] & keep) | (i & ~keep);
+        d = r < d ? r : d;
+        shortest[j] = d;
+        if (k & 1) low1 = d < low1 ? d : low1;
+        else low = d < low ? d : low;
+    }
+    if (low1 < low) low = low1;
+    if (low == INFINITY) return;
     for (k = 0; k < nrem; ++k) {
         size_t j = remaining[k];
-        double r = base + row[j] - v[j], d = shortest[j];
-        if (r < d) {
-            path[j] = i;
-            shortest[j] = d = r;
-        }
-        if (d <= low && (d < low || (d != INFINITY && row4col[j] == RAVAC__NONE))) {
-            low = d;
-            b = k;
-        }
+        if (shortest[j] != low) continue;
+        if (first == RAVAC__NONE) first = k;
+        if (row4col[j] == RAVAC__NONE) last_free = k;
     }
-    if (b != *best) *best_list = 0;
     *lowest = low;
-    *best = b;
+    *best = last_free != RAVAC__NONE ? last_free : first;
+    *best_list = 0;
 }
 
 /* One shortest augmenting path from free row start; returns 0 if none exists. Row i's
@@ -1515,14 +1527,14 @@ static void ravac__sap_greedy(ravac__sap *s)
 {
     size_t i, j;
     for (i = 0; i < s->rows; ++i) {
-        const double *row = s->c + i * s->cols;
+        const float *row = s->c + i * s->cols;
         size_t best = RAVAC__NONE;
         if (!s->row_free[i]) continue;
         for (j = 0; j < s->cols; ++j) /* taken columns cost INFINITY */
             if (row[j] != INFINITY && (best == RAVAC__NONE || row[j] < row[best]))
                 best = j;
         if (best == RAVAC__NONE) continue;
-        s->u[i] = row[best];
+        s->u[i] = (double)row[best] - s->lo;
         if (s->row4col[best] == RAVAC__NONE) {
             s->row4col[best] = i;
             s->col4row[i] = best;
@@ -1530,8 +1542,10 @@ static void ravac__sap_greedy(ravac__sap *s)
     }
 }
 
-/* The oriented (rows <= cols), shifted cost matrix; INFINITY for forbidden entries and
-   for the columns of forced pairs. BIG exceeds any difference real pairs can make. */
+/* The oriented (rows <= cols) cost matrix, INFINITY for forbidden entries and for the
+   columns of forced pairs, and its least allowed entry lo: the solver works on c - lo >= 0,
+   formed where it is read (floats halve the memory the row scans stream through). BIG
+   exceeds any difference real pairs can make. */
 static void ravac__sap_costs(ravac__sap *s, const ravac__matrix *cost, int transposed)
 {
     const unsigned char *col_free = s->col_free;
@@ -1551,7 +1565,7 @@ static void ravac__sap_costs(ravac__sap *s, const ravac__matrix *cost, int trans
             if (c > hi) hi = c;
         }
     if (lo == INFINITY) lo = hi = 0.0;
-    for (i = 0; i < s->rows * s->cols; ++i) s->c[i] -= lo;
+    s->lo = lo;
     s->big = ((double)s->rows + 1.0) * (hi - lo) * 2.0 + 1.0;
 }
 
@@ -1566,7 +1580,7 @@ static ravac_status ravac__sap_init(ravac__sap *s, size_t small, size_t large, r
     size_t all = small + large, cells;
     memset(s, 0, sizeof *s);
     if (!ravac__mul(small, large, &cells)) return RAVAC_ERROR_OUT_OF_MEMORY;
-    s->c = RAVAC__ALLOC(pool, double, cells + 1);
+    s->c = RAVAC__ALLOC(pool, float, cells + 1);
     s->u = RAVAC__ALLOC(pool, double, small + 1);
     s->v = RAVAC__ALLOC(pool, double, all + 1);
     s->shortest = RAVAC__ALLOC(pool, double, all + 1);
