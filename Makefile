@@ -12,7 +12,8 @@ HEADER   = ravac.h
 
 TEST_SRC = tests/test_main.cpp tests/test_util.cpp tests/test_shape.cpp \
            tests/test_geodesic.cpp tests/test_assign.cpp tests/test_sample.cpp \
-           tests/test_mesh_io.cpp tests/test_match.cpp tests/test_hpp.cpp tests/test_degenerate.cpp
+           tests/test_mesh_io.cpp tests/test_match.cpp tests/test_hpp.cpp tests/test_degenerate.cpp \
+           tests/test_internal.cpp
 TEST_HDR = tests/test_util.h examples/mesh_io.h
 
 PROGRAMS = $(B)/ravac-match $(B)/ravac-tests $(B)/minimal $(B)/ravac-bench $(B)/bench-geodesic \

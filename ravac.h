@@ -2472,11 +2472,23 @@ static ravac_status ravac__keyset_add(ravac__keyset *set, uint64_t key, int *add
     return RAVAC_OK;
 }
 
-static void ravac__keyset_free(ravac__keyset *set, ravac__pool *pool)
+/* Keeps the keys whose value (value[i] for list[i]) is below limit, in their order, and
+   their values beside them. */
+static void ravac__keyset_retain(ravac__keyset *set, double *value, double limit)
 {
-    ravac__free(pool, set->slots);
-    ravac__free(pool, set->list);
-    memset(set, 0, sizeof *set);
+    size_t i, kept = 0;
+    if (!set->capacity) return;
+    memset(set->slots, 0, set->capacity * sizeof *set->slots);
+    for (i = 0; i < set->count; ++i) {
+        size_t h;
+        if (!(value[i] < limit)) continue;
+        value[kept] = value[i];
+        set->list[kept++] = set->list[i];
+        h = ravac__hash(set->list[i], set->capacity - 1);
+        while (set->slots[h]) h = (h + 1) & (set->capacity - 1);
+        set->slots[h] = set->list[i];
+    }
+    set->count = kept;
 }
 
 #define RAVAC__KEY(source_mask, target_mask) (((uint64_t)(target_mask) << 32) | (uint64_t)(source_mask))
@@ -2587,11 +2599,40 @@ static void ravac__grown_ranks(uint32_t mask, uint32_t n, const ravac__binomials
     }
 }
 
-/* G(3): every pair of triplets whose consistency values differ by less than tau. Sets
-   *full when the cap is reached (the caller then retries with a smaller tau). */
+/* Where a build of a level stopped: the candidate (outer, middle, inner loop position)
+   that found the set full. A build with a smaller tau resumes there (ravac__generators). */
+typedef struct ravac__build_cursor {
+    size_t g;
+    uint32_t s, t;
+} ravac__build_cursor;
+
+/* The consistency difference of each key of a level, in the keys' order. */
+typedef struct ravac__gaps {
+    double *value;
+    size_t capacity;
+} ravac__gaps;
+
+static ravac_status ravac__gaps_set(ravac__gaps *gaps, size_t i, double d, ravac__pool *pool)
+{
+    if (i >= gaps->capacity) {
+        size_t capacity = gaps->capacity ? gaps->capacity * 2 : 1024;
+        double *grown = RAVAC__ALLOC(pool, double, capacity);
+        if (!grown) return RAVAC_ERROR_OUT_OF_MEMORY;
+        if (gaps->capacity) memcpy(grown, gaps->value, gaps->capacity * sizeof *grown);
+        ravac__free(pool, gaps->value);
+        gaps->value = grown;
+        gaps->capacity = capacity;
+    }
+    gaps->value[i] = d;
+    return RAVAC_OK;
+}
+
+/* G(3): every pair of triplets whose consistency values differ by less than tau, from the
+   cursor on; gap[i] gets the difference of the i-th key. Sets *full, and the cursor, when
+   a candidate finds cap keys (the caller then retries with a smaller tau). */
 static ravac_status ravac__generators3(const ravac__side *S, const ravac__side *T, double tau,
-                                       size_t cap, ravac__keyset *out, int *full,
-                                       ravac__pool *pool)
+                                       size_t cap, ravac__build_cursor *cursor, ravac__gaps *gaps,
+                                       ravac__keyset *out, int *full, ravac__pool *pool)
 {
     uint32_t *sm = NULL, *tm = NULL;
     double *sc = NULL, *tc = NULL;
@@ -2601,15 +2642,19 @@ static ravac_status ravac__generators3(const ravac__side *S, const ravac__side *
     if (status == RAVAC_OK) status = ravac__subsets(T->n, 3, &tm, &nt, pool);
     if (status == RAVAC_OK) status = ravac__consistencies(S, sm, ns, &sc, pool);
     if (status == RAVAC_OK) status = ravac__consistencies(T, tm, nt, &tc, pool);
-    for (a = 0; status == RAVAC_OK && a < ns && !*full; ++a) {
+    for (a = cursor->g; status == RAVAC_OK && a < ns && !*full; ++a) {
         if (sc[a] < 0.0) continue;
-        for (b = 0; b < nt && status == RAVAC_OK; ++b) {
-            if (tc[b] < 0.0 || fabs(sc[a] - tc[b]) >= tau) continue;
+        for (b = a == cursor->g ? cursor->s : 0; b < nt && status == RAVAC_OK; ++b) {
+            double d;
+            if (tc[b] < 0.0 || (d = fabs(sc[a] - tc[b])) >= tau) continue;
             if (out->count >= cap) {
                 *full = 1;
+                cursor->g = a;
+                cursor->s = (uint32_t)b;
                 break;
             }
             status = ravac__keyset_add(out, RAVAC__KEY(sm[a], tm[b]), &added, pool);
+            if (status == RAVAC_OK && added) status = ravac__gaps_set(gaps, out->count - 1, d, pool);
         }
     }
     ravac__free(pool, tc);
@@ -2621,16 +2666,18 @@ static ravac_status ravac__generators3(const ravac__side *S, const ravac__side *
 
 /* G(k+1) from G(k): a generator grows by one source and one target extremity and is kept
    when the grown tuples are consistent; the set removes the many ways to reach one.
-   cons_s, cons_t: the consistency tables of the (k+1)-subsets (ravac__consistency_table). */
+   cons_s, cons_t: the consistency tables of the (k+1)-subsets (ravac__consistency_table).
+   From the cursor on, with gaps and *full as in ravac__generators3. */
 static ravac_status ravac__generators_grow(const ravac__side *S, const ravac__side *T,
                                            const ravac__keyset *prev, double tau, size_t cap,
                                            const ravac__binomials *bin, const double *cons_s,
-                                           const double *cons_t, ravac__keyset *out, int *full,
+                                           const double *cons_t, ravac__build_cursor *cursor,
+                                           ravac__gaps *gaps, ravac__keyset *out, int *full,
                                            ravac__pool *pool)
 {
     size_t g, rs[RAVAC__MAX_MATCH], rt[RAVAC__MAX_MATCH];
     ravac_status status = RAVAC_OK;
-    for (g = 0; g < prev->count && status == RAVAC_OK && !*full; ++g) {
+    for (g = cursor->g; g < prev->count && status == RAVAC_OK && !*full; ++g) {
         uint32_t A = RAVAC__SOURCE_MASK(prev->list[g]), B = RAVAC__TARGET_MASK(prev->list[g]);
         double ct[RAVAC__MAX_MATCH];
         uint32_t s, t;
@@ -2638,18 +2685,23 @@ static ravac_status ravac__generators_grow(const ravac__side *S, const ravac__si
         ravac__grown_ranks(A, S->n, bin, rs);
         ravac__grown_ranks(B, T->n, bin, rt);
         for (t = 0; t < T->n; ++t) ct[t] = (B >> t & 1u) ? -1.0 : cons_t[rt[t]];
-        for (s = 0; s < S->n && status == RAVAC_OK && !*full; ++s) {
+        for (s = g == cursor->g ? cursor->s : 0; s < S->n && status == RAVAC_OK && !*full; ++s) {
             double cs;
             if (A >> s & 1u) continue;
             cs = cons_s[rs[s]];
             if (cs < 0.0) continue;
-            for (t = 0; t < T->n; ++t) {
-                if (ct[t] < 0.0 || fabs(cs - ct[t]) >= tau) continue;
+            for (t = g == cursor->g && s == cursor->s ? cursor->t : 0; t < T->n; ++t) {
+                double d;
+                if (ct[t] < 0.0 || (d = fabs(cs - ct[t])) >= tau) continue;
                 if (out->count >= cap) {
                     *full = 1;
+                    cursor->g = g;
+                    cursor->s = s;
+                    cursor->t = t;
                     break;
                 }
                 status = ravac__keyset_add(out, RAVAC__KEY(A | 1u << s, B | 1u << t), &added, pool);
+                if (status == RAVAC_OK && added) status = ravac__gaps_set(gaps, out->count - 1, d, pool);
                 if (status != RAVAC_OK) break;
             }
         }
@@ -2661,7 +2713,12 @@ static ravac_status ravac__generators_grow(const ravac__side *S, const ravac__si
    pair. When a level would exceed max_generators, it is rebuilt with a threshold 0.7
    times smaller, so that the most consistent generators are the ones kept; after
    RAVAC__MAX_REBUILDS rebuilds (many exactly equal tuples, such as congruent copies: the
-   fuzzer found tau shrinking to 1e-155) the level keeps the first max_generators found. */
+   fuzzer found tau shrinking to 1e-155) the level keeps the first max_generators found.
+   A rebuild does not start over: a key's difference depends on the key alone, so the
+   candidates of a smaller tau are those of the larger one that pass it, in the same order.
+   The keys found before the build stopped are filtered (ravac__keyset_retain), and the
+   scan resumes at the candidate that stopped it: the same set, in the same order, as a
+   build from scratch (centaur0 -> horse0: G(4) and G(5) took 6 and 10 builds). */
 #ifndef RAVAC__MAX_REBUILDS
 #define RAVAC__MAX_REBUILDS 12
 #endif
@@ -2676,6 +2733,8 @@ static ravac_status ravac__generators(const ravac__side *S, const ravac__side *T
     ravac__binomials_init(&bin);
     for (k = 3; k <= top; ++k) {
         double tau = unpruned ? 2.0 : cfg->generator_threshold, *cons_s = NULL, *cons_t = NULL;
+        ravac__gaps gaps;
+        ravac__build_cursor cursor;
         int rebuilds;
         ravac_status status = RAVAC_OK;
         if (k > 3) {
@@ -2683,15 +2742,20 @@ static ravac_status ravac__generators(const ravac__side *S, const ravac__side *T
             status = ravac__consistency_table(S, k, &bin, &cons_s, pool);
             if (status == RAVAC_OK) status = ravac__consistency_table(T, k, &bin, &cons_t, pool);
         }
+        memset(&cursor, 0, sizeof cursor);
+        memset(&gaps, 0, sizeof gaps);
         for (rebuilds = 0; status == RAVAC_OK; ++rebuilds) {
             int full = 0;
-            status = k == 3 ? ravac__generators3(S, T, tau, cfg->max_generators, &r->generators[3], &full, pool)
+            status = k == 3 ? ravac__generators3(S, T, tau, cfg->max_generators, &cursor, &gaps,
+                                                 &r->generators[3], &full, pool)
                             : ravac__generators_grow(S, T, &r->generators[k - 1], tau, cfg->max_generators,
-                                                     &bin, cons_s, cons_t, &r->generators[k], &full, pool);
+                                                     &bin, cons_s, cons_t, &cursor, &gaps,
+                                                     &r->generators[k], &full, pool);
             if (status != RAVAC_OK || !full || rebuilds == RAVAC__MAX_REBUILDS) break;
-            ravac__keyset_free(&r->generators[k], pool);
             tau *= 0.7;
+            ravac__keyset_retain(&r->generators[k], gaps.value, tau);
         }
+        ravac__free(pool, gaps.value);
         ravac__free(pool, cons_t);
         ravac__free(pool, cons_s);
         if (status != RAVAC_OK) return status;

@@ -1,0 +1,114 @@
+/* White-box checks of internal mechanisms that the public API cannot observe: this file
+   holds a private copy of the implementation (RAVAC_STATIC), so its static functions are
+   callable here. It includes nothing else of the project's. */
+#define RAVAC_STATIC
+#define RAVAC_IMPLEMENTATION
+#include "ravac.h"
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <random>
+#include <vector>
+
+/* A side whose extremity geodesics are the distances between random points. */
+static void random_side(ravac__side &side, uint32_t n, std::mt19937 &rng)
+{
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    std::vector<double> p(3 * n);
+    std::memset(&side, 0, sizeof side);
+    side.n = n;
+    for (double &x : p) x = u(rng);
+    for (uint32_t i = 0; i < n; ++i) {
+        side.is_max[i] = 1;
+        for (uint32_t j = 0; j < n; ++j) {
+            double d = 0.0;
+            for (int k = 0; k < 3; ++k) d += (p[3 * i + k] - p[3 * j + k]) * (p[3 * i + k] - p[3 * j + k]);
+            side.g[i * RAVAC__MAX_MATCH + j] = std::sqrt(d);
+        }
+    }
+}
+
+/* The levels as a build from scratch makes them: every rebuild starts with an empty set
+   at the start of the scan (the method before rebuilds resumed). *rebuilt counts the
+   levels that needed at least two rebuilds. */
+static void levels_from_scratch(const ravac__side &S, const ravac__side &T, const ravac__match_config &cfg,
+                                std::vector<std::vector<uint64_t>> &out, int *rebuilt, ravac__pool *pool)
+{
+    ravac__binomials bin;
+    ravac__keyset level[RAVAC__MAX_K + 1];
+    std::memset(level, 0, sizeof level);
+    ravac__binomials_init(&bin);
+    out.assign(RAVAC__MAX_K + 1, {});
+    *rebuilt = 0;
+    for (int k = 3; k <= cfg.max_tuple; ++k) {
+        double tau = cfg.generator_threshold, *cons_s = nullptr, *cons_t = nullptr;
+        if (k > 3) {
+            REQUIRE(ravac__consistency_table(&S, k, &bin, &cons_s, pool) == RAVAC_OK);
+            REQUIRE(ravac__consistency_table(&T, k, &bin, &cons_t, pool) == RAVAC_OK);
+        }
+        for (int rebuilds = 0;; ++rebuilds) {
+            ravac__build_cursor cursor;
+            ravac__gaps gaps;
+            int full = 0;
+            std::memset(&cursor, 0, sizeof cursor);
+            std::memset(&gaps, 0, sizeof gaps);
+            std::memset(&level[k], 0, sizeof level[k]);
+            ravac_status status =
+                k == 3 ? ravac__generators3(&S, &T, tau, cfg.max_generators, &cursor, &gaps, &level[3], &full, pool)
+                       : ravac__generators_grow(&S, &T, &level[k - 1], tau, cfg.max_generators, &bin, cons_s,
+                                                cons_t, &cursor, &gaps, &level[k], &full, pool);
+            REQUIRE(status == RAVAC_OK);
+            if (!full || rebuilds == RAVAC__MAX_REBUILDS) {
+                if (rebuilds >= 2) ++*rebuilt;
+                break;
+            }
+            tau *= 0.7;
+        }
+        out[k].assign(level[k].list, level[k].list + level[k].count);
+    }
+}
+
+TEST_CASE("a rebuilt generator level resumes its scan and keeps what a build from scratch keeps")
+{
+    std::mt19937 rng(7);
+    int cases_with_rebuilds = 0;
+    for (int trial = 0; trial < 12; ++trial) {
+        CAPTURE(trial);
+        ravac__side S, T;
+        random_side(S, 9 + (uint32_t)(trial % 4), rng);
+        random_side(T, 8 + (uint32_t)(trial % 3), rng);
+        ravac__match_config cfg;
+        std::memset(&cfg, 0, sizeof cfg);
+        cfg.generator_threshold = 0.15;
+        cfg.max_tuple = 5;
+        cfg.max_generators = trial < 6 ? 300 : 2000; /* small caps: levels overflow and shrink tau */
+        ravac_allocator none;
+        std::memset(&none, 0, sizeof none);
+        ravac__pool pool;
+        ravac__pool_init(&pool, &none);
+        std::unique_ptr<ravac__ranking> rank(new ravac__ranking);
+        std::memset(rank.get(), 0, sizeof *rank);
+        REQUIRE(ravac__generators(&S, &T, &cfg, rank.get(), &pool) == RAVAC_OK);
+        std::vector<std::vector<uint64_t>> expected;
+        int rebuilt = 0;
+        levels_from_scratch(S, T, cfg, expected, &rebuilt, &pool);
+        cases_with_rebuilds += rebuilt > 0;
+        for (int k = 3; k <= cfg.max_tuple; ++k) {
+            CAPTURE(k);
+            const ravac__keyset &got = rank->generators[k];
+            REQUIRE(got.count == expected[k].size());
+            CHECK(std::memcmp(got.list, expected[k].data(), got.count * sizeof(uint64_t)) == 0);
+            /* every key is findable: the filtered set's hash table was rebuilt */
+            for (size_t i = 0; i < got.count; ++i) {
+                size_t h = ravac__hash(got.list[i], got.capacity - 1);
+                while (got.slots[h] && got.slots[h] != got.list[i]) h = (h + 1) & (got.capacity - 1);
+                CHECK(got.slots[h] == got.list[i]);
+            }
+        }
+        ravac__pool_release(&pool);
+    }
+    CHECK(cases_with_rebuilds >= 6); /* the resumed scans were exercised, not only single builds */
+}
