@@ -2628,7 +2628,7 @@ static ravac_status ravac__gaps_set(ravac__gaps *gaps, size_t i, double d, ravac
 }
 
 /* G(3): every pair of triplets whose consistency values differ by less than tau, from the
-   cursor on; gap[i] gets the difference of the i-th key. Sets *full, and the cursor, when
+   cursor on; gaps gets the difference of each new key. Sets *full, and the cursor, when
    a candidate finds cap keys (the caller then retries with a smaller tau). */
 static ravac_status ravac__generators3(const ravac__side *S, const ravac__side *T, double tau,
                                        size_t cap, ravac__build_cursor *cursor, ravac__gaps *gaps,
