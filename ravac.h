@@ -471,11 +471,12 @@ RAVAC_API size_t ravac_estimate_shape_memory(size_t vertex_count, size_t triangl
    (ravac_match_stats.peak_bytes measures it): with S = the parallel tasks (8 with a
    parallel_for, else 1), V = both welded vertex counts added, N = the larger extremity
    count (at most 32),
-     bytes = 3.8 MiB x S + 64 V x S + (150 + 60 N) V + 24 x 3 x max_generators + 16 C(N, 5)
+     bytes = 1 MiB + 2.8 MiB x S + 64 V x S + (150 + 60 N) V + 24 x 3 x max_generators
+             + 16 C(N, 5)
    (the fourth term smaller when few extremities bound the generators), plus with
-   RAVAC_HANDEDNESS 12 V + 3 KiB per source extremity triplet. An upper estimate,
-   within 1.6 times the measured peak on 12 pairs of 3.4K to 78K vertices and 7 to 21
-   extremities, with and without a parallel_for (bench-memory). */
+   RAVAC_HANDEDNESS 12 V + 3 KiB per source extremity triplet. An upper estimate: 1.03 to
+   1.64 times the measured peak on 8 corpus pairs of 3.4K to 60K vertices, with and without
+   a parallel_for (bench-memory). */
 RAVAC_API size_t ravac_estimate_match_memory(const ravac_shape *source, const ravac_shape *target,
                                              const ravac_match_options *options);
 
@@ -5125,7 +5126,7 @@ RAVAC_API size_t ravac_estimate_match_memory(const ravac_shape *source, const ra
         }
         if (bound < keys) keys = bound;
     }
-    bytes = 3.8 * 1048576.0 * slots + 64.0 * v * slots +
+    bytes = (1.0 + 2.8 * slots) * 1048576.0 + 64.0 * v * slots +
             (150.0 + 60.0 * (double)n) * v + 24.0 * keys;
     if (n >= 5) /* the ranking's consistency tables of the 5-subsets, one per shape */
         bytes += 16.0 * (double)n * (double)(n - 1) * (double)(n - 2) * (double)(n - 3) * (double)(n - 4) / 120.0;
