@@ -1401,6 +1401,8 @@ typedef struct ravac__sap {
     double big;
     double *u, *v, *shortest; /* v, shortest: cols + rows (real then dummy columns) */
     size_t *path, *col4row, *row4col, *remaining, *dummy_remaining;
+    double *rem_v, *rem_shortest; /* v and shortest of remaining[k] at k, during a search */
+    size_t *rem_path;
     unsigned char *row_seen, *col_done, *row_free, *col_free;
     size_t small, large;    /* capacity */
 } ravac__sap;
@@ -1425,38 +1427,38 @@ static void ravac__sap_closest(const ravac__sap *s, const size_t *list, size_t n
 
 /* Relaxes the real columns still remaining from row i, and finds the closest of them as
    ravac__sap_closest does: *lowest, *best, *best_list = 0 (the caller starts a scan from
-   lowest INFINITY, best none). Two passes, the same choice as one sequential pass: the
-   relaxation and a minimum over two interleaved lanes, with selects instead of branches
-   (which column improves is unpredictable); then the winner among the columns at that
-   minimum: the last free one, else the first. */
+   lowest INFINITY, best none). The remaining columns' v, shortest and path are kept in
+   their list's order (rem_*), so that only the costs are gathered. Two passes, the same
+   choice as one sequential pass: the relaxation and a minimum over two interleaved lanes,
+   with selects instead of branches (which column improves is unpredictable); then the
+   winner among the columns at that minimum: the last free one, else the first. */
 static void ravac__sap_scan(ravac__sap *s, size_t i, size_t nrem, double min_value,
                             double *lowest, size_t *best, size_t *best_list)
 {
     /* local copies: the stores below cannot then make the compiler reload s's members */
     const float *row = s->c + i * s->cols;
-    const double *v = s->v, lo = s->lo;
+    const double *v = s->rem_v, lo = s->lo;
     const size_t *remaining = s->remaining, *row4col = s->row4col;
-    double *shortest = s->shortest;
-    size_t *path = s->path;
+    double *shortest = s->rem_shortest;
+    size_t *path = s->rem_path;
     double base = min_value - s->u[i], low = INFINITY, low1 = INFINITY;
     size_t k, first = RAVAC__NONE, last_free = RAVAC__NONE;
     for (k = 0; k < nrem; ++k) {
-        size_t j = remaining[k], keep;
-        double r = base + ((double)row[j] - lo) - v[j], d = shortest[j];
+        size_t keep;
+        double r = base + ((double)row[remaining[k]] - lo) - v[k], d = shortest[k];
         keep = (size_t)0 - (size_t)(d <= r); /* all ones: no improvement */
-        path[j] = (path[j] & keep) | (i & ~keep);
+        path[k] = (path[k] & keep) | (i & ~keep);
         d = r < d ? r : d;
-        shortest[j] = d;
+        shortest[k] = d;
         if (k & 1) low1 = d < low1 ? d : low1;
         else low = d < low ? d : low;
     }
     if (low1 < low) low = low1;
     if (low == INFINITY) return;
     for (k = 0; k < nrem; ++k) {
-        size_t j = remaining[k];
-        if (shortest[j] != low) continue;
+        if (shortest[k] != low) continue;
         if (first == RAVAC__NONE) first = k;
-        if (row4col[j] == RAVAC__NONE) last_free = k;
+        if (row4col[remaining[k]] == RAVAC__NONE) last_free = k;
     }
     *lowest = low;
     *best = last_free != RAVAC__NONE ? last_free : first;
@@ -1471,8 +1473,10 @@ static int ravac__sap_augment(ravac__sap *s, size_t start)
     double min_value = 0.0;
     for (j = 0; j < ncols; ++j)
         if (s->col_free[j]) {
-            s->remaining[nrem++] = j;
-            s->shortest[j] = INFINITY;
+            s->remaining[nrem] = j;
+            s->rem_v[nrem] = s->v[j];
+            s->rem_shortest[nrem] = INFINITY;
+            s->rem_path[nrem++] = RAVAC__NONE;
         }
     while (sink == RAVAC__NONE) {
         double lowest = INFINITY;
@@ -1490,9 +1494,15 @@ static int ravac__sap_augment(ravac__sap *s, size_t start)
         if (in_dummies) {
             j = s->dummy_remaining[best];
             s->dummy_remaining[best] = s->dummy_remaining[--ndum];
-        } else {
+        } else { /* the column leaves the search: its values go back to its own slots */
             j = s->remaining[best];
-            s->remaining[best] = s->remaining[--nrem];
+            s->shortest[j] = s->rem_shortest[best];
+            s->path[j] = s->rem_path[best];
+            --nrem;
+            s->remaining[best] = s->remaining[nrem];
+            s->rem_v[best] = s->rem_v[nrem];
+            s->rem_shortest[best] = s->rem_shortest[nrem];
+            s->rem_path[best] = s->rem_path[nrem];
         }
         min_value = s->shortest[j];
         s->col_done[j] = 1;
@@ -1589,13 +1599,17 @@ static ravac_status ravac__sap_init(ravac__sap *s, size_t small, size_t large, r
     s->row4col = RAVAC__ALLOC(pool, size_t, all + 1);
     s->remaining = RAVAC__ALLOC(pool, size_t, all + 1);
     s->dummy_remaining = RAVAC__ALLOC(pool, size_t, small + 1);
+    s->rem_v = RAVAC__ALLOC(pool, double, large + 1);
+    s->rem_shortest = RAVAC__ALLOC(pool, double, large + 1);
+    s->rem_path = RAVAC__ALLOC(pool, size_t, large + 1);
     s->col4row = RAVAC__ALLOC(pool, size_t, small + 1);
     s->row_seen = RAVAC__ALLOC(pool, unsigned char, small + 1);
     s->col_done = RAVAC__ALLOC(pool, unsigned char, all + 1);
     s->row_free = RAVAC__ALLOC(pool, unsigned char, small + 1);
     s->col_free = RAVAC__ALLOC(pool, unsigned char, large + 1);
     if (!s->c || !s->u || !s->v || !s->shortest || !s->path || !s->row4col || !s->remaining ||
-        !s->dummy_remaining || !s->col4row || !s->row_seen || !s->col_done || !s->row_free ||
+        !s->dummy_remaining || !s->rem_v || !s->rem_shortest || !s->rem_path || !s->col4row ||
+        !s->row_seen || !s->col_done || !s->row_free ||
         !s->col_free)
         return RAVAC_ERROR_OUT_OF_MEMORY;
     s->small = small;
