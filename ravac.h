@@ -2445,6 +2445,14 @@ static size_t ravac__hash(uint64_t key, size_t mask)
     return (size_t)key & mask;
 }
 
+/* Puts key, which is not in the table, into its first empty slot. */
+static void ravac__keyset_place(uint64_t *slots, size_t capacity, uint64_t key)
+{
+    size_t h = ravac__hash(key, capacity - 1);
+    while (slots[h]) h = (h + 1) & (capacity - 1);
+    slots[h] = key;
+}
+
 static ravac_status ravac__keyset_grow(ravac__keyset *set, ravac__pool *pool)
 {
     size_t capacity = set->capacity ? set->capacity * 2 : 1024, i;
@@ -2453,9 +2461,8 @@ static ravac_status ravac__keyset_grow(ravac__keyset *set, ravac__pool *pool)
     if (!slots || !list) return RAVAC_ERROR_OUT_OF_MEMORY;
     memset(slots, 0, capacity * sizeof *slots);
     for (i = 0; i < set->count; ++i) {
-        size_t h = ravac__hash(set->list[i], capacity - 1);
-        while (slots[h]) h = (h + 1) & (capacity - 1);
-        slots[h] = list[i] = set->list[i];
+        list[i] = set->list[i];
+        ravac__keyset_place(slots, capacity, list[i]);
     }
     ravac__free(pool, set->slots);
     ravac__free(pool, set->list);
@@ -2495,13 +2502,10 @@ static void ravac__keyset_retain(ravac__keyset *set, double *value, double limit
     if (!set->capacity) return;
     memset(set->slots, 0, set->capacity * sizeof *set->slots);
     for (i = 0; i < set->count; ++i) {
-        size_t h;
         if (!(value[i] < limit)) continue;
         value[kept] = value[i];
         set->list[kept++] = set->list[i];
-        h = ravac__hash(set->list[i], set->capacity - 1);
-        while (set->slots[h]) h = (h + 1) & (set->capacity - 1);
-        set->slots[h] = set->list[i];
+        ravac__keyset_place(set->slots, set->capacity, set->list[i]);
     }
     set->count = kept;
 }
