@@ -474,8 +474,8 @@ RAVAC_API size_t ravac_estimate_shape_memory(size_t vertex_count, size_t triangl
      bytes = 1 MiB + 2.8 MiB x S + 64 V x S + (150 + 60 N) V + 24 x 3 x max_generators
              + 16 C(N, 5)
    (the fourth term smaller when few extremities bound the generators), plus with
-   RAVAC_HANDEDNESS 12 V + 3 KiB per source extremity triplet. An upper estimate: 1.03 to
-   1.64 times the measured peak on 8 corpus pairs of 3.4K to 60K vertices, with and without
+   RAVAC_HANDEDNESS 12 V + 3 KiB per source extremity triplet. An upper estimate: 1.08 to
+   1.89 times the measured peak on 8 corpus pairs of 3.4K to 60K vertices, with and without
    a parallel_for (bench-memory). */
 RAVAC_API size_t ravac_estimate_match_memory(const ravac_shape *source, const ravac_shape *target,
                                              const ravac_match_options *options);
@@ -4454,71 +4454,143 @@ static ravac_status ravac__dense_blend(const ravac__dense *D, const ravac__sampl
     return RAVAC_OK;
 }
 
+/* One reached vertex of a landmark's run. */
+typedef struct ravac__reach {
+    uint32_t vertex;
+    float dist;
+} ravac__reach;
+
 /* Bounded fields from landmarks, stored by vertex: the landmarks within radius of vertex
-   v are id[offsets[v] .. offsets[v + 1]) (ascending), at distances dist[...]. */
+   v are id[offsets[v] .. offsets[v + 1]) (ascending), at distances dist[...]. The runs
+   themselves are kept too (landmark k reached run[start[k] .. start[k + 1])), so that a
+   rebuild for moved landmarks reruns only the landmarks that moved. */
 typedef struct ravac__local_fields {
     uint32_t *offsets, *id;
     float *dist;
+    uint32_t *landmark, count; /* the landmarks of the runs */
+    size_t *start;
+    ravac__reach *run;
 } ravac__local_fields;
 
+static void ravac__local_fields_free(ravac__pool *pool, ravac__local_fields *f)
+{
+    ravac__free(pool, f->run);
+    ravac__free(pool, f->start);
+    ravac__free(pool, f->landmark);
+    ravac__free(pool, f->dist);
+    ravac__free(pool, f->id);
+    ravac__free(pool, f->offsets);
+    memset(f, 0, sizeof *f);
+}
+
+/* The runs only, which a rebuild needs (the lists by vertex go). */
+static void ravac__local_fields_keep_runs(ravac__pool *pool, ravac__local_fields *f)
+{
+    ravac__free(pool, f->dist);
+    ravac__free(pool, f->id);
+    ravac__free(pool, f->offsets);
+    f->dist = NULL, f->id = f->offsets = NULL;
+}
+
+/* The fields of landmarks[0..count) within radius into out, their runs kept when
+   keep_runs. With prev (the runs of as many landmarks with the same radius, or NULL), a
+   landmark that prev has at the same place reads its run there instead of a new Dijkstra:
+   the same result. */
 static ravac_status ravac__local_fields_build(const ravac_shape *shape, const uint32_t *landmarks,
                                               uint32_t count, float radius,
+                                              const ravac__local_fields *prev, int keep_runs,
                                               ravac__local_fields *out, ravac__pool *pool)
 {
     const ravac__mesh *m = &shape->mesh;
     uint32_t n = m->vertex_count, k, i;
-    size_t total = 0, capacity = (size_t)n * 4, e;
+    size_t fresh = 0, total = 0, e, capacity = (size_t)n * 4, moved = 0;
     ravac__dijkstra w;
-    float *dist = RAVAC__ALLOC(pool, float, n), *run_dist;
-    uint32_t *run_vertex, *run_id;
+    float *dist = RAVAC__ALLOC(pool, float, n);
+    ravac__reach *run;      /* the new runs */
+    size_t *begin = RAVAC__ALLOC(pool, size_t, 2 * (size_t)count + 1); /* run k (new or prev) */
+    size_t *length = begin + count;
+    unsigned char *reused = RAVAC__ALLOC(pool, unsigned char, (size_t)count + 1);
+    if (prev && prev->count != count) prev = NULL;
+    if (prev && begin) { /* the moved landmarks reach about as far as before */
+        for (k = 0; k < count; ++k)
+            if (prev->landmark[k] != landmarks[k]) moved += prev->start[k + 1] - prev->start[k];
+        capacity = moved + moved / 16 + n;
+    }
+    run = RAVAC__ALLOC(pool, ravac__reach, capacity);
+    memset(out, 0, sizeof *out);
     out->offsets = RAVAC__ALLOC(pool, uint32_t, (size_t)n + 1);
-    run_vertex = RAVAC__ALLOC(pool, uint32_t, capacity);
-    run_id = RAVAC__ALLOC(pool, uint32_t, capacity);
-    run_dist = RAVAC__ALLOC(pool, float, capacity);
-    if (!dist || !out->offsets || !run_vertex || !run_id || !run_dist ||
-        ravac__dijkstra_init(&w, n, pool) != RAVAC_OK)
+    if (!dist || !run || !begin || !reused || !out->offsets || ravac__dijkstra_init(&w, n, pool) != RAVAC_OK)
         return RAVAC_ERROR_OUT_OF_MEMORY;
     ravac__fill(dist, n, INFINITY);
     memset(out->offsets, 0, ((size_t)n + 1) * sizeof *out->offsets);
-    for (k = 0; k < count; ++k) { /* the runs, in landmark order, into growing arrays */
+    for (k = 0; k < count; ++k) { /* the runs, in landmark order */
+        reused[k] = prev && landmarks[k] != RAVAC_NO_MATCH && prev->landmark[k] == landmarks[k];
+        if (reused[k]) {
+            begin[k] = prev->start[k];
+            length[k] = prev->start[k + 1] - prev->start[k];
+            for (e = begin[k]; e < begin[k] + length[k]; ++e) ++out->offsets[prev->run[e].vertex + 1];
+            total += length[k];
+            continue;
+        }
+        begin[k] = fresh;
+        length[k] = 0;
         if (landmarks[k] == RAVAC_NO_MATCH) continue;
         ravac__dijkstra_run(&m->graph, &w, dist, &landmarks[k], 1, radius, shape->edges_only,
                             RAVAC_NO_MATCH);
-        if (total + w.touched_count > capacity) {
-            size_t grown = (total + w.touched_count) * 2;
-            uint32_t *nv = RAVAC__ALLOC(pool, uint32_t, grown), *ni = RAVAC__ALLOC(pool, uint32_t, grown);
-            float *nd = RAVAC__ALLOC(pool, float, grown);
-            if (!nv || !ni || !nd) return RAVAC_ERROR_OUT_OF_MEMORY;
-            memcpy(nv, run_vertex, total * sizeof *nv);
-            memcpy(ni, run_id, total * sizeof *ni);
-            memcpy(nd, run_dist, total * sizeof *nd);
-            ravac__free(pool, run_vertex);
-            ravac__free(pool, run_id);
-            ravac__free(pool, run_dist);
-            run_vertex = nv, run_id = ni, run_dist = nd, capacity = grown;
+        if (fresh + w.touched_count > capacity) { /* room for the rest at the rate so far */
+            size_t grown = (fresh + w.touched_count) / (k + 1) * count, floor = (fresh + w.touched_count) + n;
+            ravac__reach *bigger;
+            grown += grown / 16 + n;
+            if (grown < floor) grown = floor;
+            bigger = RAVAC__ALLOC(pool, ravac__reach, grown);
+            if (!bigger) return RAVAC_ERROR_OUT_OF_MEMORY;
+            memcpy(bigger, run, fresh * sizeof *run);
+            ravac__free(pool, run);
+            run = bigger, capacity = grown;
         }
         for (i = 0; i < w.touched_count; ++i) {
             uint32_t v = w.touched[i];
-            run_vertex[total] = v;
-            run_id[total] = k;
-            run_dist[total++] = dist[v];
+            run[fresh].vertex = v;
+            run[fresh++].dist = dist[v];
             ++out->offsets[v + 1];
         }
+        length[k] = w.touched_count;
+        total += w.touched_count;
         ravac__dijkstra_clear(&w, dist);
     }
     for (i = 0; i < n; ++i) out->offsets[i + 1] += out->offsets[i];
     out->id = RAVAC__ALLOC(pool, uint32_t, total + 1);
     out->dist = RAVAC__ALLOC(pool, float, total + 1);
+    if (keep_runs) { /* the new runs are all of them without prev: they are kept as they are */
+        out->start = RAVAC__ALLOC(pool, size_t, (size_t)count + 1);
+        out->landmark = RAVAC__ALLOC(pool, uint32_t, (size_t)count + 1);
+        out->run = prev ? RAVAC__ALLOC(pool, ravac__reach, total + 1) : run;
+        if (!out->start || !out->landmark || !out->run) return RAVAC_ERROR_OUT_OF_MEMORY;
+        if (count) memcpy(out->landmark, landmarks, count * sizeof *landmarks);
+        out->count = count;
+    }
     if (!out->id || !out->dist) return RAVAC_ERROR_OUT_OF_MEMORY;
     memcpy(w.touched, out->offsets, (size_t)n * sizeof *w.touched); /* fill cursors */
-    for (e = 0; e < total; ++e) { /* stable by vertex: each list stays in landmark order */
-        uint32_t slot = w.touched[run_vertex[e]]++;
-        out->id[slot] = run_id[e];
-        out->dist[slot] = run_dist[e];
+    for (k = 0, total = 0; k < count; ++k) { /* stable by vertex: landmark order in each list */
+        const ravac__reach *r = (reused[k] ? prev->run : run) + begin[k];
+        if (keep_runs) {
+            out->start[k] = total;
+            if (prev) memcpy(out->run + total, r, length[k] * sizeof *r);
+            total += length[k];
+        }
+        for (e = 0; e < length[k]; ++e) {
+            uint32_t slot = w.touched[r[e].vertex]++;
+            out->id[slot] = k;
+            out->dist[slot] = r[e].dist;
+        }
     }
-    ravac__free(pool, run_dist);
-    ravac__free(pool, run_id);
-    ravac__free(pool, run_vertex);
+    if (keep_runs) out->start[count] = total;
+    ravac__free(pool, w.touched);
+    ravac__free(pool, w.slot);
+    ravac__free(pool, w.heap);
+    ravac__free(pool, reused);
+    ravac__free(pool, begin);
+    if (out->run != run) ravac__free(pool, run);
     ravac__free(pool, dist);
     return RAVAC_OK;
 }
@@ -4600,13 +4672,13 @@ static ravac_status ravac__full_map(const ravac__dense *D, const ravac__sample_s
     uint32_t n = ms->vertex_count, i, head = 0, tail = 0, next_report, round;
     uint32_t *queue = RAVAC__ALLOC(pool, uint32_t, n), *from = RAVAC__ALLOC(pool, uint32_t, n);
     uint32_t *targets = RAVAC__ALLOC(pool, uint32_t, ss->count + 1);
-    ravac__local_fields ls, lt;
+    ravac__local_fields ls, lt, previous;
     ravac__fit F;
     ravac_status status;
     if (!queue || !from || !targets) return RAVAC_ERROR_OUT_OF_MEMORY;
     for (i = 0; i < ss->count; ++i) targets[i] = blend[i];
     status = ravac__local_fields_build(D->S->shape, ss->list, ss->count,
-                                       (float)(RAVAC__LOCAL_RADIUS * radius), &ls, pool);
+                                       (float)(RAVAC__LOCAL_RADIUS * radius), NULL, 0, &ls, pool);
     if (status != RAVAC_OK) return status;
     F.D = D;
     F.ls = &ls;
@@ -4615,9 +4687,11 @@ static ravac_status ravac__full_map(const ravac__dense *D, const ravac__sample_s
     F.local = 1;
     F.r0 = radius;
     for (round = 0; round < RAVAC__FIT_ROUNDS; ++round) {
-        status = ravac__local_fields_build(D->T->shape, targets, ss->count,
-                                           (float)F.target_radius, &lt, pool);
+        status = ravac__local_fields_build(D->T->shape, targets, ss->count, (float)F.target_radius,
+                                           round ? &previous : NULL, round + 1 < RAVAC__FIT_ROUNDS,
+                                           &lt, pool);
         if (status != RAVAC_OK) return status;
+        if (round) ravac__local_fields_free(pool, &previous);
         if (round > 0) {
             for (i = 0; i < n; ++i)
                 if (image[i] != RAVAC_NO_MATCH) image[i] = ravac__fit_descend(&F, i, image[i]);
@@ -4674,15 +4748,16 @@ static ravac_status ravac__full_map(const ravac__dense *D, const ravac__sample_s
             for (i = 0; i < n; ++i)
                 if (from[i] != 0) image[i] = RAVAC_NO_MATCH;
         }
-        ravac__free(pool, lt.id);
-        ravac__free(pool, lt.dist);
-        ravac__free(pool, lt.offsets);
+        ravac__local_fields_keep_runs(pool, &lt); /* the next round reruns only the moved */
+        previous = lt;
         /* the next round's dense landmarks: the images of the samples under this map */
         for (i = 0; i < ss->count; ++i)
             if (image[ss->list[i]] != RAVAC_NO_MATCH) targets[i] = image[ss->list[i]];
         if (ravac__progress(hooks, 0.5f + 0.5f * (float)(round + 1) / RAVAC__FIT_ROUNDS, "vertex map"))
             return RAVAC_ERROR_CANCELLED;
     }
+    ravac__local_fields_free(pool, &previous);
+    ravac__local_fields_free(pool, &ls);
     return RAVAC_OK;
 }
 

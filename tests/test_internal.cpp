@@ -112,3 +112,77 @@ TEST_CASE("a rebuilt generator level resumes its scan and keeps what a build fro
     }
     CHECK(cases_with_rebuilds >= 6); /* the resumed scans were exercised, not only single builds */
 }
+
+/* A wavy grid of (cells + 1)^2 vertices: uneven edge lengths, so that runs differ. */
+static ravac_shape *wavy_grid(int cells)
+{
+    std::vector<float> p;
+    std::vector<uint32_t> t;
+    for (int y = 0; y <= cells; ++y)
+        for (int x = 0; x <= cells; ++x) {
+            p.push_back((float)x + 0.3f * std::sin(0.7f * (float)y));
+            p.push_back((float)y);
+            p.push_back(0.8f * std::sin(0.5f * (float)x) * std::cos(0.3f * (float)y));
+        }
+    for (int y = 0; y < cells; ++y)
+        for (int x = 0; x < cells; ++x) {
+            uint32_t a = (uint32_t)(y * (cells + 1) + x), b = a + 1, c = a + (uint32_t)cells + 1, d = c + 1;
+            t.insert(t.end(), {a, b, d, a, d, c});
+        }
+    ravac_mesh_desc desc;
+    std::memset(&desc, 0, sizeof desc);
+    desc.positions = p.data();
+    desc.vertex_count = p.size() / 3;
+    desc.indices = t.data();
+    desc.triangle_count = t.size() / 3;
+    ravac_shape *shape = nullptr;
+    REQUIRE(ravac_shape_create(&desc, nullptr, &shape) == RAVAC_OK);
+    return shape;
+}
+
+static bool same_fields(const ravac__local_fields &a, const ravac__local_fields &b, uint32_t n)
+{
+    if (std::memcmp(a.offsets, b.offsets, (n + 1) * sizeof *a.offsets) != 0) return false;
+    return std::memcmp(a.id, b.id, a.offsets[n] * sizeof *a.id) == 0 &&
+           std::memcmp(a.dist, b.dist, a.offsets[n] * sizeof *a.dist) == 0;
+}
+
+TEST_CASE("local fields rebuilt from the runs of unmoved landmarks equal a build from scratch")
+{
+    ravac_shape *shape = wavy_grid(40);
+    const uint32_t n = shape->mesh.vertex_count;
+    std::mt19937 rng(11);
+    std::uniform_int_distribution<uint32_t> vertex(0, n - 1);
+    std::vector<uint32_t> first(60), moved;
+    for (uint32_t &v : first) v = vertex(rng);
+    first[5] = RAVAC_NO_MATCH; /* an unmatched sample has no field */
+    moved = first;
+    for (size_t k = 0; k < moved.size(); k += 3) moved[k] = vertex(rng); /* a third move */
+    moved[7] = RAVAC_NO_MATCH;
+    ravac_allocator none;
+    std::memset(&none, 0, sizeof none);
+    ravac__pool pool;
+    ravac__pool_init(&pool, &none);
+    ravac__local_fields before, reused, scratch;
+    const float radius = 6.0f;
+    REQUIRE(ravac__local_fields_build(shape, first.data(), (uint32_t)first.size(), radius, nullptr, 1,
+                                      &before, &pool) == RAVAC_OK);
+    REQUIRE(ravac__local_fields_build(shape, moved.data(), (uint32_t)moved.size(), radius, &before, 1,
+                                      &reused, &pool) == RAVAC_OK);
+    REQUIRE(ravac__local_fields_build(shape, moved.data(), (uint32_t)moved.size(), radius, nullptr, 1,
+                                      &scratch, &pool) == RAVAC_OK);
+    CHECK(reused.offsets[n] > 20 * first.size()); /* the runs reach well beyond one ring */
+    CHECK(same_fields(reused, scratch, n));
+    /* the runs kept for a further rebuild are the same too */
+    CHECK(std::memcmp(reused.start, scratch.start, (moved.size() + 1) * sizeof *reused.start) == 0);
+    CHECK(std::memcmp(reused.run, scratch.run, reused.start[moved.size()] * sizeof *reused.run) == 0);
+    /* and the first build differs from both (a third of the landmarks moved) */
+    CHECK_FALSE(same_fields(before, scratch, n));
+    ravac__local_fields again;
+    REQUIRE(ravac__local_fields_build(shape, moved.data(), (uint32_t)moved.size(), radius, &reused, 0,
+                                      &again, &pool) == RAVAC_OK);
+    CHECK(same_fields(again, scratch, n));
+    CHECK(again.run == nullptr);
+    ravac__pool_release(&pool);
+    ravac_shape_destroy(shape);
+}
