@@ -4507,19 +4507,20 @@ static ravac_status ravac__local_fields_build(const ravac_shape *shape, const ui
     ravac__dijkstra w;
     float *dist = RAVAC__ALLOC(pool, float, n);
     ravac__reach *run;      /* the new runs */
-    size_t *begin = RAVAC__ALLOC(pool, size_t, 2 * (size_t)count + 1); /* run k (new or prev) */
-    size_t *length = begin + count;
+    size_t *begin = RAVAC__ALLOC(pool, size_t, 2 * (size_t)count + 1), *length; /* run k's */
     unsigned char *reused = RAVAC__ALLOC(pool, unsigned char, (size_t)count + 1);
+    memset(out, 0, sizeof *out);
+    if (!dist || !begin || !reused) return RAVAC_ERROR_OUT_OF_MEMORY;
+    length = begin + count;
     if (prev && prev->count != count) prev = NULL;
-    if (prev && begin) { /* the moved landmarks reach about as far as before */
+    if (prev) { /* the landmarks that moved reach about as far as before */
         for (k = 0; k < count; ++k)
             if (prev->landmark[k] != landmarks[k]) moved += prev->start[k + 1] - prev->start[k];
         capacity = moved + moved / 16 + n;
     }
     run = RAVAC__ALLOC(pool, ravac__reach, capacity);
-    memset(out, 0, sizeof *out);
     out->offsets = RAVAC__ALLOC(pool, uint32_t, (size_t)n + 1);
-    if (!dist || !run || !begin || !reused || !out->offsets || ravac__dijkstra_init(&w, n, pool) != RAVAC_OK)
+    if (!run || !out->offsets || ravac__dijkstra_init(&w, n, pool) != RAVAC_OK)
         return RAVAC_ERROR_OUT_OF_MEMORY;
     ravac__fill(dist, n, INFINITY);
     memset(out->offsets, 0, ((size_t)n + 1) * sizeof *out->offsets);
@@ -4657,7 +4658,8 @@ static uint32_t ravac__fit_descend(const ravac__fit *F, uint32_t v, uint32_t w)
 
 /* The full map over the covered source vertices (welded), breadth first from the dense
    samples; image[v] = target welded vertex or RAVAC_NO_MATCH. RAVAC__FIT_ROUNDS passes,
-   each with the dense landmarks moved to the previous pass's images of the samples. Then
+   each with the dense landmarks moved to the previous pass's images of the samples (a
+   landmark that did not move keeps its field: only the moved ones are rerun). Then
    a vertex keeps no match when its distances disagree (residual above
    RAVAC__FIT_TOLERANCE), or when it lands on the target's boundary (a hole or a cut: the
    descent slides a part with no counterpart to the nearest edge of what is there) while
@@ -4676,6 +4678,7 @@ static ravac_status ravac__full_map(const ravac__dense *D, const ravac__sample_s
     ravac__fit F;
     ravac_status status;
     if (!queue || !from || !targets) return RAVAC_ERROR_OUT_OF_MEMORY;
+    memset(&previous, 0, sizeof previous);
     for (i = 0; i < ss->count; ++i) targets[i] = blend[i];
     status = ravac__local_fields_build(D->S->shape, ss->list, ss->count,
                                        (float)(RAVAC__LOCAL_RADIUS * radius), NULL, 0, &ls, pool);
