@@ -4529,7 +4529,8 @@ static ravac_status ravac__local_fields_build(const ravac_shape *shape, const ui
         if (reused[k]) {
             begin[k] = prev->start[k];
             length[k] = prev->start[k + 1] - prev->start[k];
-            for (e = begin[k]; e < begin[k] + length[k]; ++e) ++out->offsets[prev->run[e].vertex + 1];
+            for (e = begin[k]; e < begin[k] + length[k]; ++e)
+                ++out->offsets[prev->run[e].vertex + 1];
             total += length[k];
             continue;
         }
@@ -4539,10 +4540,10 @@ static ravac_status ravac__local_fields_build(const ravac_shape *shape, const ui
         ravac__dijkstra_run(&m->graph, &w, dist, &landmarks[k], 1, radius, shape->edges_only,
                             RAVAC_NO_MATCH);
         if (fresh + w.touched_count > capacity) { /* room for the rest at the rate so far */
-            size_t grown = (fresh + w.touched_count) / (k + 1) * count, floor = (fresh + w.touched_count) + n;
+            size_t needed = fresh + w.touched_count, grown = needed / (k + 1) * count;
             ravac__reach *bigger;
             grown += grown / 16 + n;
-            if (grown < floor) grown = floor;
+            if (grown < needed + n) grown = needed + n;
             bigger = RAVAC__ALLOC(pool, ravac__reach, grown);
             if (!bigger) return RAVAC_ERROR_OUT_OF_MEMORY;
             memcpy(bigger, run, fresh * sizeof *run);
