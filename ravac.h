@@ -1609,8 +1609,7 @@ static ravac_status ravac__sap_init(ravac__sap *s, size_t small, size_t large, r
     s->col_free = RAVAC__ALLOC(pool, unsigned char, large + 1);
     if (!s->c || !s->u || !s->v || !s->shortest || !s->path || !s->row4col || !s->remaining ||
         !s->dummy_remaining || !s->rem_v || !s->rem_shortest || !s->rem_path || !s->col4row ||
-        !s->row_seen || !s->col_done || !s->row_free ||
-        !s->col_free)
+        !s->row_seen || !s->col_done || !s->row_free || !s->col_free)
         return RAVAC_ERROR_OUT_OF_MEMORY;
     s->small = small;
     s->large = large;
@@ -4472,17 +4471,6 @@ typedef struct ravac__local_fields {
     ravac__reach *run;
 } ravac__local_fields;
 
-static void ravac__local_fields_free(ravac__pool *pool, ravac__local_fields *f)
-{
-    ravac__free(pool, f->run);
-    ravac__free(pool, f->start);
-    ravac__free(pool, f->landmark);
-    ravac__free(pool, f->dist);
-    ravac__free(pool, f->id);
-    ravac__free(pool, f->offsets);
-    memset(f, 0, sizeof *f);
-}
-
 /* The runs only, which a rebuild needs (the lists by vertex go). */
 static void ravac__local_fields_keep_runs(ravac__pool *pool, ravac__local_fields *f)
 {
@@ -4490,6 +4478,15 @@ static void ravac__local_fields_keep_runs(ravac__pool *pool, ravac__local_fields
     ravac__free(pool, f->id);
     ravac__free(pool, f->offsets);
     f->dist = NULL, f->id = f->offsets = NULL;
+}
+
+static void ravac__local_fields_free(ravac__pool *pool, ravac__local_fields *f)
+{
+    ravac__local_fields_keep_runs(pool, f);
+    ravac__free(pool, f->run);
+    ravac__free(pool, f->start);
+    ravac__free(pool, f->landmark);
+    memset(f, 0, sizeof *f);
 }
 
 /* The fields of landmarks[0..count) within radius into out, their runs kept when
@@ -4695,8 +4692,8 @@ static ravac_status ravac__full_map(const ravac__dense *D, const ravac__sample_s
                                            round ? &previous : NULL, round + 1 < RAVAC__FIT_ROUNDS,
                                            &lt, pool);
         if (status != RAVAC_OK) return status;
-        if (round) ravac__local_fields_free(pool, &previous);
         if (round > 0) {
+            ravac__local_fields_free(pool, &previous);
             for (i = 0; i < n; ++i)
                 if (image[i] != RAVAC_NO_MATCH) image[i] = ravac__fit_descend(&F, i, image[i]);
         } else {
