@@ -1,7 +1,7 @@
 /* RAVAC matching (sections 4-6) and the dense and vertex maps (7, 9.2): a known answer on
    synthetic shapes (a body and a copy with one limb removed and the rest scaled by 2),
-   determinism with and without threads, cancellation, allocation failure, the flags that
-   skip work, options and their defaults. */
+   determinism with and without threads, the same bits under a power-of-two scale,
+   cancellation, allocation failure, the flags that skip work, options and their defaults. */
 #include <doctest/doctest.h>
 
 #include "test_util.h"
@@ -113,6 +113,56 @@ TEST_CASE("match: the same bits with and without a threaded parallel_for")
     REQUIRE(ravac_correspondence_vertex_map(b.c));
     CHECK(std::memcmp(ravac_correspondence_vertex_map(a.c), ravac_correspondence_vertex_map(b.c),
                       k.source.vertex_count() * sizeof(uint32_t)) == 0);
+}
+
+/* Two results hold the same bits: extremity pairs, dense pairs (with their confidences) and
+   the vertex map of source_vertices entries. */
+static void check_same_bits(const ravac_correspondence *a, const ravac_correspondence *b,
+                            size_t source_vertices)
+{
+    size_t n = ravac_correspondence_extremity_count(a), nd = ravac_correspondence_dense_count(a);
+    REQUIRE(n > 0);
+    REQUIRE(n == ravac_correspondence_extremity_count(b));
+    CHECK(std::memcmp(ravac_correspondence_extremities(a), ravac_correspondence_extremities(b),
+                      n * sizeof(ravac_pair)) == 0);
+    REQUIRE(nd > 0);
+    REQUIRE(nd == ravac_correspondence_dense_count(b));
+    CHECK(std::memcmp(ravac_correspondence_dense(a), ravac_correspondence_dense(b),
+                      nd * sizeof(ravac_pair)) == 0);
+    REQUIRE(ravac_correspondence_vertex_map(a));
+    REQUIRE(ravac_correspondence_vertex_map(b));
+    CHECK(std::memcmp(ravac_correspondence_vertex_map(a), ravac_correspondence_vertex_map(b),
+                      source_vertices * sizeof(uint32_t)) == 0);
+}
+
+static TestMesh scaled(const TestMesh &m, float factor)
+{
+    TestMesh out = m;
+    for (float &x : out.positions) x *= factor;
+    return out;
+}
+
+/* Every threshold of the pipeline is relative to the shapes' own sizes (g_max, region
+   areas, sampling radii), so multiplying either shape's coordinates by a power of two, which
+   scales every length exactly in floating point, must leave every output bit as it was.
+   An absolute epsilon anywhere (a length, an area, a residual) would break this. */
+TEST_CASE("match: scaling either shape by a power of two changes no bit of the result")
+{
+    KnownPair k;
+    CorrespondenceHolder base;
+    REQUIRE(ravac_match(k.s.shape, k.t.shape, nullptr, &base.c) == RAVAC_OK);
+    for (float factor : {8.0f, 0.125f}) {
+        CAPTURE(factor);
+        ShapeHolder s2(create_shape(scaled(k.source, factor))), t2(create_shape(scaled(k.target, factor)));
+        REQUIRE(s2.shape);
+        REQUIRE(t2.shape);
+        CHECK(ravac_shape_diameter(s2.shape) == factor * ravac_shape_diameter(k.s.shape));
+        CorrespondenceHolder a, b;
+        REQUIRE(ravac_match(s2.shape, k.t.shape, nullptr, &a.c) == RAVAC_OK);
+        REQUIRE(ravac_match(k.s.shape, t2.shape, nullptr, &b.c) == RAVAC_OK);
+        check_same_bits(base.c, a.c, k.source.vertex_count());
+        check_same_bits(base.c, b.c, k.source.vertex_count());
+    }
 }
 
 /* The full vertex map as pairs (mapped vertices only), and the coverage figures. */
@@ -482,6 +532,26 @@ static bool horse_patches(size_t limit, float h, ShapeHolder &sa, ShapeHolder &s
     REQUIRE(ravac_shape_extremity_count(sa.shape) >= 3);
     REQUIRE(ravac_shape_extremity_count(sb.shape) >= 3);
     return true;
+}
+
+/* The power-of-two scale test on a real pair (tosca-lowres wolf0 -> wolf1: 11 and 10
+   extremities, whose matching exercises the flip search and every dense stage), the source
+   scaled up by 16. */
+TEST_CASE("match: scaling a real shape by a power of two changes no bit of the result")
+{
+    TestMesh a, b;
+    if (!load_corpus_pair("meshes/tosca-lowres/wolf0.obj", "meshes/tosca-lowres/wolf1.obj", a, b,
+                          "power-of-two scale on wolf0 -> wolf1"))
+        return;
+    ShapeHolder s(create_shape(a)), s16(create_shape(scaled(a, 16.0f))), t(create_shape(b));
+    REQUIRE(s.shape);
+    REQUIRE(s16.shape);
+    REQUIRE(t.shape);
+    CorrespondenceHolder base, big;
+    REQUIRE(ravac_match(s.shape, t.shape, nullptr, &base.c) == RAVAC_OK);
+    REQUIRE(ravac_match(s16.shape, t.shape, nullptr, &big.c) == RAVAC_OK);
+    CHECK(ravac_correspondence_extremity_count(base.c) >= 5);
+    check_same_bits(base.c, big.c, a.vertex_count());
 }
 
 TEST_CASE("match: allocation failure at every allocation of a whole match on a small real pair")
