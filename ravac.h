@@ -1303,17 +1303,20 @@ static float *ravac__at(const ravac__matrix *a, size_t row, size_t col)
     return a->data + row * a->cols + col;
 }
 
-/* Eigenvalues of a symmetric 3x3 matrix (Jacobi rotations), any order. */
+/* Eigenvalues of a symmetric 3x3 matrix (Jacobi rotations), any order. The rotations
+   depend on ratios of entries only and the sweeps end only at an exact zero off-diagonal
+   (or after 32), so that scaling a by a power of two scales the result exactly: an
+   absolute tolerance (it was 1e-30 on the squared off-diagonal) stopped at once on shapes
+   of coordinates below about 1e-11 and changed their matches. */
 static void ravac__eigen3(double a[3][3], double *out)
 {
     int sweep, p, q, k;
     for (sweep = 0; sweep < 32; ++sweep) {
-        double off = a[0][1] * a[0][1] + a[0][2] * a[0][2] + a[1][2] * a[1][2];
-        if (off < 1e-30) break;
+        if (a[0][1] == 0.0 && a[0][2] == 0.0 && a[1][2] == 0.0) break;
         for (p = 0; p < 2; ++p)
             for (q = p + 1; q < 3; ++q) {
                 double theta, t, c, s;
-                if (fabs(a[p][q]) < 1e-300) continue;
+                if (a[p][q] == 0.0) continue;
                 theta = (a[q][q] - a[p][p]) / (2.0 * a[p][q]);
                 t = (theta >= 0 ? 1.0 : -1.0) / (fabs(theta) + sqrt(theta * theta + 1.0));
                 c = 1.0 / sqrt(t * t + 1.0);

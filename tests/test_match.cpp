@@ -151,7 +151,7 @@ TEST_CASE("match: scaling either shape by a power of two changes no bit of the r
     KnownPair k;
     CorrespondenceHolder base;
     REQUIRE(ravac_match(k.s.shape, k.t.shape, nullptr, &base.c) == RAVAC_OK);
-    for (float factor : {8.0f, 0.125f}) {
+    for (float factor : {8.0f, 0.125f, std::ldexp(1.0f, 30), std::ldexp(1.0f, -48)}) {
         CAPTURE(factor);
         ShapeHolder s2(create_shape(scaled(k.source, factor))), t2(create_shape(scaled(k.target, factor)));
         REQUIRE(s2.shape);
@@ -536,22 +536,29 @@ static bool horse_patches(size_t limit, float h, ShapeHolder &sa, ShapeHolder &s
 
 /* The power-of-two scale test on a real pair (tosca-lowres wolf0 -> wolf1: 11 and 10
    extremities, whose matching exercises the flip search and every dense stage), the source
-   scaled up by 16. */
+   scaled by 16 and by 2^-44 (coordinates about 1e-11). The eigenvalue solver of the
+   orientation fits stopped on an absolute tolerance, which changed this pair's matches
+   from 2^-44 down. */
 TEST_CASE("match: scaling a real shape by a power of two changes no bit of the result")
 {
     TestMesh a, b;
     if (!load_corpus_pair("meshes/tosca-lowres/wolf0.obj", "meshes/tosca-lowres/wolf1.obj", a, b,
                           "power-of-two scale on wolf0 -> wolf1"))
         return;
-    ShapeHolder s(create_shape(a)), s16(create_shape(scaled(a, 16.0f))), t(create_shape(b));
+    ShapeHolder s(create_shape(a)), t(create_shape(b));
     REQUIRE(s.shape);
-    REQUIRE(s16.shape);
     REQUIRE(t.shape);
-    CorrespondenceHolder base, big;
+    CorrespondenceHolder base;
     REQUIRE(ravac_match(s.shape, t.shape, nullptr, &base.c) == RAVAC_OK);
-    REQUIRE(ravac_match(s16.shape, t.shape, nullptr, &big.c) == RAVAC_OK);
     CHECK(ravac_correspondence_extremity_count(base.c) >= 5);
-    check_same_bits(base.c, big.c, a.vertex_count());
+    for (float factor : {16.0f, std::ldexp(1.0f, -44)}) {
+        CAPTURE(factor);
+        ShapeHolder s2(create_shape(scaled(a, factor)));
+        REQUIRE(s2.shape);
+        CorrespondenceHolder c;
+        REQUIRE(ravac_match(s2.shape, t.shape, nullptr, &c.c) == RAVAC_OK);
+        check_same_bits(base.c, c.c, a.vertex_count());
+    }
 }
 
 TEST_CASE("match: allocation failure at every allocation of a whole match on a small real pair")
