@@ -122,7 +122,11 @@ extern "C" {
 #define RAVAC_MAX_VERTICES  16777216u
 #define RAVAC_MAX_TRIANGLES 33554432u
 /* The largest coordinate magnitude accepted, so that every length, area and sum of them
-   stays finite in single precision (the fuzzer found 1e38 breaking the diameter). */
+   stays finite in single precision (the fuzzer found 1e38 breaking the diameter). Every
+   threshold is relative to the shapes' own sizes: a shape scaled by a power of two gives
+   the same bits (measured on tosca-lowres wolf0, whose coordinates reach 100, from 2^-66 to
+   2^33, i.e. coordinates from about 1e-18 to this limit; below, single-precision vertex
+   areas lose digits and the confidences move in the fifth digit). */
 #define RAVAC_MAX_COORDINATE 1e12f
 
 /* The version of the compiled implementation, as RAVAC_VERSION: an FFI caller can check it
