@@ -1563,7 +1563,8 @@ static void ravac__sap_greedy(ravac__sap *s)
 /* The oriented (rows <= cols) cost matrix, INFINITY for forbidden entries and for the
    columns of forced pairs, and its least allowed entry lo: the solver works on c - lo >= 0,
    formed where it is read (floats halve the memory the row scans stream through). BIG
-   exceeds any difference real pairs can make. */
+   exceeds any difference real pairs can make, in units of the costs' spread, so that a
+   problem scaled by a power of two is solved alike. */
 static void ravac__sap_costs(ravac__sap *s, const ravac__matrix *cost, int transposed)
 {
     const unsigned char *col_free = s->col_free;
@@ -1584,7 +1585,8 @@ static void ravac__sap_costs(ravac__sap *s, const ravac__matrix *cost, int trans
         }
     if (lo == INFINITY) lo = hi = 0.0;
     s->lo = lo;
-    s->big = ((double)s->rows + 1.0) * (hi - lo) * 2.0 + 1.0;
+    /* in units of the costs' own spread (an absolute 1.0 swamped costs below about 1e-17) */
+    s->big = hi > lo ? ((double)s->rows + 1.0) * (hi - lo) * 2.0 + (hi - lo) : 1.0;
 }
 
 /* cost: rows x cols; forced: forced_count pairs with distinct rows and columns, each an

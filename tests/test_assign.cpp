@@ -162,3 +162,33 @@ TEST_CASE("assignment: bad arguments")
         if (st == RAVAC_OK) break;
     }
 }
+
+/* A problem scaled by a power of two has the same solution: the cost of the solver's
+   private "unmatched" columns is in units of the costs' spread. With an absolute one it
+   swamped costs below about 1e-17, and on problems with most entries forbidden (so that
+   the unmatched columns take part) the solution at scale 2^-80 cost up to 5% more than the
+   optimum (2 of 200 problems of 40 x 50 with 90% forbidden). */
+TEST_CASE("assignment: a power-of-two scale of the costs changes no choice")
+{
+    Rng rng(77);
+    const int rows = 40, cols = 50;
+    int differing = 0;
+    for (int trial = 0; trial < 200; ++trial) {
+        std::vector<float> c(rows * cols), small(rows * cols), large(rows * cols);
+        for (int i = 0; i < rows * cols; ++i) {
+            c[i] = rng.below(10) < 9 ? std::numeric_limits<float>::infinity()
+                                     : (float)rng.below(1000) / 1000.0f;
+            small[i] = std::ldexp(c[i], -80);
+            large[i] = std::ldexp(c[i], 60);
+        }
+        std::vector<uint32_t> a(rows), b(rows), d(rows);
+        double ta = 0, tb = 0, td = 0;
+        REQUIRE(ravac_assign(c.data(), rows, cols, nullptr, 0, nullptr, a.data(), &ta) == RAVAC_OK);
+        REQUIRE(ravac_assign(small.data(), rows, cols, nullptr, 0, nullptr, b.data(), &tb) == RAVAC_OK);
+        REQUIRE(ravac_assign(large.data(), rows, cols, nullptr, 0, nullptr, d.data(), &td) == RAVAC_OK);
+        differing += a != b || a != d;
+        CHECK(std::ldexp(tb, 80) == ta);
+        CHECK(std::ldexp(td, -60) == ta);
+    }
+    CHECK(differing == 0);
+}
