@@ -89,7 +89,7 @@ $(B)/data/creature.obj: $(B)/ravac-make-pair
 
 # The main job: match the demo pair.
 demo: $(B)/ravac-match $(B)/data/creature.obj
-	$(B)/ravac-match $(B)/data/creature.obj $(B)/data/creature-part.obj
+	$(B)/ravac-match $(B)/data/creature.obj $(B)/data/creature-part.obj --out -
 
 $(B)/minimal: examples/minimal.c $(B)/ravac.o
 	$(CC) -std=c99 $(WARN) $(CFLAGS) -I. examples/minimal.c $(B)/ravac.o -lm -o $@

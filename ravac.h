@@ -260,7 +260,8 @@ RAVAC_API float ravac_shape_area(const ravac_shape *shape);
 /* A shape extremity (section 3). */
 typedef struct ravac_extremity {
     uint32_t vertex;          /* caller's vertex index */
-    float integral_geodesic;  /* mu, normalised to [0,1] over the shape */
+    float integral_geodesic;  /* mu, normalised to [0,1] over the shape (over each connected
+                                 component when there are several: their mu scales differ) */
     int is_maximum;           /* 1 on a tip, 0 near a centre */
 } ravac_extremity;
 

@@ -11,9 +11,10 @@
    bad arguments.
 
    Output: a TSV with the header "kind\tsource\ttarget\tconfidence" and one row per pair
-   (kind "extremity", then "dense"), to --out FILE or to stdout; with --vertex-map, the full
-   vertex map. stderr gets a progress line (only when
-   it is a terminal and without --quiet) and a one-line summary (unless --quiet). */
+   (kind "extremity", then "dense") to --out FILE ("-": stdout); without --out, the header
+   and the extremity rows to stdout (../shared/API.md). With --vertex-map, the full vertex
+   map. stderr gets a progress line (only when it is a terminal and without --quiet) and,
+   after a successful run, a one-line summary. */
 #define _POSIX_C_SOURCE 200809L
 
 #include <errno.h>
@@ -42,7 +43,8 @@ static const char kUsage[] =
     "                   [--source-scale H] [--target-scale H] [--ablate voting|pruning|ranking]\n"
     "                   [--handedness] [--threads N] [--quiet] [--help]\n"
     "  SOURCE, TARGET    meshes (.obj, .off, .ply); output indices follow their vertex order\n"
-    "  --out FILE        write the pairs TSV to FILE (default: stdout; '-' is stdout)\n"
+    "  --out FILE        write the pairs TSV, extremity and dense rows, to FILE ('-': stdout);\n"
+    "                    without --out, the header and the extremity rows go to stdout\n"
     "  --vertex-map FILE write the full vertex map: per source vertex its target or -1\n"
     "  --ply PREFIX      write PREFIX-source.ply (coloured by position) and PREFIX-target.ply\n"
     "                    (the colours moved through the vertex map, grey where none\n"
@@ -54,7 +56,7 @@ static const char kUsage[] =
     "  --threads N       worker threads (default 1); the result does not depend on N\n"
     "  --handedness      tell left from right by the surface's handedness\n"
     "                    (RAVAC_HANDEDNESS; see the README)\n"
-    "  --quiet           no progress line, no summary\n"
+    "  --quiet           no progress line (the one-line summary is still printed)\n"
     "  --help            this text\n";
 
 /* The parsed command line. */
@@ -452,8 +454,9 @@ typedef struct pair_section {
     size_t count;
 } pair_section;
 
-/* Writes the header and one row per pair of every section to f. Returns 0 or 1 (error). */
-static int write_tsv(FILE *f, const ravac_correspondence *c)
+/* Writes the header and one row per pair of the sections (the first only, the extremity
+   pairs, unless dense) to f. Returns 0 or 1 (error). */
+static int write_tsv(FILE *f, const ravac_correspondence *c, int dense)
 {
     const pair_section sections[] = {
         {"extremity", ravac_correspondence_extremities(c), ravac_correspondence_extremity_count(c)},
@@ -461,7 +464,7 @@ static int write_tsv(FILE *f, const ravac_correspondence *c)
     };
     size_t s, i;
     fputs("kind\tsource\ttarget\tconfidence\n", f);
-    for (s = 0; s < sizeof sections / sizeof sections[0]; s++)
+    for (s = 0; s < (dense ? sizeof sections / sizeof sections[0] : 1); s++)
         for (i = 0; i < sections[s].count; i++) {
             const ravac_pair *p = &sections[s].pairs[i];
             fprintf(f, "%s\t%" PRIu32 "\t%" PRIu32 "\t%.6f\n", sections[s].kind, p->source,
@@ -483,6 +486,7 @@ typedef struct output {
     FILE *f;
     const char *path;  /* NULL for stdout */
     int created;       /* the file did not exist before: removed again if nothing is written */
+    int dense;         /* --out given: the dense rows too */
 } output;
 
 /* Opens the output before any work, so a bad --out path fails at once: stdout for NULL or
@@ -492,6 +496,7 @@ static int open_output(const cli_args *a, output *o)
     struct stat st;
     memset(o, 0, sizeof *o);
     o->f = stdout;
+    o->dense = a->out_path != NULL;
     if (!a->out_path || strcmp(a->out_path, "-") == 0) return 0;
     if (same_file(a->out_path, a->source_path) || same_file(a->out_path, a->target_path)) {
         fprintf(stderr, PROG ": %s: --out would overwrite an input mesh\n", a->out_path);
@@ -511,7 +516,7 @@ static int open_output(const cli_args *a, output *o)
 static int close_output(output *o, const ravac_correspondence *c)
 {
     int failed = 1;
-    if (c) failed = write_tsv(o->f, c);
+    if (c) failed = write_tsv(o->f, c, o->dense);
     if (!o->path) failed |= fflush(o->f) != 0;
     else failed |= fclose(o->f) != 0;
     if (!failed) return 0;
@@ -651,7 +656,7 @@ static int run(const cli_args *a)
          (!pictures || write_pictures(a, c, &ms, &mt) == 0);
     mesh_io_free(&ms);
     mesh_io_free(&mt);
-    if (ok && !a->quiet) print_summary(&st, src, tgt, c);
+    if (ok) print_summary(&st, src, tgt, c);
     ravac_correspondence_destroy(c);
     ravac_shape_destroy(tgt);
     ravac_shape_destroy(src);

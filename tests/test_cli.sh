@@ -85,11 +85,25 @@ corpus_checks() {
     else fail "summary line on stderr" "got '$(tail -n 1 "$tmp/err")'"
     fi
     cp "$tmp/out" "$tmp/stdout.tsv"
+    if awk -F '\t' 'NR > 1 && $1 != "extremity" { bad = 1 } END { exit bad }' "$tmp/stdout.tsv"
+    then pass "stdout without --out: the extremity rows only"
+    else fail "stdout without --out: the extremity rows only" "other rows on stdout"
+    fi
     run "$horses/horse0.obj" "$horses/horse5.obj" --out "$tmp/pairs.tsv" --threads 2 --quiet
+    awk -F '\t' 'NR == 1 || $1 == "extremity"' "$tmp/pairs.tsv" >"$tmp/pairs-extremity.tsv"
     if [ "$rc" -ne 0 ]; then fail "--out with --threads 2" "exit status $rc ($(first_err))"
-    elif [ -s "$tmp/out" ] || [ -s "$tmp/err" ]; then fail "--out with --threads 2" "output besides the file"
-    elif ! cmp -s "$tmp/pairs.tsv" "$tmp/stdout.tsv"; then fail "--out with --threads 2" "differs from 1 thread"
-    else pass "--out with --threads 2 --quiet: same pairs, nothing else printed"
+    elif [ -s "$tmp/out" ]; then fail "--out with --threads 2" "output on stdout besides the file"
+    elif [ "$(wc -l <"$tmp/err")" -ne 1 ] ||
+         ! grep -q '^source: 3400 vertices, .* pairs, [0-9]* dense; sampling ' "$tmp/err"; then
+        fail "--out with --threads 2 --quiet" "stderr is not the summary line alone: '$(first_err)'"
+    elif ! cmp -s "$tmp/pairs-extremity.tsv" "$tmp/stdout.tsv"; then
+        fail "--out with --threads 2" "its extremity rows differ from 1 thread's on stdout"
+    else pass "--out with --threads 2 --quiet: the same pairs, no progress, the summary line"
+    fi
+    run "$horses/horse0.obj" "$horses/horse5.obj" --out - --threads 2 --quiet
+    if [ "$rc" -ne 0 ]; then fail "--out -" "exit status $rc ($(first_err))"
+    elif ! cmp -s "$tmp/out" "$tmp/pairs.tsv"; then fail "--out -" "stdout differs from --out FILE"
+    else pass "--out -: the whole TSV on stdout"
     fi
     dense=$(awk -F '\t' '$1 == "dense"' "$tmp/pairs.tsv" | wc -l)
     if [ "$dense" -ge 50 ]; then pass "dense rows in the TSV ($dense)"
