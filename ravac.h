@@ -374,7 +374,9 @@ typedef struct ravac_match_options {
     float confidence_jump;     /* high-confidence votes: before the first jump larger than
                                   this times the mean difference (6); 1.5 */
     float outlier_jump;        /* matches are dropped while their sorted confidences show a
-                                  jump larger than this times the mean difference (6); 3 */
+                                  jump larger than this times the mean difference (6), and
+                                  than 0.02 (not in the paper: a tight spread has no
+                                  outlier); 3 */
     size_t max_generators;     /* cap per G(k): past it the level is rebuilt with a tighter
                                   threshold; 65536 (reached past ~12 extremities) */
     size_t max_maps_per_triplet; /* of the qualified maps of a source triplet, this many with
@@ -3516,8 +3518,9 @@ static ravac_status ravac__vote(ravac__voting *V, const ravac__keyset *G3, const
 /* Section 6: per source extremity, the votes before the first jump larger than
    confidence_jump times the mean consecutive difference are high-confidence; a largest
    one-to-one matching of those at cost 1 - gamma; then, while the sorted confidences of
-   the matches show a jump larger than outlier_jump times their mean difference, the least
-   confident match is forbidden and the matching solved again. */
+   the matches show a jump larger than outlier_jump times their mean difference (and than
+   RAVAC__OUTLIER_FLOOR), the least confident match is forbidden and the matching solved
+   again. */
 
 static void ravac__high_confidence(const double *gamma, uint32_t ns, uint32_t nt, double jump,
                                    float *cost)
@@ -3566,15 +3569,33 @@ static void ravac__sort_matches(ravac__match_pair *m, uint32_t n)
     }
 }
 
-/* Is there a consecutive difference larger than jump times the mean difference? */
+/* Beyond the paper: a jump between the sorted confidences of the matches must also exceed
+   RAVAC__OUTLIER_FLOOR (confidences are votes in [0, 1]). The paper's relative rule alone
+   finds a "jump" in any tight spread: on FAUST tr_reg_000-rot -> tr_reg_000 (a rotated copy
+   of the same mesh) all 14 extremity pairs were right, with confidences 0.868-0.931, and
+   gaps of 0.014 against 3 times the mean gap of 0.005 removed three of them, one per round.
+   Measured (ravac-bench --threads 1 --limit 8 --flags 3; file order / --renumber 1 /
+   --renumber 2): 88 pairs of sets 1 and 2, extremity D_grd 0.0595 / 0.0605 / 0.0822 ->
+   0.0593 / 0.0605 / 0.0823, pairs 795 / 774 / 801 -> 816 / 797 / 808 (faust, faust-scaled,
+   tosca-hires-part: the added pairs are within 0.05 of their truth); 32 hi-res pairs
+   unchanged (0.0905, 367 pairs). A floor of 0.05 keeps more (hi-res 367 -> 394 pairs) but
+   wrong ones: hi-res 0.0905 -> 0.1071 (centaur-human 0.123 -> 0.175). */
+#ifndef RAVAC__OUTLIER_FLOOR
+#define RAVAC__OUTLIER_FLOOR 0.02
+#endif
+
+/* Is there a consecutive difference larger than jump times the mean difference (and than
+   RAVAC__OUTLIER_FLOOR)? */
 static int ravac__has_outlier(const ravac__match_pair *m, uint32_t n, double jump)
 {
     uint32_t a;
     double zeta;
     if (n < 3) return 0;
     zeta = (m[0].confidence - m[n - 1].confidence) / (n - 1);
-    for (a = 0; a + 1 < n; ++a)
-        if (m[a].confidence - m[a + 1].confidence > jump * zeta) return 1;
+    for (a = 0; a + 1 < n; ++a) {
+        double gap = m[a].confidence - m[a + 1].confidence;
+        if (gap > jump * zeta && gap > RAVAC__OUTLIER_FLOOR) return 1;
+    }
     return 0;
 }
 

@@ -561,6 +561,38 @@ TEST_CASE("match: scaling a real shape by a power of two changes no bit of the r
     }
 }
 
+/* Combining drops outliers while the sorted confidences show a jump; a tight spread has
+   none. FAUST tr_reg_000 rotated (faust-lps) against tr_reg_000 itself: the 14 extremity
+   pairs are all right, with confidences 0.868-0.931, and the paper's relative rule alone
+   dropped three of them (gaps of 0.014 against 3 x the mean gap of 0.005). */
+TEST_CASE("match: combining keeps every pair of a shape and its rotated copy")
+{
+    TestMesh a, b;
+    if (!load_corpus_pair("meshes/faust-lps/tr_reg_000-rot.obj", "meshes/faust/tr_reg_000.obj", a, b,
+                          "combining on tr_reg_000-rot -> tr_reg_000"))
+        return;
+    ShapeHolder s(create_shape(a)), t(create_shape(b));
+    REQUIRE(s.shape);
+    REQUIRE(t.shape);
+    size_t ns = ravac_shape_extremity_count(s.shape), nt = ravac_shape_extremity_count(t.shape);
+    REQUIRE(ns == nt);
+    ravac_match_options o;
+    std::memset(&o, 0, sizeof o);
+    o.flags = RAVAC_NO_DENSE;
+    CorrespondenceHolder c;
+    REQUIRE(ravac_match(s.shape, t.shape, &o, &c.c) == RAVAC_OK);
+    size_t n = ravac_correspondence_extremity_count(c.c);
+    CHECK(n == ns);
+    std::vector<uint32_t> identity(a.vertex_count());
+    for (size_t v = 0; v < identity.size(); ++v) identity[v] = (uint32_t)v;
+    double err = 1.0;
+    size_t evaluated = 0;
+    REQUIRE(ravac_geodesic_error(t.shape, ravac_correspondence_extremities(c.c), n, identity.data(),
+                                 &err, &evaluated) == RAVAC_OK);
+    CHECK(evaluated == n);
+    CHECK(err < 0.005);
+}
+
 TEST_CASE("match: allocation failure at every allocation of a whole match on a small real pair")
 {
     /* two 150-vertex patches of the horses, so that a match is short: every allocation
