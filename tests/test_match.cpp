@@ -515,6 +515,19 @@ static bool load_corpus_pair(const char *source, const char *target, TestMesh &a
     return true;
 }
 
+/* A corpus pair read and made into shapes with the default options (false, reported as
+   skipped, without the corpus). */
+static bool corpus_shapes(const char *source, const char *target, const char *what, TestMesh &a,
+                          TestMesh &b, ShapeHolder &s, ShapeHolder &t)
+{
+    if (!load_corpus_pair(source, target, a, b, what)) return false;
+    s.shape = create_shape(a);
+    t.shape = create_shape(b);
+    REQUIRE(s.shape);
+    REQUIRE(t.shape);
+    return true;
+}
+
 static bool horse_patches(size_t limit, float h, ShapeHolder &sa, ShapeHolder &sb, const char *what)
 {
     TestMesh a, b;
@@ -542,12 +555,10 @@ static bool horse_patches(size_t limit, float h, ShapeHolder &sa, ShapeHolder &s
 TEST_CASE("match: scaling a real shape by a power of two changes no bit of the result")
 {
     TestMesh a, b;
-    if (!load_corpus_pair("meshes/tosca-lowres/wolf0.obj", "meshes/tosca-lowres/wolf1.obj", a, b,
-                          "power-of-two scale on wolf0 -> wolf1"))
+    ShapeHolder s, t;
+    if (!corpus_shapes("meshes/tosca-lowres/wolf0.obj", "meshes/tosca-lowres/wolf1.obj",
+                       "power-of-two scale on wolf0 -> wolf1", a, b, s, t))
         return;
-    ShapeHolder s(create_shape(a)), t(create_shape(b));
-    REQUIRE(s.shape);
-    REQUIRE(t.shape);
     CorrespondenceHolder base;
     REQUIRE(ravac_match(s.shape, t.shape, nullptr, &base.c) == RAVAC_OK);
     CHECK(ravac_correspondence_extremity_count(base.c) >= 5);
@@ -568,12 +579,10 @@ TEST_CASE("match: scaling a real shape by a power of two changes no bit of the r
 TEST_CASE("match: combining keeps every pair of a shape and its rotated copy")
 {
     TestMesh a, b;
-    if (!load_corpus_pair("meshes/faust-lps/tr_reg_000-rot.obj", "meshes/faust/tr_reg_000.obj", a, b,
-                          "combining on tr_reg_000-rot -> tr_reg_000"))
+    ShapeHolder s, t;
+    if (!corpus_shapes("meshes/faust-lps/tr_reg_000-rot.obj", "meshes/faust/tr_reg_000.obj",
+                       "combining on tr_reg_000-rot -> tr_reg_000", a, b, s, t))
         return;
-    ShapeHolder s(create_shape(a)), t(create_shape(b));
-    REQUIRE(s.shape);
-    REQUIRE(t.shape);
     size_t ns = ravac_shape_extremity_count(s.shape), nt = ravac_shape_extremity_count(t.shape);
     REQUIRE(ns == nt);
     ravac_match_options o;
