@@ -166,8 +166,9 @@ TEST_CASE("assignment: bad arguments")
 /* A problem scaled by a power of two has the same solution: the cost of the solver's
    private "unmatched" columns is in units of the costs' spread. With an absolute one it
    swamped costs below about 1e-17, and on problems with most entries forbidden (so that
-   the unmatched columns take part) the solution at scale 2^-80 cost up to 5% more than the
-   optimum (2 of 200 problems of 40 x 50 with 90% forbidden). */
+   the unmatched columns take part) the solution at scale 2^-80 could cost 5% more than the
+   optimum (2 of 200 such problems in a first measurement; this test fails without the
+   fix too). */
 TEST_CASE("assignment: a power-of-two scale of the costs changes no choice")
 {
     Rng rng(77);
