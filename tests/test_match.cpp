@@ -90,31 +90,6 @@ TEST_CASE("match: a body and a scaled copy with a limb removed")
     CHECK(st.maps_voted > 0);
 }
 
-TEST_CASE("match: the same bits with and without a threaded parallel_for")
-{
-    KnownPair k;
-    ravac_match_options o;
-    std::memset(&o, 0, sizeof o);
-    CorrespondenceHolder a, b;
-    REQUIRE(ravac_match(k.s.shape, k.t.shape, &o, &a.c) == RAVAC_OK);
-    o.hooks.parallel_for = thread_parallel_for;
-    o.hooks.user = (void *)(intptr_t)4;
-    REQUIRE(ravac_match(k.s.shape, k.t.shape, &o, &b.c) == RAVAC_OK);
-    size_t n = ravac_correspondence_extremity_count(a.c);
-    REQUIRE(n == ravac_correspondence_extremity_count(b.c));
-    CHECK(std::memcmp(ravac_correspondence_extremities(a.c), ravac_correspondence_extremities(b.c),
-                      n * sizeof(ravac_pair)) == 0);
-    size_t nd = ravac_correspondence_dense_count(a.c);
-    REQUIRE(nd > 0);
-    REQUIRE(nd == ravac_correspondence_dense_count(b.c));
-    CHECK(std::memcmp(ravac_correspondence_dense(a.c), ravac_correspondence_dense(b.c),
-                      nd * sizeof(ravac_pair)) == 0);
-    REQUIRE(ravac_correspondence_vertex_map(a.c));
-    REQUIRE(ravac_correspondence_vertex_map(b.c));
-    CHECK(std::memcmp(ravac_correspondence_vertex_map(a.c), ravac_correspondence_vertex_map(b.c),
-                      k.source.vertex_count() * sizeof(uint32_t)) == 0);
-}
-
 /* Two results hold the same bits: extremity pairs, dense pairs (with their confidences) and
    the vertex map of source_vertices entries. */
 static void check_same_bits(const ravac_correspondence *a, const ravac_correspondence *b,
@@ -133,6 +108,19 @@ static void check_same_bits(const ravac_correspondence *a, const ravac_correspon
     REQUIRE(ravac_correspondence_vertex_map(b));
     CHECK(std::memcmp(ravac_correspondence_vertex_map(a), ravac_correspondence_vertex_map(b),
                       source_vertices * sizeof(uint32_t)) == 0);
+}
+
+TEST_CASE("match: the same bits with and without a threaded parallel_for")
+{
+    KnownPair k;
+    ravac_match_options o;
+    std::memset(&o, 0, sizeof o);
+    CorrespondenceHolder a, b;
+    REQUIRE(ravac_match(k.s.shape, k.t.shape, &o, &a.c) == RAVAC_OK);
+    o.hooks.parallel_for = thread_parallel_for;
+    o.hooks.user = (void *)(intptr_t)4;
+    REQUIRE(ravac_match(k.s.shape, k.t.shape, &o, &b.c) == RAVAC_OK);
+    check_same_bits(a.c, b.c, k.source.vertex_count());
 }
 
 static TestMesh scaled(const TestMesh &m, float factor)
