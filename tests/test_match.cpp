@@ -800,14 +800,12 @@ static std::vector<uint32_t> landmark_truth(const ravac_shape *source, const cha
 TEST_CASE("match: the ranking's jump test is not cut by noise on a real gorilla -> man pair")
 {
     TestMesh a, b;
+    ShapeHolder s, t;
     const char *truth_file = "truth/tosca-hires/gorilla1--michael0.pairs";
-    if (!load_corpus_pair("meshes/tosca-hires/gorilla1.obj", "meshes/tosca-hires/michael0.obj", a, b,
-                          truth_file))
+    if (!corpus_shapes("meshes/tosca-hires/gorilla1.obj", "meshes/tosca-hires/michael0.obj",
+                       truth_file, a, b, s, t))
         return;
     ravac_match_options o = two_thread_extremity_options();
-    ShapeHolder s(create_shape(a)), t(create_shape(b));
-    REQUIRE(s.shape);
-    REQUIRE(t.shape);
     std::vector<uint32_t> truth = landmark_truth(s.shape, truth_file);
     CorrespondenceHolder c;
     REQUIRE(ravac_match(s.shape, t.shape, &o, &c.c) == RAVAC_OK);
@@ -919,14 +917,10 @@ TEST_CASE("match: a full body to a crop without its left foot leaves the foot un
 TEST_CASE("memory: the match estimate bounds a real pair with many extremities")
 {
     TestMesh a, b;
-    if (!load_corpus_pair("meshes/tosca-lowres/centaur0.obj", "meshes/tosca-lowres/horse0.obj", a, b,
-                          "memory estimate on centaur0 -> horse0"))
-        return;
     ShapeHolder s, t;
-    s.shape = create_shape(a);
-    t.shape = create_shape(b);
-    REQUIRE(s.shape);
-    REQUIRE(t.shape);
+    if (!corpus_shapes("meshes/tosca-lowres/centaur0.obj", "meshes/tosca-lowres/horse0.obj",
+                       "memory estimate on centaur0 -> horse0", a, b, s, t))
+        return;
     CHECK(ravac_shape_extremity_count(s.shape) > 12);
     for (unsigned flags : {0u, RAVAC_HANDEDNESS}) {
         CAPTURE(flags);
