@@ -338,7 +338,8 @@ RAVAC_API ravac_status ravac_geodesic_errors(const ravac_shape *target, const ra
 #define RAVAC_INTRINSIC_ONLY 0x40u /* no use of handedness (not in the paper): triplet maps
                                       that mirror their region still vote, and near-equal
                                       mirror twins are not chosen between by the layout of
-                                      the extremity positions */
+                                      the extremity positions, and the dense map keeps the
+                                      pairs of patches it reflects */
 #define RAVAC_DENSE_MEAN     0x80u /* blend a dense sample's candidates as the paper does (the
                                       target vertex nearest their mean position) instead of
                                       taking their medoid */
@@ -4625,6 +4626,96 @@ static ravac_status ravac__local_fields_build(const ravac_shape *shape, const ui
     return RAVAC_OK;
 }
 
+/* Beyond the paper: distances to a few landmarks do not tell the two sides of a flat
+   layout apart (a torso's front and back are nearly as far from the hands, the feet and
+   the head), so the dense matching and the blend can send a patch of samples to the other
+   side: a reflection of that patch, which the geodesic fit of the full map then keeps. A
+   map that does not reflect keeps the orientation of small triangles about the outward
+   normals: for a sample v and two of its neighbours a, b (the samples whose local fields
+   reach it), det(a - v, b - v, n_S(v)) and det(a' - v', b' - v', n_T(v')) of their images
+   have the same sign. A sample whose neighbour pairs, weighted by the source determinant,
+   mostly disagree is dropped from the dense map (blend[i] = RAVAC_NO_MATCH); the full map
+   then reaches its vertices from their neighbours. The reversed samples can be most of
+   them (SCAPE mesh010 -> mesh012: 121 of 198, with every extremity pair right), but not
+   80%: a map reversed almost everywhere is a mirror image as a whole, which dropping would
+   only empty. Needs consistently wound triangles; the normals are turned outward per
+   component (off with RAVAC_INTRINSIC_ONLY). Measured (ravac-bench --threads 1 --limit 8,
+   the issue-5 suites; the 17 full -> crop pairs with --limit 20):
+   - dense map: scape 0.0798 -> 0.0630, tosca-hires-horse 0.0180 -> 0.0156, the four
+     functional-maps pairs 0.0281 -> 0.0172, the 17 full -> crop pairs 0.0545 -> 0.0425;
+   - full map: scape 0.0761 -> 0.0634 (mesh000 -> mesh001 0.0364 -> 0.0206, mesh010 ->
+     mesh012 0.049 -> 0.023), tosca-hires-horse 0.0076 -> 0.0070, the functional-maps pairs
+     0.0230 -> 0.0159, the full -> crop pairs 0.0459 -> 0.0379 (false matches 0.290 ->
+     0.284); no pair worse. Only the samples' majority test (drop only when the reversed
+     are fewer than half) did less: scape full map 0.0697. */
+#ifndef RAVAC__ORIENTATION_FILTER
+#define RAVAC__ORIENTATION_FILTER 1
+#endif
+
+/* det(a - o, b - o, n) */
+static double ravac__turn(const float *o, const float *a, const float *b, const float *n)
+{
+    double u[3], v[3];
+    int k;
+    for (k = 0; k < 3; ++k) u[k] = (double)a[k] - o[k], v[k] = (double)b[k] - o[k];
+    return n[0] * (u[1] * v[2] - u[2] * v[1]) + n[1] * (u[2] * v[0] - u[0] * v[2]) +
+           n[2] * (u[0] * v[1] - u[1] * v[0]);
+}
+
+/* The orientation filter (see above) on blend, the targets of the samples ss->list; ls: the
+   samples' local fields on the source. */
+static ravac_status ravac__orientation_filter(const ravac__dense *D, const ravac__sample_set *ss,
+                                              const ravac__local_fields *ls, uint32_t *blend,
+                                              ravac__pool *pool)
+{
+    const ravac__mesh *ms = &D->S->shape->mesh, *mt = &D->T->shape->mesh;
+    uint32_t components = ms->component_count > mt->component_count ? ms->component_count
+                                                                     : mt->component_count;
+    float *ns = RAVAC__ALLOC(pool, float, 3 * (size_t)ms->vertex_count);
+    float *nt = RAVAC__ALLOC(pool, float, 3 * (size_t)mt->vertex_count);
+    double *work = RAVAC__ALLOC(pool, double, 5 * (size_t)components);
+    unsigned char *reversed = RAVAC__ALLOC(pool, unsigned char, ss->count + 1);
+    uint32_t i, reversed_count = 0, judged = 0;
+    if (!ns || !nt || !work || !reversed) return RAVAC_ERROR_OUT_OF_MEMORY;
+    ravac__vertex_normals(ms, ns, work);
+    ravac__vertex_normals(mt, nt, work);
+    for (i = 0; i < ss->count; ++i) {
+        uint32_t v = ss->list[i], a, b, begin = ls->offsets[v], end = ls->offsets[v + 1];
+        const float *pv = ms->positions + 3 * (size_t)v, *qv = mt->positions + 3 * (size_t)blend[i];
+        double agree = 0.0, total = 0.0;
+        reversed[i] = 0;
+        if (blend[i] == RAVAC_NO_MATCH) continue;
+        for (a = begin; a < end; ++a) {
+            uint32_t ka = ls->id[a];
+            if (ka == i || blend[ka] == RAVAC_NO_MATCH) continue;
+            for (b = a + 1; b < end; ++b) {
+                uint32_t kb = ls->id[b];
+                double os, ot;
+                if (kb == i || blend[kb] == RAVAC_NO_MATCH) continue;
+                os = ravac__turn(pv, ms->positions + 3 * (size_t)ss->list[ka],
+                                 ms->positions + 3 * (size_t)ss->list[kb], ns + 3 * (size_t)v);
+                ot = ravac__turn(qv, mt->positions + 3 * (size_t)blend[ka],
+                                 mt->positions + 3 * (size_t)blend[kb], nt + 3 * (size_t)blend[i]);
+                total += fabs(os);
+                agree += (os > 0.0) == (ot > 0.0) ? fabs(os) : -fabs(os);
+            }
+        }
+        if (total > 0.0) {
+            ++judged;
+            reversed[i] = agree < 0.0;
+            reversed_count += reversed[i];
+        }
+    }
+    if (5 * (size_t)reversed_count < 4 * (size_t)judged) /* not a mirror image as a whole */
+        for (i = 0; i < ss->count; ++i)
+            if (reversed[i]) blend[i] = RAVAC_NO_MATCH;
+    ravac__free(pool, reversed);
+    ravac__free(pool, work);
+    ravac__free(pool, nt);
+    ravac__free(pool, ns);
+    return RAVAC_OK;
+}
+
 /* The full map's objective for source vertex v (welded) at target vertex w. */
 typedef struct ravac__fit {
     const ravac__dense *D;
@@ -4695,25 +4786,22 @@ static uint32_t ravac__fit_descend(const ravac__fit *F, uint32_t v, uint32_t w)
    it is not on the source's own boundary; and what these cut off from every landmark
    extremity keeps no match either. */
 static ravac_status ravac__full_map(const ravac__dense *D, const ravac__sample_set *ss,
-                                    const uint32_t *blend, const unsigned char *covered,
-                                    double radius, uint32_t *image, const ravac_hooks *hooks,
-                                    ravac__pool *pool)
+                                    const ravac__local_fields *ls, const uint32_t *blend,
+                                    const unsigned char *covered, double radius, uint32_t *image,
+                                    const ravac_hooks *hooks, ravac__pool *pool)
 {
     const ravac__mesh *ms = &D->S->shape->mesh, *mt = &D->T->shape->mesh;
     uint32_t n = ms->vertex_count, i, head = 0, tail = 0, next_report, round;
     uint32_t *queue = RAVAC__ALLOC(pool, uint32_t, n), *from = RAVAC__ALLOC(pool, uint32_t, n);
     uint32_t *targets = RAVAC__ALLOC(pool, uint32_t, ss->count + 1);
-    ravac__local_fields ls, lt, previous;
+    ravac__local_fields lt, previous;
     ravac__fit F;
     ravac_status status;
     if (!queue || !from || !targets) return RAVAC_ERROR_OUT_OF_MEMORY;
     memset(&previous, 0, sizeof previous);
     for (i = 0; i < ss->count; ++i) targets[i] = blend[i];
-    status = ravac__local_fields_build(D->S->shape, ss->list, ss->count,
-                                       (float)(RAVAC__LOCAL_RADIUS * radius), NULL, 0, &ls, pool);
-    if (status != RAVAC_OK) return status;
     F.D = D;
-    F.ls = &ls;
+    F.ls = ls;
     F.lt = &lt;
     F.target_radius = RAVAC__LOCAL_RADIUS * radius / D->kappa;
     F.local = 1;
@@ -4789,7 +4877,6 @@ static ravac_status ravac__full_map(const ravac__dense *D, const ravac__sample_s
             return RAVAC_ERROR_CANCELLED;
     }
     ravac__local_fields_free(pool, &previous);
-    ravac__local_fields_free(pool, &ls);
     return RAVAC_OK;
 }
 
@@ -4864,6 +4951,7 @@ static ravac_status ravac__dense_run(const ravac__side *S, const ravac__side *T,
     const ravac__mesh *ms = &S->shape->mesh, *mt = &T->shape->mesh;
     ravac__dense D;
     ravac__sample_set ss, ts;
+    ravac__local_fields ls;
     unsigned char *covered;
     uint32_t *blend, *image = NULL, i, a;
     float *confidence;
@@ -4915,9 +5003,16 @@ static ravac_status ravac__dense_run(const ravac__side *S, const ravac__side *T,
     blend = RAVAC__ALLOC(scratch, uint32_t, ss.count + 1);
     confidence = RAVAC__ALLOC(scratch, float, ss.count + 1);
     if (!blend || !confidence) return RAVAC_ERROR_OUT_OF_MEMORY;
+    memset(&ls, 0, sizeof ls);
     if (count >= 3) {
         status = ravac__dense_blend(&D, &ss, (cfg->flags & RAVAC_DENSE_MEAN) != 0,
                                     radius / D.kappa, blend, confidence, scratch);
+        /* the samples' local fields: their neighbours here, the full map's terms later */
+        if (status == RAVAC_OK && (full || (RAVAC__ORIENTATION_FILTER && !(cfg->flags & RAVAC_INTRINSIC_ONLY))))
+            status = ravac__local_fields_build(S->shape, ss.list, ss.count,
+                                               (float)(RAVAC__LOCAL_RADIUS * radius), NULL, 0, &ls, scratch);
+        if (status == RAVAC_OK && RAVAC__ORIENTATION_FILTER && !(cfg->flags & RAVAC_INTRINSIC_ONLY))
+            status = ravac__orientation_filter(&D, &ss, &ls, blend, scratch);
         if (status != RAVAC_OK) return status;
     } else {
         for (a = 0; a < count; ++a) {
@@ -4938,13 +5033,17 @@ static ravac_status ravac__dense_run(const ravac__side *S, const ravac__side *T,
     c->stats.dense_triplets = D.triplet_count;
     c->stats.dense_pairs = c->dense_count;
     if (ravac__progress(hooks, 1.0f, "dense")) return RAVAC_ERROR_CANCELLED;
-    if (!full) return RAVAC_OK;
+    if (!full) {
+        ravac__local_fields_free(scratch, &ls);
+        return RAVAC_OK;
+    }
     if (ravac__progress(hooks, 0.0f, "vertex map")) return RAVAC_ERROR_CANCELLED;
     image = RAVAC__ALLOC(scratch, uint32_t, ms->vertex_count);
     c->vertex_map = RAVAC__ALLOC(&c->pool, uint32_t, (size_t)ms->input_count + 1);
     if (!image || !c->vertex_map) return RAVAC_ERROR_OUT_OF_MEMORY;
     if (count >= 3) {
-        status = ravac__full_map(&D, &ss, blend, covered, radius, image, hooks, scratch);
+        status = ravac__full_map(&D, &ss, &ls, blend, covered, radius, image, hooks, scratch);
+        ravac__local_fields_free(scratch, &ls);
         if (status != RAVAC_OK) return status;
     } else {
         for (i = 0; i < ms->vertex_count; ++i) image[i] = RAVAC_NO_MATCH;

@@ -186,3 +186,57 @@ TEST_CASE("local fields rebuilt from the runs of unmoved landmarks equal a build
     ravac__pool_release(&pool);
     ravac_shape_destroy(shape);
 }
+
+/* The orientation filter drops the dense pairs of a patch that the map reflects, and only
+   those: on a wavy grid mapped to itself, samples every 4 cells, the patch x, y in 6..18
+   is mirrored about x = 12. A map reflected everywhere (a mirror image as a whole) keeps
+   every pair. */
+TEST_CASE("the orientation filter drops the dense pairs of a reflected patch, and only those")
+{
+    const int cells = 40, stride = cells + 1;
+    ravac_shape *shape = wavy_grid(cells);
+    ravac_allocator none;
+    std::memset(&none, 0, sizeof none);
+    ravac__pool pool;
+    ravac__pool_init(&pool, &none);
+    ravac__side side;
+    ravac__side_init(&side, shape);
+    ravac__dense D;
+    std::memset(&D, 0, sizeof D);
+    D.S = D.T = &side;
+    ravac__sample_set ss;
+    REQUIRE(ravac__sample_set_init(&ss, shape->mesh.vertex_count, &pool) == RAVAC_OK);
+    std::vector<int> xs, ys;
+    for (int y = 2; y < cells; y += 4)
+        for (int x = 2; x < cells; x += 4) {
+            ravac__sample_set_add(&ss, (uint32_t)(y * stride + x));
+            xs.push_back(x);
+            ys.push_back(y);
+        }
+    REQUIRE(shape->mesh.vertex_count == (uint32_t)(stride * stride)); /* no welding moved ids */
+    ravac__local_fields ls;
+    REQUIRE(ravac__local_fields_build(shape, ss.list, ss.count, 6.0f, nullptr, 0, &ls, &pool) == RAVAC_OK);
+    auto in_patch = [](int v) { return v >= 6 && v <= 18; };
+    std::vector<uint32_t> blend(ss.count);
+    for (uint32_t i = 0; i < ss.count; ++i) {
+        int x = xs[i], y = ys[i];
+        if (in_patch(x) && in_patch(y)) x = 24 - x;
+        blend[i] = (uint32_t)(y * stride + x);
+    }
+    REQUIRE(ravac__orientation_filter(&D, &ss, &ls, blend.data(), &pool) == RAVAC_OK);
+    int dropped = 0;
+    for (uint32_t i = 0; i < ss.count; ++i) {
+        bool interior = (xs[i] == 10 || xs[i] == 14) && (ys[i] == 10 || ys[i] == 14);
+        bool far = xs[i] >= 26 || ys[i] >= 26;
+        if (interior) CHECK(blend[i] == RAVAC_NO_MATCH);
+        if (far) CHECK(blend[i] == (uint32_t)(ys[i] * stride + xs[i]));
+        dropped += blend[i] == RAVAC_NO_MATCH;
+    }
+    CHECK(dropped <= 16); /* the patch's 16 samples at most */
+    for (uint32_t i = 0; i < ss.count; ++i) blend[i] = (uint32_t)(ys[i] * stride + (cells - xs[i]));
+    REQUIRE(ravac__orientation_filter(&D, &ss, &ls, blend.data(), &pool) == RAVAC_OK);
+    for (uint32_t i = 0; i < ss.count; ++i) CHECK(blend[i] == (uint32_t)(ys[i] * stride + (cells - xs[i])));
+    ravac__local_fields_free(&pool, &ls);
+    ravac__pool_release(&pool);
+    ravac_shape_destroy(shape);
+}

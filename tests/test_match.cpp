@@ -822,18 +822,22 @@ TEST_CASE("match: the ranking's jump test is not cut by noise on a real gorilla 
    D_grd of the mapped vertices with a counterpart, coverage and false matches. Returns
    false (and reports the skip) without the corpus. */
 struct CorpusMapFigures {
-    double error = 1.0, coverage = 0.0, false_share = 1.0;
+    double error = 1.0, coverage = 0.0, false_share = 1.0, dense_error = 1.0;
 };
 
 static bool corpus_map_figures(const char *source, const char *target, const char *truth_file,
                                CorpusMapFigures &f)
 {
     TestMesh a, b;
-    if (!load_corpus_pair(source, target, a, b, truth_file)) return false;
-    std::ifstream in(corpus_dir() + "/" + truth_file);
+    if (!load_corpus_pair(source, target, a, b, truth_file ? truth_file : target)) return false;
     std::vector<uint32_t> truth;
-    long x;
-    while (in >> x) truth.push_back(x < 0 ? RAVAC_NO_MATCH : (uint32_t)x);
+    if (truth_file) {
+        std::ifstream in(corpus_dir() + "/" + truth_file);
+        long x;
+        while (in >> x) truth.push_back(x < 0 ? RAVAC_NO_MATCH : (uint32_t)x);
+    } else { /* one template: vertex i <-> vertex i */
+        for (uint32_t v = 0; v < a.vertex_count(); ++v) truth.push_back(v);
+    }
     REQUIRE(truth.size() == a.vertex_count());
     ShapeHolder s(create_shape(a)), t(create_shape(b));
     REQUIRE(s.shape);
@@ -858,13 +862,31 @@ static bool corpus_map_figures(const char *source, const char *target, const cha
                                  &evaluated) == RAVAC_OK);
     f.coverage = with ? (double)pairs.size() / (double)with : 0.0;
     f.false_share = without ? (double)false_count / (double)without : 0.0;
+    REQUIRE(ravac_geodesic_error(t.shape, ravac_correspondence_dense(c.c),
+                                 ravac_correspondence_dense_count(c.c), truth.data(), &f.dense_error,
+                                 &evaluated) == RAVAC_OK);
     return true;
+}
+
+/* Distances to a few landmarks hardly tell a torso's front from its back, and the dense
+   matching sent patches of it to the other side (a reflection of the patch), which the
+   full map kept: on SCAPE mesh000 -> mesh001 the dense map had D_grd 0.041 and the full
+   map 0.0364 with 10% of its vertices more than 0.17 m from their truth. The orientation
+   filter drops the reversed dense pairs: measured now, dense 0.023, full map 0.0206,
+   coverage 0.999. The truth is the identity (one template). */
+TEST_CASE("dense: reflected patches of the dense map are dropped on a real SCAPE pair")
+{
+    CorpusMapFigures f;
+    if (!corpus_map_figures("meshes/scape/mesh000.obj", "meshes/scape/mesh001.obj", nullptr, f)) return;
+    CHECK(f.dense_error < 0.032);
+    CHECK(f.error < 0.028);
+    CHECK(f.coverage > 0.97);
 }
 
 /* The dense stage samples the common parts that the combining left without an extremity
    pair: on tosca-lowres horse0 -> horse5 the tail is unmatched, and when the regions gave
    way to it the rump and tail got no match (coverage 0.754, full map D_grd 0.0138 on what
-   was covered). Measured now: coverage 0.993, D_grd 0.0223. The truth is the corpus's
+   was covered). Measured now: coverage 1.000, D_grd 0.0210. The truth is the corpus's
    per-vertex map (approximate on tosca-lowres, see the data README). */
 TEST_CASE("dense: the vertex map covers a horse whose tail has no extremity pair")
 {
