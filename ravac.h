@@ -4646,8 +4646,8 @@ static ravac_status ravac__local_fields_build(const ravac_shape *shape, const ui
    - full map: scape 0.0761 -> 0.0634 (mesh000 -> mesh001 0.0364 -> 0.0206, mesh010 ->
      mesh012 0.049 -> 0.023), tosca-hires-horse 0.0076 -> 0.0070, the functional-maps pairs
      0.0230 -> 0.0159, the full -> crop pairs 0.0459 -> 0.0379 (false matches 0.290 ->
-     0.284); no pair worse. Only the samples' majority test (drop only when the reversed
-     are fewer than half) did less: scape full map 0.0697. */
+     0.284); no pair worse. With a majority rule instead (drop only when fewer than half
+     are reversed): scape full map 0.0697. */
 #ifndef RAVAC__ORIENTATION_FILTER
 #define RAVAC__ORIENTATION_FILTER 1
 #endif
@@ -4681,10 +4681,11 @@ static ravac_status ravac__orientation_filter(const ravac__dense *D, const ravac
     ravac__vertex_normals(mt, nt, work);
     for (i = 0; i < ss->count; ++i) {
         uint32_t v = ss->list[i], a, b, begin = ls->offsets[v], end = ls->offsets[v + 1];
-        const float *pv = ms->positions + 3 * (size_t)v, *qv = mt->positions + 3 * (size_t)blend[i];
+        const float *pv = ms->positions + 3 * (size_t)v, *qv;
         double agree = 0.0, total = 0.0;
         reversed[i] = 0;
         if (blend[i] == RAVAC_NO_MATCH) continue;
+        qv = mt->positions + 3 * (size_t)blend[i];
         for (a = begin; a < end; ++a) {
             uint32_t ka = ls->id[a];
             if (ka == i || blend[ka] == RAVAC_NO_MATCH) continue;
