@@ -4646,7 +4646,9 @@ static ravac_status ravac__local_fields_build(const ravac_shape *shape, const ui
    - full map: scape 0.0761 -> 0.0634 (mesh000 -> mesh001 0.0364 -> 0.0206, mesh010 ->
      mesh012 0.049 -> 0.023), tosca-hires-horse 0.0076 -> 0.0070, the functional-maps pairs
      0.0230 -> 0.0159, the full -> crop pairs 0.0459 -> 0.0379 (false matches 0.290 ->
-     0.284); no pair worse. With a majority rule instead (drop only when fewer than half
+     0.284). Two of the 31 pairs got worse, both with a wrong extremity map: SCAPE mesh001
+     -> mesh012 0.321 -> 0.325, mesh040 -> crop-of-mesh012-left-foot 0.181 -> 0.188. With
+     a majority rule instead (drop only when fewer than half
      are reversed): scape full map 0.0697. */
 #ifndef RAVAC__ORIENTATION_FILTER
 #define RAVAC__ORIENTATION_FILTER 1
