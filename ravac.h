@@ -4657,11 +4657,9 @@ static ravac_status ravac__local_fields_build(const ravac_shape *shape, const ui
 /* det(a - o, b - o, n) */
 static double ravac__turn(const float *o, const float *a, const float *b, const float *n)
 {
-    double u[3], v[3];
-    int k;
-    for (k = 0; k < 3; ++k) u[k] = (double)a[k] - o[k], v[k] = (double)b[k] - o[k];
-    return n[0] * (u[1] * v[2] - u[2] * v[1]) + n[1] * (u[2] * v[0] - u[0] * v[2]) +
-           n[2] * (u[0] * v[1] - u[1] * v[0]);
+    double c[3];
+    ravac__triangle_cross(o, a, b, c);
+    return n[0] * c[0] + n[1] * c[1] + n[2] * c[2];
 }
 
 /* The orientation filter (see above) on blend, the targets of the samples ss->list; ls: the
@@ -5008,14 +5006,14 @@ static ravac_status ravac__dense_run(const ravac__side *S, const ravac__side *T,
     if (!blend || !confidence) return RAVAC_ERROR_OUT_OF_MEMORY;
     memset(&ls, 0, sizeof ls);
     if (count >= 3) {
+        int orient = RAVAC__ORIENTATION_FILTER && !(cfg->flags & RAVAC_INTRINSIC_ONLY);
         status = ravac__dense_blend(&D, &ss, (cfg->flags & RAVAC_DENSE_MEAN) != 0,
                                     radius / D.kappa, blend, confidence, scratch);
         /* the samples' local fields: their neighbours here, the full map's terms later */
-        if (status == RAVAC_OK && (full || (RAVAC__ORIENTATION_FILTER && !(cfg->flags & RAVAC_INTRINSIC_ONLY))))
+        if (status == RAVAC_OK && (full || orient))
             status = ravac__local_fields_build(S->shape, ss.list, ss.count,
                                                (float)(RAVAC__LOCAL_RADIUS * radius), NULL, 0, &ls, scratch);
-        if (status == RAVAC_OK && RAVAC__ORIENTATION_FILTER && !(cfg->flags & RAVAC_INTRINSIC_ONLY))
-            status = ravac__orientation_filter(&D, &ss, &ls, blend, scratch);
+        if (status == RAVAC_OK && orient) status = ravac__orientation_filter(&D, &ss, &ls, blend, scratch);
         if (status != RAVAC_OK) return status;
     } else {
         for (a = 0; a < count; ++a) {
