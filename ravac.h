@@ -338,8 +338,9 @@ RAVAC_API ravac_status ravac_geodesic_errors(const ravac_shape *target, const ra
 #define RAVAC_INTRINSIC_ONLY 0x40u /* no use of handedness (not in the paper): triplet maps
                                       that mirror their region still vote, and near-equal
                                       mirror twins are not chosen between by the layout of
-                                      the extremity positions, and the dense map keeps the
-                                      pairs of patches it reflects */
+                                      the extremity positions, and the dense map's matching
+                                      does not compare handedness and it keeps the pairs of
+                                      patches it reflects */
 #define RAVAC_DENSE_MEAN     0x80u /* blend a dense sample's candidates as the paper does (the
                                       target vertex nearest their mean position) instead of
                                       taking their medoid */
@@ -3055,15 +3056,17 @@ static uint32_t ravac__dense_samples(const ravac_shape *shape, ravac__sampling_w
     return count;
 }
 
-/* RAVAC_HANDEDNESS: at vertex v, the summed sines of the turns from the tangent gradient
-   of field f[l] to that of f[l + 1] (cyclically) about the outward normal. The gradients
-   are least-squares fits over the mesh edges at v. The value keeps its sign under any
-   bending and changes it under a reflection; 0 where undefined. */
-static double ravac__handedness(const ravac__side *side, uint32_t v, const float *const *f)
+/* The handedness of mesh m at vertex v for three distance fields f (RAVAC_HANDEDNESS, and
+   the dense map's matching): the summed sines of the turns from the tangent gradient of
+   field f[l] to that of f[l + 1] (cyclically) about the outward normal (normal: 3 floats
+   per vertex). The gradients are least-squares fits over the mesh edges at v. The value,
+   in [-3, 3], keeps its sign under any bending and changes it under a reflection; 0 where
+   undefined. */
+static double ravac__handedness(const ravac__mesh *m, const float *normal, uint32_t v,
+                                const float *const *f)
 {
-    const ravac__mesh *m = &side->shape->mesh;
     const ravac__graph *g = &m->graph;
-    const float *n = side->normal + 3 * (size_t)v, *p = m->positions + 3 * (size_t)v;
+    const float *n = normal + 3 * (size_t)v, *p = m->positions + 3 * (size_t)v;
     double u[3], w[3], r[3][2], grad[3][2], xx = 0.0, xy = 0.0, yy = 0.0, det, len, out = 0.0;
     uint32_t j;
     int l;
@@ -3197,7 +3200,8 @@ static void ravac__source_region_task(size_t task, void *context)
             const float *fs[3];
             uint32_t p;
             for (l = 0; l < 3; ++l) fs[l] = V->S->field[m[l]];
-            for (p = 0; p < R->count; ++p) R->handedness[p] = ravac__handedness(V->S, R->samples[p], fs);
+            for (p = 0; p < R->count; ++p)
+                R->handedness[p] = ravac__handedness(&V->S->shape->mesh, V->S->normal, R->samples[p], fs);
         }
     }
 }
@@ -3235,7 +3239,8 @@ static void ravac__vote_map(ravac__voting *V, size_t task, const ravac__source_r
     if (R->handedness) { /* RAVAC_HANDEDNESS */
         const double *hs = R->handedness;
         double *ht = V->xyz[task], weight = RAVAC__HANDEDNESS_WEIGHT * R->g_lmax / 6.0;
-        for (q = 0; q < nt; ++q) ht[q] = ravac__handedness(V->T, ts[q], ft);
+        for (q = 0; q < nt; ++q)
+            ht[q] = ravac__handedness(&V->T->shape->mesh, V->T->normal, ts[q], ft);
         for (p = 0; p < ns; ++p)
             for (q = 0; q < nt; ++q) c[(size_t)p * nt + q] += (float)(weight * fabs(hs[p] - ht[q]));
     }
@@ -4247,6 +4252,8 @@ typedef struct ravac__dense {
     int threaded;
     float **costs;           /* per task */
     ravac__sap *sap;         /* per task */
+    const float *normal_s, *normal_t; /* outward vertex normals, NULL without orientation */
+    double **handedness;     /* per task: 2 x RAVAC__MAX_DENSE (with the normals) */
 } ravac__dense;
 
 /* One shape's growing set of dense samples, shared by the regions. */
@@ -4292,6 +4299,23 @@ static uint32_t ravac__resample_region(const ravac_shape *shape, ravac__sampling
     return total;
 }
 
+/* Beyond the paper (off with RAVAC_INTRINSIC_ONLY): distances to three extremities do not
+   tell the two sides of the plane through them apart (a torso's front from its back), so a
+   triplet's matching may send its samples to the mirror image. The cost of a pair of
+   samples therefore also counts their handedness difference (ravac__handedness over the
+   triplet's three fields), RAVAC__DENSE_HANDEDNESS_WEIGHT times the triplet's mean source
+   geodesic for the largest difference (6), which no bending changes and a reflection
+   reverses. Measured (ravac-bench --threads 1 --limit 8, the issue-5 suites; the 17 full
+   -> crop pairs with --limit 20), full map D_grd without -> with weight 1:
+   scape 0.0634 -> 0.0583, tosca-hires-horse 0.0070 -> 0.0060, the four functional-maps
+   pairs 0.0159 -> 0.0130, the full -> crop pairs 0.0379 -> 0.0337 (false matches 0.284 ->
+   0.279); weights 0.2, 0.5, 2, 3, 10 gave scape 0.0590, 0.0591, 0.0578, 0.0588, 0.0588 and
+   the functional-maps pairs 0.0125, 0.0123, 0.0137, 0.0142, 0.0149. The orientation filter
+   still helps on top of it: without it, scape 0.0601, the full -> crop pairs 0.0352. */
+#ifndef RAVAC__DENSE_HANDEDNESS_WEIGHT
+#define RAVAC__DENSE_HANDEDNESS_WEIGHT 1.0
+#endif
+
 static void ravac__dense_match_task(size_t task, void *context)
 {
     ravac__dense *D = (ravac__dense *)context;
@@ -4314,6 +4338,19 @@ static void ravac__dense_match_task(size_t task, void *context)
                 for (l = 0; l < 3; ++l) d += fabs(fs[l][R->source[p]] - R->kappa * ft[l][R->target[q]]);
                 c[(size_t)p * R->nt + q] = (float)d;
             }
+        if (D->handedness) { /* see RAVAC__DENSE_HANDEDNESS_WEIGHT */
+            double *hs = D->handedness[slot], *ht = hs + RAVAC__MAX_DENSE, weight = 0.0;
+            for (l = 0; l < 3; ++l)
+                weight += ravac__g(D->S, D->pairs[R->pair[l]].source,
+                                   D->pairs[R->pair[(l + 1) % 3]].source);
+            weight *= RAVAC__DENSE_HANDEDNESS_WEIGHT / (3.0 * 6.0);
+            for (p = 0; p < R->ns; ++p)
+                hs[p] = ravac__handedness(&D->S->shape->mesh, D->normal_s, R->source[p], fs);
+            for (q = 0; q < R->nt; ++q)
+                ht[q] = ravac__handedness(&D->T->shape->mesh, D->normal_t, R->target[q], ft);
+            for (p = 0; p < R->ns; ++p)
+                for (q = 0; q < R->nt; ++q) c[(size_t)p * R->nt + q] += (float)(weight * fabs(hs[p] - ht[q]));
+        }
         cost.data = c;
         cost.rows = R->ns;
         cost.cols = R->nt;
@@ -4663,22 +4700,16 @@ static double ravac__turn(const float *o, const float *a, const float *b, const 
 }
 
 /* The orientation filter (see above) on blend, the targets of the samples ss->list; ls: the
-   samples' local fields on the source. */
+   samples' local fields on the source; the normals are D's. */
 static ravac_status ravac__orientation_filter(const ravac__dense *D, const ravac__sample_set *ss,
                                               const ravac__local_fields *ls, uint32_t *blend,
                                               ravac__pool *pool)
 {
     const ravac__mesh *ms = &D->S->shape->mesh, *mt = &D->T->shape->mesh;
-    uint32_t components = ms->component_count > mt->component_count ? ms->component_count
-                                                                     : mt->component_count;
-    float *ns = RAVAC__ALLOC(pool, float, 3 * (size_t)ms->vertex_count);
-    float *nt = RAVAC__ALLOC(pool, float, 3 * (size_t)mt->vertex_count);
-    double *work = RAVAC__ALLOC(pool, double, 5 * (size_t)components);
+    const float *ns = D->normal_s, *nt = D->normal_t;
     unsigned char *reversed = RAVAC__ALLOC(pool, unsigned char, ss->count + 1);
     uint32_t i, reversed_count = 0, judged = 0;
-    if (!ns || !nt || !work || !reversed) return RAVAC_ERROR_OUT_OF_MEMORY;
-    ravac__vertex_normals(ms, ns, work);
-    ravac__vertex_normals(mt, nt, work);
+    if (!reversed) return RAVAC_ERROR_OUT_OF_MEMORY;
     for (i = 0; i < ss->count; ++i) {
         uint32_t v = ss->list[i], a, b, begin = ls->offsets[v], end = ls->offsets[v + 1];
         const float *pv = ms->positions + 3 * (size_t)v, *qv;
@@ -4711,9 +4742,6 @@ static ravac_status ravac__orientation_filter(const ravac__dense *D, const ravac
         for (i = 0; i < ss->count; ++i)
             if (reversed[i]) blend[i] = RAVAC_NO_MATCH;
     ravac__free(pool, reversed);
-    ravac__free(pool, work);
-    ravac__free(pool, nt);
-    ravac__free(pool, ns);
     return RAVAC_OK;
 }
 
@@ -4943,6 +4971,33 @@ static void ravac__spread_order(const ravac__side *S, ravac__match_pair *m, uint
     }
 }
 
+/* D's outward vertex normals, for the handedness of the dense matching and the orientation
+   filter: the voting's when it computed them (RAVAC_HANDEDNESS), else computed here. */
+static ravac_status ravac__dense_normals(ravac__dense *D, ravac__pool *pool)
+{
+    const ravac__side *side[2];
+    const float **out[2];
+    int q;
+    side[0] = D->S, side[1] = D->T;
+    out[0] = &D->normal_s, out[1] = &D->normal_t;
+    for (q = 0; q < 2; ++q) {
+        const ravac__mesh *m = &side[q]->shape->mesh;
+        float *normal;
+        double *work;
+        if (side[q]->normal) {
+            *out[q] = side[q]->normal;
+            continue;
+        }
+        normal = RAVAC__ALLOC(pool, float, 3 * (size_t)m->vertex_count);
+        work = RAVAC__ALLOC(pool, double, 5 * (size_t)m->component_count);
+        if (!normal || !work) return RAVAC_ERROR_OUT_OF_MEMORY;
+        ravac__vertex_normals(m, normal, work);
+        ravac__free(pool, work);
+        *out[q] = normal;
+    }
+    return RAVAC_OK;
+}
+
 /* Section 7 and the full map for the final matches, into c. */
 static ravac_status ravac__dense_run(const ravac__side *S, const ravac__side *T,
                                      const ravac__match_pair *matches, uint32_t count,
@@ -4960,6 +5015,8 @@ static ravac_status ravac__dense_run(const ravac__side *S, const ravac__side *T,
     size_t t, slots;
     ravac_status status;
     int full = !(cfg->flags & RAVAC_NO_FULL_MAP);
+    int orient = !(cfg->flags & RAVAC_INTRINSIC_ONLY) &&
+                 (RAVAC__ORIENTATION_FILTER || RAVAC__DENSE_HANDEDNESS_WEIGHT > 0.0);
     ravac__match_pair landmarks[RAVAC__MAX_MATCH];
     if (ravac__progress(hooks, 0.0f, "dense")) return RAVAC_ERROR_CANCELLED;
     memset(&D, 0, sizeof D);
@@ -4988,10 +5045,16 @@ static ravac_status ravac__dense_run(const ravac__side *S, const ravac__side *T,
         D.costs = RAVAC__ALLOC(scratch, float *, slots);
         D.sap = RAVAC__ALLOC(scratch, ravac__sap, slots);
         if (!D.costs || !D.sap) return RAVAC_ERROR_OUT_OF_MEMORY;
+        if (orient && ravac__dense_normals(&D, scratch) != RAVAC_OK) return RAVAC_ERROR_OUT_OF_MEMORY;
+        if (D.normal_s && RAVAC__DENSE_HANDEDNESS_WEIGHT > 0.0) {
+            D.handedness = RAVAC__ALLOC(scratch, double *, slots);
+            if (!D.handedness) return RAVAC_ERROR_OUT_OF_MEMORY;
+        }
         for (t = 0; t < slots; ++t) {
             D.costs[t] = RAVAC__ALLOC(scratch, float, (size_t)RAVAC__MAX_DENSE * RAVAC__MAX_DENSE);
-            if (!D.costs[t] || ravac__sap_init(&D.sap[t], RAVAC__MAX_DENSE, RAVAC__MAX_DENSE,
-                                               scratch) != RAVAC_OK)
+            if (D.handedness) D.handedness[t] = RAVAC__ALLOC(scratch, double, 2 * (size_t)RAVAC__MAX_DENSE);
+            if (!D.costs[t] || (D.handedness && !D.handedness[t]) ||
+                ravac__sap_init(&D.sap[t], RAVAC__MAX_DENSE, RAVAC__MAX_DENSE, scratch) != RAVAC_OK)
                 return RAVAC_ERROR_OUT_OF_MEMORY;
         }
         ravac__parallel_for(hooks, D.tasks, ravac__dense_match_task, &D);
@@ -5006,14 +5069,14 @@ static ravac_status ravac__dense_run(const ravac__side *S, const ravac__side *T,
     if (!blend || !confidence) return RAVAC_ERROR_OUT_OF_MEMORY;
     memset(&ls, 0, sizeof ls);
     if (count >= 3) {
-        int orient = RAVAC__ORIENTATION_FILTER && !(cfg->flags & RAVAC_INTRINSIC_ONLY);
+        int filter = RAVAC__ORIENTATION_FILTER && D.normal_s;
         status = ravac__dense_blend(&D, &ss, (cfg->flags & RAVAC_DENSE_MEAN) != 0,
                                     radius / D.kappa, blend, confidence, scratch);
         /* the samples' local fields: their neighbours here, the full map's terms later */
-        if (status == RAVAC_OK && (full || orient))
+        if (status == RAVAC_OK && (full || filter))
             status = ravac__local_fields_build(S->shape, ss.list, ss.count,
                                                (float)(RAVAC__LOCAL_RADIUS * radius), NULL, 0, &ls, scratch);
-        if (status == RAVAC_OK && orient) status = ravac__orientation_filter(&D, &ss, &ls, blend, scratch);
+        if (status == RAVAC_OK && filter) status = ravac__orientation_filter(&D, &ss, &ls, blend, scratch);
         if (status != RAVAC_OK) return status;
     } else {
         for (a = 0; a < count; ++a) {

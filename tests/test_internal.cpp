@@ -204,6 +204,7 @@ TEST_CASE("the orientation filter drops the dense pairs of a reflected patch, an
     ravac__dense D;
     std::memset(&D, 0, sizeof D);
     D.S = D.T = &side;
+    REQUIRE(ravac__dense_normals(&D, &pool) == RAVAC_OK);
     ravac__sample_set ss;
     REQUIRE(ravac__sample_set_init(&ss, shape->mesh.vertex_count, &pool) == RAVAC_OK);
     std::vector<int> xs, ys;

@@ -823,6 +823,7 @@ TEST_CASE("match: the ranking's jump test is not cut by noise on a real gorilla 
    false (and reports the skip) without the corpus. */
 struct CorpusMapFigures {
     double error = 1.0, coverage = 0.0, false_share = 1.0, dense_error = 1.0;
+    size_t dense_count = 0;
 };
 
 static bool corpus_map_figures(const char *source, const char *target, const char *truth_file,
@@ -862,9 +863,9 @@ static bool corpus_map_figures(const char *source, const char *target, const cha
                                  &evaluated) == RAVAC_OK);
     f.coverage = with ? (double)pairs.size() / (double)with : 0.0;
     f.false_share = without ? (double)false_count / (double)without : 0.0;
-    REQUIRE(ravac_geodesic_error(t.shape, ravac_correspondence_dense(c.c),
-                                 ravac_correspondence_dense_count(c.c), truth.data(), &f.dense_error,
-                                 &evaluated) == RAVAC_OK);
+    f.dense_count = ravac_correspondence_dense_count(c.c);
+    REQUIRE(ravac_geodesic_error(t.shape, ravac_correspondence_dense(c.c), f.dense_count,
+                                 truth.data(), &f.dense_error, &evaluated) == RAVAC_OK);
     return true;
 }
 
@@ -872,8 +873,9 @@ static bool corpus_map_figures(const char *source, const char *target, const cha
    matching sent patches of it to the other side (a reflection of the patch), which the
    full map kept: on SCAPE mesh000 -> mesh001 the dense map had D_grd 0.041 and the full
    map 0.0364 with 10% of its vertices more than 0.17 m from their truth. The orientation
-   filter drops the reversed dense pairs: measured now, dense 0.023, full map 0.0206,
-   coverage 0.999. The truth is the identity (one template). */
+   filter drops the reversed dense pairs: with it, dense 0.023, full map 0.0206, coverage
+   0.999; with the handedness of the dense matching too (next test), 0.023, 0.016, 0.999.
+   The truth is the identity (one template). */
 TEST_CASE("dense: reflected patches of the dense map are dropped on a real SCAPE pair")
 {
     CorpusMapFigures f;
@@ -881,6 +883,20 @@ TEST_CASE("dense: reflected patches of the dense map are dropped on a real SCAPE
     CHECK(f.dense_error < 0.032);
     CHECK(f.error < 0.028);
     CHECK(f.coverage > 0.97);
+}
+
+/* The dense matching also compares the surface's handedness for the triplet's three
+   extremities, so that a triplet's samples are not sent to the mirror side of the plane
+   through them: on SCAPE mesh000 -> mesh010, without it the orientation filter had to drop
+   82 of 185 samples (103 dense pairs left) and the full map had D_grd 0.035. Measured with
+   it: 160 dense pairs, full map 0.021, dense map 0.028 (0.036 before). */
+TEST_CASE("dense: the dense matching keeps a torso's front on its front on a real SCAPE pair")
+{
+    CorpusMapFigures f;
+    if (!corpus_map_figures("meshes/scape/mesh000.obj", "meshes/scape/mesh010.obj", nullptr, f)) return;
+    CHECK(f.dense_count > 140);
+    CHECK(f.error < 0.027);
+    CHECK(f.dense_error < 0.032);
 }
 
 /* The dense stage samples the common parts that the combining left without an extremity
