@@ -3793,12 +3793,34 @@ static int ravac__is_option(const ravac__flip_search *f, uint32_t i, uint32_t t)
     return 0;
 }
 
+static void ravac__flip_swap(ravac__flip_search *f, uint32_t i, uint32_t j)
+{
+    uint32_t t = f->target[i];
+    f->target[i] = f->target[j];
+    f->target[j] = t;
+}
+
 /* One step of the local search: the best of every single move (a match takes a free
-   alternative) and every swap of two matches' targets (each within its options); 0 when
-   none lowers the fit. */
+   alternative) and every swap of two matches' targets (each within its options); when none
+   lowers the fit, the best of every two disjoint swaps at once (when there are at most
+   RAVAC__FLIP_DOUBLE_SWAPS swaps). 0 when nothing lowers the fit. A body's feet swapped
+   left for right are two swaps, heels and toes, and either one alone distorts more than
+   both: on SCAPE mesh012 -> mesh020 the search stopped there (extremity D_grd 0.430),
+   while the right map fitted better (objective 0.385 against 0.478). Measured (extremity
+   D_grd, ravac-bench --threads 1 --flags 3): the 20 SCAPE pairs 0.1322 -> 0.1114 (0.1474
+   -> 0.1267 and 0.1963 -> 0.1756 with --renumber 1 and 2; that pair 0.015 in all three);
+   the 88 pairs of sets 1 and 2 and the 32 hi-res pairs (--limit 8) unchanged. Trying the
+   double swaps at every step instead found the same SCAPE maps, but moved tosca-lowres
+   centaur1 -> michael0 from 0.199 to 0.301, and took longer (combining on the 88 pairs:
+   mean 12 ms, against 5 ms, and 3 ms without double swaps). */
+#ifndef RAVAC__FLIP_DOUBLE_SWAPS
+#define RAVAC__FLIP_DOUBLE_SWAPS 64u
+#endif
 static int ravac__flip_step(ravac__flip_search *f, double *fit)
 {
-    uint32_t i, j, k, best_i = 0, best_j = 0, best_t = 0, kind = 0;
+    uint32_t i, j, k, best_i = 0, best_j = 0, best_t = 0, kind = 0, swaps = 0;
+    uint32_t a, b, best_a = 0, best_b = 0;
+    uint8_t swap_i[RAVAC__FLIP_DOUBLE_SWAPS], swap_j[RAVAC__FLIP_DOUBLE_SWAPS];
     double best = *fit - 1e-9, x;
     unsigned char used[RAVAC__MAX_MATCH];
     memset(used, 0, sizeof used);
@@ -3818,23 +3840,40 @@ static int ravac__flip_step(ravac__flip_search *f, double *fit)
         }
         for (j = i + 1; j < f->n; ++j) {
             if (!ravac__is_option(f, i, f->target[j]) || !ravac__is_option(f, j, old)) continue;
-            f->target[i] = f->target[j];
-            f->target[j] = old;
+            if (swaps < RAVAC__FLIP_DOUBLE_SWAPS) swap_i[swaps] = (uint8_t)i, swap_j[swaps] = (uint8_t)j;
+            ++swaps;
+            ravac__flip_swap(f, i, j);
             if ((x = ravac__flip_fit(f, best)) < best) {
                 best = x;
                 kind = 2;
                 best_i = i;
                 best_j = j;
             }
-            f->target[j] = f->target[i];
-            f->target[i] = old;
+            ravac__flip_swap(f, i, j);
         }
     }
+    if (!kind && swaps <= RAVAC__FLIP_DOUBLE_SWAPS) /* stuck: two disjoint swaps at once */
+        for (a = 0; a < swaps; ++a)
+            for (b = a + 1; b < swaps; ++b) {
+                if (swap_i[b] == swap_i[a] || swap_i[b] == swap_j[a] || swap_j[b] == swap_i[a] ||
+                    swap_j[b] == swap_j[a])
+                    continue;
+                ravac__flip_swap(f, swap_i[a], swap_j[a]);
+                ravac__flip_swap(f, swap_i[b], swap_j[b]);
+                if ((x = ravac__flip_fit(f, best)) < best) {
+                    best = x;
+                    kind = 3;
+                    best_a = a;
+                    best_b = b;
+                }
+                ravac__flip_swap(f, swap_i[b], swap_j[b]);
+                ravac__flip_swap(f, swap_i[a], swap_j[a]);
+            }
     if (kind == 1) f->target[best_i] = best_t;
-    if (kind == 2) {
-        uint32_t t = f->target[best_i];
-        f->target[best_i] = f->target[best_j];
-        f->target[best_j] = t;
+    if (kind == 2) ravac__flip_swap(f, best_i, best_j);
+    if (kind == 3) {
+        ravac__flip_swap(f, swap_i[best_a], swap_j[best_a]);
+        ravac__flip_swap(f, swap_i[best_b], swap_j[best_b]);
     }
     if (kind) *fit = best;
     return kind != 0;

@@ -731,6 +731,15 @@ TEST_CASE("match: the flip resolution does not swap two hands alone on a real SC
     check_template_pair("meshes/scape/mesh010.obj", "meshes/scape/mesh012.obj", 7);
 }
 
+/* The flip resolution's local search also tries two swaps at once when no single move or
+   swap helps: on SCAPE mesh012 -> mesh020 both feet were swapped left for right (heels and
+   toes, extremity D_grd 0.430), and undoing either swap alone distorts more than both.
+   Measured with the double swaps: 0.015. */
+TEST_CASE("match: the flip resolution swaps two feet back at once on a real SCAPE pair")
+{
+    check_template_pair("meshes/scape/mesh012.obj", "meshes/scape/mesh020.obj", 7);
+}
+
 /* The flip resolution's alternatives include the ranking's near-equal estimates, and its
    objective the chirality of the layout: on SCAPE mesh002 -> mesh020 the two hands were
    swapped, the true pairs having votes 0.13 and 0 (few maps) against 0.47 and 0.51.
