@@ -5108,7 +5108,7 @@ static ravac_status ravac__dense_run(const ravac__side *S, const ravac__side *T,
     if (!blend || !confidence) return RAVAC_ERROR_OUT_OF_MEMORY;
     memset(&ls, 0, sizeof ls);
     if (count >= 3) {
-        int filter = RAVAC__ORIENTATION_FILTER && D.normal_s;
+        int filter = RAVAC__ORIENTATION_FILTER && D.normal_s != NULL;
         status = ravac__dense_blend(&D, &ss, (cfg->flags & RAVAC_DENSE_MEAN) != 0,
                                     radius / D.kappa, blend, confidence, scratch);
         /* the samples' local fields: their neighbours here, the full map's terms later */

@@ -241,3 +241,130 @@ TEST_CASE("the orientation filter drops the dense pairs of a reflected patch, an
     ravac__pool_release(&pool);
     ravac_shape_destroy(shape);
 }
+
+/* A closed, lumpy ellipsoid (rings of latitude; not mirror-symmetric: the bump grows with
+   x z), or with mirrored its reflection z -> -z, rewound so that it is still consistently
+   oriented. Vertex i is the same point of the surface in both. */
+static ravac_shape *lumpy_ellipsoid(bool mirrored, int rings, int around)
+{
+    const double pi = 3.14159265358979323846;
+    std::vector<float> p;
+    std::vector<uint32_t> t;
+    auto put = [&](double lat, double lon) {
+        double x = 2.0 * std::cos(lat) * std::cos(lon), y = 1.4 * std::cos(lat) * std::sin(lon);
+        double z = std::sin(lat), s = 1.0 + 0.15 * x * z;
+        p.push_back((float)(s * x));
+        p.push_back((float)(s * y));
+        p.push_back((float)((mirrored ? -s : s) * z));
+    };
+    for (int r = 0; r < rings; ++r) /* latitudes symmetric about the equator (ring rings / 2) */
+        for (int a = 0; a < around; ++a) put(pi * (r + 1 - 0.5 * (rings + 1)) / (rings + 1), 2.0 * pi * a / around);
+    const uint32_t south = (uint32_t)(rings * around), north = south + 1;
+    put(-0.5 * pi, 0.0);
+    put(0.5 * pi, 0.0);
+    auto tri = [&](uint32_t a, uint32_t b, uint32_t c) { t.insert(t.end(), {a, mirrored ? c : b, mirrored ? b : c}); };
+    for (int r = 0; r + 1 < rings; ++r)
+        for (int a = 0; a < around; ++a) {
+            uint32_t i = (uint32_t)(r * around + a), j = (uint32_t)(r * around + (a + 1) % around);
+            tri(i, j, j + (uint32_t)around);
+            tri(i, j + (uint32_t)around, i + (uint32_t)around);
+        }
+    for (int a = 0; a < around; ++a) {
+        tri(south, (uint32_t)((a + 1) % around), (uint32_t)a);
+        tri(north, (uint32_t)((rings - 1) * around + a), (uint32_t)((rings - 1) * around + (a + 1) % around));
+    }
+    ravac_mesh_desc desc;
+    std::memset(&desc, 0, sizeof desc);
+    desc.positions = p.data();
+    desc.vertex_count = p.size() / 3;
+    desc.indices = t.data();
+    desc.triangle_count = t.size() / 3;
+    ravac_shape *shape = nullptr;
+    REQUIRE(ravac_shape_create(&desc, nullptr, &shape) == RAVAC_OK);
+    REQUIRE(shape->mesh.vertex_count == desc.vertex_count); /* no welding moved ids */
+    return shape;
+}
+
+/* The handedness term of the dense matching: a shape S onto its mirror image T, one triplet
+   of three points on the equator (fixed by the mirror). Distances alone are matched best by
+   the reflection (vertex i to vertex i, an exact isometry); with the handedness term, the
+   samples off the equator keep their side instead (the map turns nothing over). */
+TEST_CASE("the dense matching's handedness term keeps a triplet's samples on their side")
+{
+    const int rings = 13, around = 24;
+    ravac_shape *shapes[2] = {lumpy_ellipsoid(false, rings, around), lumpy_ellipsoid(true, rings, around)};
+    ravac_allocator none;
+    std::memset(&none, 0, sizeof none);
+    ravac__pool pool;
+    ravac__pool_init(&pool, &none);
+    const uint32_t n = shapes[0]->mesh.vertex_count;
+    const uint32_t equator[3] = {(uint32_t)(rings / 2 * around), (uint32_t)(rings / 2 * around + 8),
+                                 (uint32_t)(rings / 2 * around + 16)};
+    ravac__side side[2];
+    std::vector<float> fields(2 * 3 * (size_t)n);
+    ravac__dijkstra w;
+    REQUIRE(ravac__dijkstra_init(&w, n, &pool) == RAVAC_OK);
+    for (int q = 0; q < 2; ++q) {
+        std::memset(&side[q], 0, sizeof side[q]);
+        side[q].shape = shapes[q];
+        side[q].n = 3;
+        for (int l = 0; l < 3; ++l) {
+            float *f = fields.data() + (size_t)(3 * q + l) * n;
+            ravac__geodesic_field(&shapes[q]->mesh.graph, &w, f, &equator[l], 1, shapes[q]->edges_only);
+            side[q].vertex[l] = equator[l];
+            side[q].is_max[l] = 1;
+            side[q].field[l] = f;
+        }
+        for (int a = 0; a < 3; ++a)
+            for (int b = 0; b < 3; ++b) side[q].g[a * RAVAC__MAX_MATCH + b] = side[q].field[a][equator[b]];
+    }
+    ravac__match_pair pairs[3];
+    for (uint32_t l = 0; l < 3; ++l) pairs[l].source = pairs[l].target = l, pairs[l].confidence = 1.0;
+    std::vector<uint32_t> samples(equator, equator + 3), match(RAVAC__MAX_DENSE);
+    const float *ps = shapes[0]->mesh.positions, *pt = shapes[1]->mesh.positions;
+    for (uint32_t v = 0; v < n; ++v)
+        if (std::fabs(ps[3 * v + 2]) > 0.3f) samples.push_back(v);
+    REQUIRE(samples.size() <= RAVAC__MAX_DENSE);
+    ravac__dense_triplet R;
+    std::memset(&R, 0, sizeof R);
+    R.pair[0] = 0, R.pair[1] = 1, R.pair[2] = 2;
+    R.source = R.target = samples.data();
+    R.ns = R.nt = (uint32_t)samples.size();
+    R.kappa = 1.0;
+    R.match = match.data();
+    std::vector<float> costs((size_t)RAVAC__MAX_DENSE * RAVAC__MAX_DENSE);
+    std::vector<double> hand(2 * (size_t)RAVAC__MAX_DENSE);
+    float *cost_list[1] = {costs.data()};
+    double *hand_list[1] = {hand.data()};
+    ravac__sap sap;
+    REQUIRE(ravac__sap_init(&sap, RAVAC__MAX_DENSE, RAVAC__MAX_DENSE, &pool) == RAVAC_OK);
+    ravac__dense D;
+    std::memset(&D, 0, sizeof D);
+    D.S = &side[0];
+    D.T = &side[1];
+    D.pairs = pairs;
+    D.pair_count = 3;
+    D.kappa = 1.0;
+    D.triplets = &R;
+    D.triplet_count = 1;
+    D.tasks = 1;
+    D.costs = cost_list;
+    D.sap = &sap;
+    REQUIRE(ravac__dense_normals(&D, &pool) == RAVAC_OK);
+    for (int with_term = 0; with_term < 2; ++with_term) {
+        CAPTURE(with_term);
+        D.handedness = with_term ? hand_list : nullptr;
+        ravac__dense_match_task(0, &D);
+        size_t kept = 0, turned = 0;
+        for (uint32_t k = 3; k < R.ns; ++k) {
+            REQUIRE(R.match[k] != RAVAC_NO_MATCH);
+            float zs = ps[3 * (size_t)samples[k] + 2], zt = pt[3 * (size_t)samples[R.match[k]] + 2];
+            (zs > 0.0f) == (zt > 0.0f) ? ++kept : ++turned;
+        }
+        if (with_term) CHECK(kept >= 9 * (R.ns - 3) / 10);
+        else CHECK(turned >= 9 * (R.ns - 3) / 10); /* the reflection: vertex i to vertex i */
+    }
+    ravac__pool_release(&pool);
+    ravac_shape_destroy(shapes[0]);
+    ravac_shape_destroy(shapes[1]);
+}
