@@ -113,6 +113,20 @@ TEST_CASE("a rebuilt generator level resumes its scan and keeps what a build fro
     CHECK(cases_with_rebuilds >= 6); /* the resumed scans were exercised, not only single builds */
 }
 
+/* A shape from positions (3 per vertex) and triangles, default options. */
+static ravac_shape *shape_of(const std::vector<float> &p, const std::vector<uint32_t> &t)
+{
+    ravac_mesh_desc desc;
+    std::memset(&desc, 0, sizeof desc);
+    desc.positions = p.data();
+    desc.vertex_count = p.size() / 3;
+    desc.indices = t.data();
+    desc.triangle_count = t.size() / 3;
+    ravac_shape *shape = nullptr;
+    REQUIRE(ravac_shape_create(&desc, nullptr, &shape) == RAVAC_OK);
+    return shape;
+}
+
 /* A wavy grid of (cells + 1)^2 vertices: uneven edge lengths, so that runs differ. */
 static ravac_shape *wavy_grid(int cells)
 {
@@ -129,15 +143,7 @@ static ravac_shape *wavy_grid(int cells)
             uint32_t a = (uint32_t)(y * (cells + 1) + x), b = a + 1, c = a + (uint32_t)cells + 1, d = c + 1;
             t.insert(t.end(), {a, b, d, a, d, c});
         }
-    ravac_mesh_desc desc;
-    std::memset(&desc, 0, sizeof desc);
-    desc.positions = p.data();
-    desc.vertex_count = p.size() / 3;
-    desc.indices = t.data();
-    desc.triangle_count = t.size() / 3;
-    ravac_shape *shape = nullptr;
-    REQUIRE(ravac_shape_create(&desc, nullptr, &shape) == RAVAC_OK);
-    return shape;
+    return shape_of(p, t);
 }
 
 static bool same_fields(const ravac__local_fields &a, const ravac__local_fields &b, uint32_t n)
@@ -273,15 +279,8 @@ static ravac_shape *lumpy_ellipsoid(bool mirrored, int rings, int around)
         tri(south, (uint32_t)((a + 1) % around), (uint32_t)a);
         tri(north, (uint32_t)((rings - 1) * around + a), (uint32_t)((rings - 1) * around + (a + 1) % around));
     }
-    ravac_mesh_desc desc;
-    std::memset(&desc, 0, sizeof desc);
-    desc.positions = p.data();
-    desc.vertex_count = p.size() / 3;
-    desc.indices = t.data();
-    desc.triangle_count = t.size() / 3;
-    ravac_shape *shape = nullptr;
-    REQUIRE(ravac_shape_create(&desc, nullptr, &shape) == RAVAC_OK);
-    REQUIRE(shape->mesh.vertex_count == desc.vertex_count); /* no welding moved ids */
+    ravac_shape *shape = shape_of(p, t);
+    REQUIRE(shape->mesh.vertex_count == p.size() / 3); /* no welding moved ids */
     return shape;
 }
 
