@@ -3816,6 +3816,9 @@ static void ravac__flip_swap(ravac__flip_search *f, uint32_t i, uint32_t j)
 #ifndef RAVAC__FLIP_DOUBLE_SWAPS
 #define RAVAC__FLIP_DOUBLE_SWAPS 64u
 #endif
+#if RAVAC__FLIP_DOUBLE_SWAPS < 1
+#error "RAVAC__FLIP_DOUBLE_SWAPS must be at least 1 (1: no double swaps)"
+#endif
 static int ravac__flip_step(ravac__flip_search *f, double *fit)
 {
     uint32_t i, j, k, best_i = 0, best_j = 0, best_t = 0, kind = 0, swaps = 0;
