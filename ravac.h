@@ -764,6 +764,17 @@ static void ravac__vertex_normals(const ravac__mesh *m, float *normal, double *w
     }
 }
 
+/* ravac__vertex_normals into a new array from pool (3 floats per vertex); NULL when out of
+   memory. */
+static float *ravac__outward_normals(const ravac__mesh *m, ravac__pool *pool)
+{
+    float *normal = RAVAC__ALLOC(pool, float, 3 * (size_t)m->vertex_count);
+    double *work = RAVAC__ALLOC(pool, double, 5 * (size_t)m->component_count);
+    if (normal && work) ravac__vertex_normals(m, normal, work);
+    ravac__free(pool, work);
+    return normal && work ? normal : NULL;
+}
+
 /* Checks the description and options-independent limits; fills the resolved stride. */
 static ravac_status ravac__check_desc(const ravac_mesh_desc *mesh, size_t *stride)
 {
@@ -3111,6 +3122,16 @@ static double ravac__handedness(const ravac__mesh *m, const float *normal, uint3
     return out;
 }
 
+/* Adds weight |hs[p] - ht[q]| to the ns x nt costs c (row-major): a pair of samples whose
+   handedness differs costs more. */
+static void ravac__add_handedness(float *c, const double *hs, uint32_t ns, const double *ht,
+                                  uint32_t nt, double weight)
+{
+    uint32_t p, q;
+    for (p = 0; p < ns; ++p)
+        for (q = 0; q < nt; ++q) c[(size_t)p * nt + q] += (float)(weight * fabs(hs[p] - ht[q]));
+}
+
 /* The weight of the handedness term: a cost of RAVAC__HANDEDNESS_WEIGHT g_lmax for the
    largest difference (6). Measured on 7 suites at 0.05 and 0.15 (see the README). */
 #ifndef RAVAC__HANDEDNESS_WEIGHT
@@ -3241,8 +3262,7 @@ static void ravac__vote_map(ravac__voting *V, size_t task, const ravac__source_r
         double *ht = V->xyz[task], weight = RAVAC__HANDEDNESS_WEIGHT * R->g_lmax / 6.0;
         for (q = 0; q < nt; ++q)
             ht[q] = ravac__handedness(&V->T->shape->mesh, V->T->normal, ts[q], ft);
-        for (p = 0; p < ns; ++p)
-            for (q = 0; q < nt; ++q) c[(size_t)p * nt + q] += (float)(weight * fabs(hs[p] - ht[q]));
+        ravac__add_handedness(c, hs, ns, ht, nt, weight);
     }
     cost.data = c;
     cost.rows = ns;
@@ -4390,8 +4410,7 @@ static void ravac__dense_match_task(size_t task, void *context)
                 hs[p] = ravac__handedness(&D->S->shape->mesh, D->normal_s, R->source[p], fs);
             for (q = 0; q < R->nt; ++q)
                 ht[q] = ravac__handedness(&D->T->shape->mesh, D->normal_t, R->target[q], ft);
-            for (p = 0; p < R->ns; ++p)
-                for (q = 0; q < R->nt; ++q) c[(size_t)p * R->nt + q] += (float)(weight * fabs(hs[p] - ht[q]));
+            ravac__add_handedness(c, hs, R->ns, ht, R->nt, weight);
         }
         cost.data = c;
         cost.rows = R->ns;
@@ -5017,27 +5036,9 @@ static void ravac__spread_order(const ravac__side *S, ravac__match_pair *m, uint
    filter: the voting's when it computed them (RAVAC_HANDEDNESS), else computed here. */
 static ravac_status ravac__dense_normals(ravac__dense *D, ravac__pool *pool)
 {
-    const ravac__side *side[2];
-    const float **out[2];
-    int q;
-    side[0] = D->S, side[1] = D->T;
-    out[0] = &D->normal_s, out[1] = &D->normal_t;
-    for (q = 0; q < 2; ++q) {
-        const ravac__mesh *m = &side[q]->shape->mesh;
-        float *normal;
-        double *work;
-        if (side[q]->normal) {
-            *out[q] = side[q]->normal;
-            continue;
-        }
-        normal = RAVAC__ALLOC(pool, float, 3 * (size_t)m->vertex_count);
-        work = RAVAC__ALLOC(pool, double, 5 * (size_t)m->component_count);
-        if (!normal || !work) return RAVAC_ERROR_OUT_OF_MEMORY;
-        ravac__vertex_normals(m, normal, work);
-        ravac__free(pool, work);
-        *out[q] = normal;
-    }
-    return RAVAC_OK;
+    D->normal_s = D->S->normal ? D->S->normal : ravac__outward_normals(&D->S->shape->mesh, pool);
+    D->normal_t = D->T->normal ? D->T->normal : ravac__outward_normals(&D->T->shape->mesh, pool);
+    return D->normal_s && D->normal_t ? RAVAC_OK : RAVAC_ERROR_OUT_OF_MEMORY;
 }
 
 /* Section 7 and the full map for the final matches, into c. */
@@ -5303,15 +5304,9 @@ static ravac_status ravac__match_run(const ravac_shape *source, const ravac_shap
     ravac__side_init(T, target);
     if (S->n < 3 || T->n < 3) return RAVAC_ERROR_TOO_FEW_EXTREMITIES;
     if (cfg->flags & RAVAC_HANDEDNESS) {
-        int q;
-        for (q = 0; q < 2; ++q) {
-            const ravac__mesh *m = &S[q].shape->mesh;
-            double *work = RAVAC__ALLOC(scratch, double, 5 * (size_t)m->component_count);
-            S[q].normal = RAVAC__ALLOC(scratch, float, 3 * (size_t)m->vertex_count);
-            if (!work || !S[q].normal) return RAVAC_ERROR_OUT_OF_MEMORY;
-            ravac__vertex_normals(m, S[q].normal, work);
-            ravac__free(scratch, work);
-        }
+        S->normal = ravac__outward_normals(&S->shape->mesh, scratch);
+        T->normal = ravac__outward_normals(&T->shape->mesh, scratch);
+        if (!S->normal || !T->normal) return RAVAC_ERROR_OUT_OF_MEMORY;
     }
     memset(rank, 0, sizeof *rank);
     c->stats.source_extremities = S->n;

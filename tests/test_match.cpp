@@ -839,7 +839,8 @@ static bool corpus_map_figures(const char *source, const char *target, const cha
                                CorpusMapFigures &f)
 {
     TestMesh a, b;
-    if (!load_corpus_pair(source, target, a, b, truth_file ? truth_file : target)) return false;
+    ShapeHolder s, t;
+    if (!corpus_shapes(source, target, truth_file ? truth_file : target, a, b, s, t)) return false;
     std::vector<uint32_t> truth;
     if (truth_file) {
         std::ifstream in(corpus_dir() + "/" + truth_file);
@@ -849,9 +850,6 @@ static bool corpus_map_figures(const char *source, const char *target, const cha
         for (uint32_t v = 0; v < a.vertex_count(); ++v) truth.push_back(v);
     }
     REQUIRE(truth.size() == a.vertex_count());
-    ShapeHolder s(create_shape(a)), t(create_shape(b));
-    REQUIRE(s.shape);
-    REQUIRE(t.shape);
     CorrespondenceHolder c;
     REQUIRE(ravac_match(s.shape, t.shape, nullptr, &c.c) == RAVAC_OK);
     const uint32_t *map = ravac_correspondence_vertex_map(c.c);
