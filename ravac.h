@@ -348,7 +348,9 @@ RAVAC_API ravac_status ravac_geodesic_errors(const ravac_shape *target, const ra
                                       compares the surface's handedness (the turn from one
                                       extremity's distance gradient to the next about the
                                       outward normal), so that a map onto the mirror image of
-                                      a region costs more. Needs consistently wound triangles.
+                                      a region costs more. The triangles are wound
+                                      consistently first (each patch as most of its
+                                      triangles are), each component turned outward.
                                       Helps shapes whose fine parts are not mirror-symmetric
                                       (hands with thumbs); hurts where they are (see README) */
 
@@ -728,11 +730,92 @@ static double ravac__triangle_area(const float *a, const float *b, const float *
     return 0.5 * sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
 }
 
-/* Area-weighted vertex normals (unit, or zero where undefined), each component turned
-   outward: its signed volume about its centroid is made positive, so that a mesh wound
-   clockwise throughout gets the same normals as one wound counterclockwise. work holds
-   5 doubles per component. */
-static void ravac__vertex_normals(const ravac__mesh *m, float *normal, double *work)
+/* A half-edge: corner k of triangle t (slot 3 t + k) runs from tri[k] to tri[k + 1]; lo < hi
+   are its ends, forward is 1 when it runs from lo to hi. */
+typedef struct ravac__half_edge {
+    uint32_t lo, hi, slot, forward;
+} ravac__half_edge;
+
+static int ravac__half_edge_compare(const void *pa, const void *pb)
+{
+    const ravac__half_edge *a = (const ravac__half_edge *)pa, *b = (const ravac__half_edge *)pb;
+    if (a->lo != b->lo) return a->lo < b->lo ? -1 : 1;
+    if (a->hi != b->hi) return a->hi < b->hi ? -1 : 1;
+    return a->slot < b->slot ? -1 : (a->slot > b->slot);
+}
+
+/* flip[t] = 1 where triangle t's winding is to be reversed so that the mesh is wound
+   consistently: two triangles that share an edge (no third one on it) agree when they run
+   along it in opposite directions. A patch (triangles connected through such edges) keeps
+   the winding of the majority of its triangles, ties that of its lowest one; a
+   non-orientable patch gets its breadth-first tree's. Exported meshes often have a few
+   reversed triangles (TOSCA low-res michael0: 57 edges run the same way twice), and every
+   use of handedness needs the normals of one side of the surface. */
+static ravac_status ravac__consistent_winding(const ravac__mesh *m, unsigned char *flip,
+                                              ravac__pool *scratch)
+{
+    uint32_t n = m->triangle_count, t, u, i, j, begin, end, flipped;
+    size_t count = 3 * (size_t)n;
+    int k;
+    ravac__half_edge *e = RAVAC__ALLOC(scratch, ravac__half_edge, count + 1);
+    uint32_t *across = RAVAC__ALLOC(scratch, uint32_t, count + 1);
+    unsigned char *same = RAVAC__ALLOC(scratch, unsigned char, count + 1);
+    uint32_t *queue = RAVAC__ALLOC(scratch, uint32_t, (size_t)n + 1);
+    unsigned char *seen = RAVAC__ALLOC(scratch, unsigned char, (size_t)n + 1);
+    if (!e || !across || !same || !queue || !seen) return RAVAC_ERROR_OUT_OF_MEMORY;
+    for (t = 0; t < n; ++t)
+        for (k = 0; k < 3; ++k) {
+            uint32_t a = m->triangles[3 * (size_t)t + k], b = m->triangles[3 * (size_t)t + (k + 1) % 3];
+            ravac__half_edge *h = e + 3 * (size_t)t + k;
+            h->lo = a < b ? a : b;
+            h->hi = a < b ? b : a;
+            h->slot = 3 * t + (uint32_t)k;
+            h->forward = a < b;
+            across[3 * (size_t)t + k] = RAVAC_NO_MATCH;
+        }
+    qsort(e, count, sizeof *e, ravac__half_edge_compare);
+    for (i = 0; i < count; i = j) {
+        for (j = i + 1; j < count && e[j].lo == e[i].lo && e[j].hi == e[i].hi; ++j) {}
+        if (j - i != 2) continue; /* a boundary or a non-manifold edge */
+        across[e[i].slot] = e[i + 1].slot / 3;
+        across[e[i + 1].slot] = e[i].slot / 3;
+        same[e[i].slot] = same[e[i + 1].slot] = e[i].forward == e[i + 1].forward;
+    }
+    memset(seen, 0, n);
+    for (t = 0; t < n; ++t) {
+        if (seen[t]) continue;
+        begin = end = 0;
+        flip[t] = 0;
+        seen[t] = 1;
+        queue[end++] = t;
+        for (flipped = 0; begin < end; ++begin) {
+            u = queue[begin];
+            flipped += flip[u];
+            for (k = 0; k < 3; ++k) {
+                uint32_t v = across[3 * (size_t)u + k];
+                if (v == RAVAC_NO_MATCH || seen[v]) continue;
+                flip[v] = (unsigned char)(flip[u] ^ same[3 * (size_t)u + k]);
+                seen[v] = 1;
+                queue[end++] = v;
+            }
+        }
+        if (2 * flipped > end)
+            for (i = 0; i < end; ++i) flip[queue[i]] ^= 1;
+    }
+    ravac__free(scratch, seen);
+    ravac__free(scratch, queue);
+    ravac__free(scratch, same);
+    ravac__free(scratch, across);
+    ravac__free(scratch, e);
+    return RAVAC_OK;
+}
+
+/* Area-weighted vertex normals (unit, or zero where undefined) of the triangles wound as
+   flip says (NULL: as given), each component turned outward: its signed volume about its
+   centroid is made positive, so that a mesh wound clockwise throughout gets the same
+   normals as one wound counterclockwise. work holds 5 doubles per component. */
+static void ravac__vertex_normals(const ravac__mesh *m, const unsigned char *flip, float *normal,
+                                  double *work)
 {
     uint32_t t, v;
     int k, l;
@@ -748,6 +831,8 @@ static void ravac__vertex_normals(const ravac__mesh *m, float *normal, double *w
         const float *a = m->positions + 3 * (size_t)tri[0];
         double n[3], *o = work + 5 * (size_t)m->component[tri[0]];
         ravac__triangle_cross(a, m->positions + 3 * (size_t)tri[1], m->positions + 3 * (size_t)tri[2], n);
+        if (flip && flip[t])
+            for (k = 0; k < 3; ++k) n[k] = -n[k];
         for (k = 0; k < 3; ++k) o[4] += ((double)a[k] - o[k] / o[3]) * n[k]; /* 6 x volume */
         for (l = 0; l < 3; ++l)
             for (k = 0; k < 3; ++k) normal[3 * (size_t)tri[l] + k] += (float)n[k];
@@ -764,15 +849,18 @@ static void ravac__vertex_normals(const ravac__mesh *m, float *normal, double *w
     }
 }
 
-/* ravac__vertex_normals into a new array from pool (3 floats per vertex); NULL when out of
-   memory. */
+/* ravac__vertex_normals of the consistently wound triangles (ravac__consistent_winding) into
+   a new array from pool (3 floats per vertex); NULL when out of memory. */
 static float *ravac__outward_normals(const ravac__mesh *m, ravac__pool *pool)
 {
     float *normal = RAVAC__ALLOC(pool, float, 3 * (size_t)m->vertex_count);
     double *work = RAVAC__ALLOC(pool, double, 5 * (size_t)m->component_count);
-    if (normal && work) ravac__vertex_normals(m, normal, work);
+    unsigned char *flip = RAVAC__ALLOC(pool, unsigned char, (size_t)m->triangle_count + 1);
+    int ok = normal && work && flip && ravac__consistent_winding(m, flip, pool) == RAVAC_OK;
+    if (ok) ravac__vertex_normals(m, flip, normal, work);
+    ravac__free(pool, flip);
     ravac__free(pool, work);
-    return normal && work ? normal : NULL;
+    return ok ? normal : NULL;
 }
 
 /* Checks the description and options-independent limits; fills the resolved stride. */

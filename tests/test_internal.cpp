@@ -251,11 +251,12 @@ TEST_CASE("the orientation filter drops the dense pairs of a reflected patch, an
 /* A closed, lumpy ellipsoid (rings of latitude; not mirror-symmetric: the bump grows with
    x z), or with mirrored its reflection z -> -z, rewound so that it is still consistently
    oriented. Vertex i is the same point of the surface in both. */
-static ravac_shape *lumpy_ellipsoid(bool mirrored, int rings, int around)
+static void lumpy_ellipsoid_mesh(bool mirrored, int rings, int around, std::vector<float> &p,
+                                 std::vector<uint32_t> &t)
 {
     const double pi = 3.14159265358979323846;
-    std::vector<float> p;
-    std::vector<uint32_t> t;
+    p.clear();
+    t.clear();
     auto put = [&](double lat, double lon) {
         double x = 2.0 * std::cos(lat) * std::cos(lon), y = 1.4 * std::cos(lat) * std::sin(lon);
         double z = std::sin(lat), s = 1.0 + 0.15 * x * z;
@@ -279,6 +280,13 @@ static ravac_shape *lumpy_ellipsoid(bool mirrored, int rings, int around)
         tri(south, (uint32_t)((a + 1) % around), (uint32_t)a);
         tri(north, (uint32_t)((rings - 1) * around + a), (uint32_t)((rings - 1) * around + (a + 1) % around));
     }
+}
+
+static ravac_shape *lumpy_ellipsoid(bool mirrored, int rings, int around)
+{
+    std::vector<float> p;
+    std::vector<uint32_t> t;
+    lumpy_ellipsoid_mesh(mirrored, rings, around, p, t);
     ravac_shape *shape = shape_of(p, t);
     REQUIRE(shape->mesh.vertex_count == p.size() / 3); /* no welding moved ids */
     return shape;
@@ -366,4 +374,47 @@ TEST_CASE("the dense matching's handedness term keeps a triplet's samples on the
     ravac__pool_release(&pool);
     ravac_shape_destroy(shapes[0]);
     ravac_shape_destroy(shapes[1]);
+}
+
+/* Consistent winding: the outward normals of a closed shape do not change when some of its
+   triangles are given reversed (a patch of them, and scattered ones), nor when all are;
+   the normals of the triangles as given do. */
+TEST_CASE("outward normals are those of a consistently wound mesh whatever the winding given")
+{
+    const int rings = 11, around = 20;
+    std::vector<float> p;
+    std::vector<uint32_t> t;
+    lumpy_ellipsoid_mesh(false, rings, around, p, t);
+    ravac_allocator none;
+    std::memset(&none, 0, sizeof none);
+    ravac__pool pool;
+    ravac__pool_init(&pool, &none);
+    ravac_shape *good = shape_of(p, t);
+    const uint32_t n = good->mesh.vertex_count, triangles = (uint32_t)(t.size() / 3);
+    float *reference = ravac__outward_normals(&good->mesh, &pool);
+    REQUIRE(reference != nullptr);
+    for (int variant = 0; variant < 3; ++variant) {
+        CAPTURE(variant);
+        std::vector<uint32_t> u = t;
+        uint32_t reversed = 0;
+        for (uint32_t k = 0; k < triangles; ++k) {
+            bool flip = variant == 0 ? (k >= 40 && k < 100) : variant == 1 ? (k % 7 == 3) : true;
+            if (flip) std::swap(u[3 * k + 1], u[3 * k + 2]), ++reversed;
+        }
+        REQUIRE(reversed > 0);
+        ravac_shape *shape = shape_of(p, u);
+        REQUIRE(shape->mesh.vertex_count == n);
+        float *normal = ravac__outward_normals(&shape->mesh, &pool);
+        REQUIRE(normal != nullptr);
+        std::vector<float> raw(3 * (size_t)n);
+        std::vector<double> work(5 * (size_t)shape->mesh.component_count);
+        ravac__vertex_normals(&shape->mesh, nullptr, raw.data(), work.data());
+        size_t same = 0, raw_same = 0; /* equal values (a zero may change its sign) */
+        for (size_t k = 0; k < raw.size(); ++k) same += normal[k] == reference[k], raw_same += raw[k] == reference[k];
+        CHECK(same == raw.size());
+        if (variant < 2) CHECK(raw_same < raw.size());
+        ravac_shape_destroy(shape);
+    }
+    ravac__pool_release(&pool);
+    ravac_shape_destroy(good);
 }
