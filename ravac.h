@@ -75,6 +75,10 @@
        make a partial swap (two hands, nothing else) win; and an unmatched source
        extremity may take a match's target the same way (a full body's left foot had won
        a crop's right foot, its twin: 8 full -> crop pairs, false matches 0.50 -> 0.38).
+       Between near-isometric shapes the objective also counts an intrinsic orientation
+       test, which poses cannot fool: on which side of the geodesic path between two
+       matched extremities a third one lies (the surface's handedness at the path's
+       midpoint), on both shapes, over every three matches (see RAVAC__FLIP_SIDES_WEIGHT).
        Over 68 pairs of 9 suites the
        mean D_grd went from 0.224 (plain means, no step) to 0.202, and to 0.197 with the
        vote scale 0.1 (0.03: 0.215, 0.05: 0.202, 0.15: 0.206, 0.2: 0.210).
@@ -338,7 +342,8 @@ RAVAC_API ravac_status ravac_geodesic_errors(const ravac_shape *target, const ra
 #define RAVAC_INTRINSIC_ONLY 0x40u /* no use of handedness (not in the paper): triplet maps
                                       that mirror their region still vote, and near-equal
                                       mirror twins are not chosen between by the layout of
-                                      the extremity positions, and the dense map's matching
+                                      the extremity positions or the sides of the surface,
+                                      and the dense map's matching
                                       does not compare handedness and it keeps the pairs of
                                       patches it reflects */
 #define RAVAC_DENSE_MEAN     0x80u /* blend a dense sample's candidates as the paper does (the
@@ -3155,6 +3160,83 @@ static uint32_t ravac__dense_samples(const ravac_shape *shape, ravac__sampling_w
     return count;
 }
 
+typedef struct ravac__tangent_fit {
+    double u[3], w[3];     /* tangent basis at the vertex, u x w = the normal */
+    double xx, xy, yy, det; /* normal equations of the edge offsets in that basis */
+} ravac__tangent_fit;
+
+/* The least-squares frame of vertex v (its mesh edges in the tangent plane of normal); 0
+   where it is undefined (no normal, or edges that span no plane). */
+static int ravac__tangent_fit_init(const ravac__mesh *m, const float *normal, uint32_t v,
+                                   ravac__tangent_fit *t)
+{
+    const ravac__graph *g = &m->graph;
+    const float *n = normal + 3 * (size_t)v, *p = m->positions + 3 * (size_t)v;
+    double len;
+    uint32_t j;
+    int l;
+    if (fabs(n[0]) < 0.9f) { /* a tangent basis (u, w) with u x w = n */
+        t->u[0] = 0.0, t->u[1] = -n[2], t->u[2] = n[1];
+    } else {
+        t->u[0] = n[2], t->u[1] = 0.0, t->u[2] = -n[0];
+    }
+    len = sqrt(t->u[0] * t->u[0] + t->u[1] * t->u[1] + t->u[2] * t->u[2]);
+    if (!(len > 0.0)) return 0;
+    for (l = 0; l < 3; ++l) t->u[l] /= len;
+    t->w[0] = n[1] * t->u[2] - n[2] * t->u[1];
+    t->w[1] = n[2] * t->u[0] - n[0] * t->u[2];
+    t->w[2] = n[0] * t->u[1] - n[1] * t->u[0];
+    t->xx = t->xy = t->yy = 0.0;
+    for (j = g->offsets[v]; j < g->edge_end[v]; ++j) {
+        const float *q = m->positions + 3 * (size_t)g->targets[j];
+        double d[3], x, y;
+        for (l = 0; l < 3; ++l) d[l] = (double)q[l] - p[l];
+        x = d[0] * t->u[0] + d[1] * t->u[1] + d[2] * t->u[2];
+        y = d[0] * t->w[0] + d[1] * t->w[1] + d[2] * t->w[2];
+        t->xx += x * x, t->xy += x * y, t->yy += y * y;
+    }
+    t->det = t->xx * t->yy - t->xy * t->xy;
+    return fabs(t->det) > 0.0;
+}
+
+/* The tangent gradient of field f at v in t's basis (a least-squares fit over v's mesh
+   edges); 0 where f is INFINITY at v or at a neighbour. */
+static int ravac__tangent_gradient(const ravac__mesh *m, const ravac__tangent_fit *t, uint32_t v,
+                                   const float *f, double *grad)
+{
+    const ravac__graph *g = &m->graph;
+    const float *p = m->positions + 3 * (size_t)v;
+    double r0 = 0.0, r1 = 0.0;
+    uint32_t j;
+    int l;
+    if (f[v] == INFINITY) return 0;
+    for (j = g->offsets[v]; j < g->edge_end[v]; ++j) {
+        const float *q = m->positions + 3 * (size_t)g->targets[j];
+        double d[3], x, y, dv = (double)f[g->targets[j]] - f[v];
+        if (f[g->targets[j]] == INFINITY) return 0;
+        for (l = 0; l < 3; ++l) d[l] = (double)q[l] - p[l];
+        x = d[0] * t->u[0] + d[1] * t->u[1] + d[2] * t->u[2];
+        y = d[0] * t->w[0] + d[1] * t->w[1] + d[2] * t->w[2];
+        r0 += x * dv, r1 += y * dv;
+    }
+    grad[0] = (t->yy * r0 - t->xy * r1) / t->det;
+    grad[1] = (t->xx * r1 - t->xy * r0) / t->det;
+    return 1;
+}
+
+/* The summed sines of the turns from gradient l to gradient l + 1 (cyclically), in [-3, 3]. */
+static double ravac__turns(double grad[3][2])
+{
+    double out = 0.0;
+    int l;
+    for (l = 0; l < 3; ++l) {
+        const double *a = grad[l], *b = grad[(l + 1) % 3];
+        double la = sqrt(a[0] * a[0] + a[1] * a[1]), lb = sqrt(b[0] * b[0] + b[1] * b[1]);
+        if (la > 0.0 && lb > 0.0) out += (a[0] * b[1] - a[1] * b[0]) / (la * lb);
+    }
+    return out;
+}
+
 /* The handedness of mesh m at vertex v for three distance fields f (RAVAC_HANDEDNESS, and
    the dense map's matching): the summed sines of the turns from the tangent gradient of
    field f[l] to that of f[l + 1] (cyclically) about the outward normal (normal: 3 floats
@@ -3164,50 +3246,13 @@ static uint32_t ravac__dense_samples(const ravac_shape *shape, ravac__sampling_w
 static double ravac__handedness(const ravac__mesh *m, const float *normal, uint32_t v,
                                 const float *const *f)
 {
-    const ravac__graph *g = &m->graph;
-    const float *n = normal + 3 * (size_t)v, *p = m->positions + 3 * (size_t)v;
-    double u[3], w[3], r[3][2], grad[3][2], xx = 0.0, xy = 0.0, yy = 0.0, det, len, out = 0.0;
-    uint32_t j;
+    ravac__tangent_fit t;
+    double grad[3][2];
     int l;
-    if (fabs(n[0]) < 0.9f) { /* a tangent basis (u, w) with u x w = n */
-        u[0] = 0.0, u[1] = -n[2], u[2] = n[1];
-    } else {
-        u[0] = n[2], u[1] = 0.0, u[2] = -n[0];
-    }
-    len = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
-    if (!(len > 0.0)) return 0.0;
-    for (l = 0; l < 3; ++l) u[l] /= len;
-    w[0] = n[1] * u[2] - n[2] * u[1];
-    w[1] = n[2] * u[0] - n[0] * u[2];
-    w[2] = n[0] * u[1] - n[1] * u[0];
-    memset(r, 0, sizeof r);
+    if (!ravac__tangent_fit_init(m, normal, v, &t)) return 0.0;
     for (l = 0; l < 3; ++l)
-        if (f[l][v] == INFINITY) return 0.0;
-    for (j = g->offsets[v]; j < g->edge_end[v]; ++j) {
-        const float *q = m->positions + 3 * (size_t)g->targets[j];
-        double d[3], x, y;
-        for (l = 0; l < 3; ++l) d[l] = (double)q[l] - p[l];
-        x = d[0] * u[0] + d[1] * u[1] + d[2] * u[2];
-        y = d[0] * w[0] + d[1] * w[1] + d[2] * w[2];
-        xx += x * x, xy += x * y, yy += y * y;
-        for (l = 0; l < 3; ++l) {
-            double dv = (double)f[l][g->targets[j]] - f[l][v];
-            if (f[l][g->targets[j]] == INFINITY) return 0.0;
-            r[l][0] += x * dv, r[l][1] += y * dv;
-        }
-    }
-    det = xx * yy - xy * xy;
-    if (!(fabs(det) > 0.0)) return 0.0;
-    for (l = 0; l < 3; ++l) {
-        grad[l][0] = (yy * r[l][0] - xy * r[l][1]) / det;
-        grad[l][1] = (xx * r[l][1] - xy * r[l][0]) / det;
-    }
-    for (l = 0; l < 3; ++l) {
-        const double *a = grad[l], *b = grad[(l + 1) % 3];
-        double la = sqrt(a[0] * a[0] + a[1] * a[1]), lb = sqrt(b[0] * b[0] + b[1] * b[1]);
-        if (la > 0.0 && lb > 0.0) out += (a[0] * b[1] - a[1] * b[0]) / (la * lb);
-    }
-    return out;
+        if (!ravac__tangent_gradient(m, &t, v, f[l], grad[l])) return 0.0;
+    return ravac__turns(grad);
 }
 
 /* Adds weight |hs[p] - ht[q]| to the ns x nt costs c (row-major): a pair of samples whose
@@ -3780,6 +3825,92 @@ static int ravac__has_outlier(const ravac__match_pair *m, uint32_t n, double jum
 #define RAVAC__FLIP_CHIRALITY_WEIGHT 0.25
 #endif
 
+/* The sides term (ravac__sides_agreement): an intrinsic orientation test of the choice,
+   which poses cannot fool. The extrinsic terms above read the layout of the extremity
+   positions, and a pose can make the right map look mirrored: on FAUST tr_reg_000 ->
+   tr_reg_001 (scaled) its chirality is -0.33 and its proper residual exceeds the mirrored
+   one, and the search took the mirror image (extremity D_grd 0.54). Its weight falls
+   linearly from RAVAC__FLIP_SIDES_WEIGHT to 0 as the geodesic distortion of the choice made
+   without it grows to RAVAC__FLIP_SIDES_GATE: the test needs corresponding witness points,
+   which near-isometric shapes have (a mirror image is as isometric as the right map) and
+   other classes do not (TOSCA gorilla1 -> michael0: distortion 0.11, and the test would
+   swap the feet). The second search starts from the first one's choice and from the
+   combining choice, and keeps the better end: from the combining choice alone it stopped
+   short on SCAPE mesh012 -> mesh020 (objective 1.03 against 0.38 for the right map).
+   Measured (extremity D_grd, ravac-bench --threads 1 --flags 3; --limit 8 for the sets of
+   the README's "Vertex order"):
+   - the 88 pairs of sets 1 and 2: 0.0593 -> 0.0515 (weight 1.25: 0.0589, 1.75: 0.0515, 2:
+     0.0533 with one start); scape 0.097 -> 0.018, tosca-lowres-michael 0.038 -> 0.027,
+     tosca-hires-part 0.024 -> 0.019, tosca-lowres-centaur-human 0.078 -> 0.083 (2: 0.102);
+   - all 20 SCAPE pairs 0.111 -> 0.068, all 36 faust-scaled pairs 0.155 -> 0.062;
+   - without the gate and without the filter of the three witness tests (weight 1): the 88
+     pairs 0.0643, tosca-lowres-gorilla-human 0.056 -> 0.142. */
+#ifndef RAVAC__FLIP_SIDES_WEIGHT
+#define RAVAC__FLIP_SIDES_WEIGHT 1.5
+#endif
+#ifndef RAVAC__FLIP_SIDES_GATE
+#define RAVAC__FLIP_SIDES_GATE 0.1
+#endif
+/* The witness points of the path between two extremities a, b: the vertices within
+   RAVAC__SIDES_BAND g(a, b) of its midpoint (|g_a - g_b| and g_a + g_b - g(a, b) both at
+   most that). One vertex alone gave a weak test (right maps agreed 0.2-0.5): gradients turn
+   near the cut locus of a third extremity, and the mean over the band cancels there. */
+#ifndef RAVAC__SIDES_BAND
+#define RAVAC__SIDES_BAND 0.1
+#endif
+
+/* Per shape, h[a][b][c]: the mean handedness (ravac__handedness of the fields a, b, c) over
+   the witness points of the path from extremity a to b, which says on which side of that
+   path c lies; h[b][a][c] = -h[a][b][c]; 0 where undefined. */
+typedef struct ravac__sides {
+    float h[RAVAC__MAX_MATCH][RAVAC__MAX_MATCH][RAVAC__MAX_MATCH];
+} ravac__sides;
+
+/* The sides table of X (normal: its outward vertex normals). O(n^2 V) for the bands, plus
+   the gradients at their vertices. */
+static void ravac__sides_build(const ravac__side *X, const float *normal, ravac__sides *t)
+{
+    const ravac__mesh *m = &X->shape->mesh;
+    uint32_t a, b, c, v, n = X->n;
+    memset(t, 0, sizeof *t);
+    for (a = 0; a < n; ++a)
+        for (b = a + 1; b < n; ++b) {
+            const float *fa = X->field[a], *fb = X->field[b];
+            double gab = ravac__g(X, a, b), delta = RAVAC__SIDES_BAND * gab, best = INFINITY;
+            double sum[RAVAC__MAX_MATCH];
+            uint32_t count = 0, mid = RAVAC_NO_MATCH;
+            if (gab == INFINITY) continue;
+            for (v = 0; v < m->vertex_count; ++v) /* the midpoint */
+                if (fa[v] != INFINITY && fb[v] != INFINITY) {
+                    double x = fabs((double)fa[v] - fb[v]) + fabs((double)fa[v] + fb[v] - gab);
+                    if (x < best) best = x, mid = v;
+                }
+            if (mid == RAVAC_NO_MATCH) continue;
+            for (c = 0; c < n; ++c) sum[c] = 0.0;
+            for (v = 0; v < m->vertex_count; ++v) {
+                ravac__tangent_fit tf;
+                double grad[3][2];
+                if (fa[v] == INFINITY || fb[v] == INFINITY) continue;
+                if (v != mid && !(fabs((double)fa[v] - fb[v]) <= delta &&
+                                  (double)fa[v] + fb[v] - gab <= delta))
+                    continue;
+                ++count;
+                if (!ravac__tangent_fit_init(m, normal, v, &tf) ||
+                    !ravac__tangent_gradient(m, &tf, v, fa, grad[0]) ||
+                    !ravac__tangent_gradient(m, &tf, v, fb, grad[1]))
+                    continue;
+                for (c = 0; c < n; ++c)
+                    if (c != a && c != b && ravac__tangent_gradient(m, &tf, v, X->field[c], grad[2]))
+                        sum[c] += ravac__turns(grad);
+            }
+            for (c = 0; c < n; ++c)
+                if (c != a && c != b) {
+                    t->h[a][b][c] = (float)(sum[c] / count);
+                    t->h[b][a][c] = -t->h[a][b][c];
+                }
+        }
+}
+
 typedef struct ravac__flip_search {
     const ravac__side *S, *T;
     const double *gamma;
@@ -3789,6 +3920,8 @@ typedef struct ravac__flip_search {
     uint32_t target[RAVAC__MAX_MATCH];
     double x[3 * RAVAC__MAX_MATCH];
     double chirality;       /* the weight of the chirality term (0 with RAVAC_HANDEDNESS) */
+    const ravac__sides *sides_s, *sides_t; /* NULL without normals */
+    double sides;           /* the weight of the sides term */
 } ravac__flip_search;
 
 static void ravac__extremity_position(const ravac__side *side, uint32_t e, double *p)
@@ -3869,13 +4002,42 @@ static double ravac__chirality(const double *x, const double *y, uint32_t n)
     return total > 0.0 ? agree / total : 0.0;
 }
 
+/* The sides agreement of a choice, in [-1, 1]: over every three matches a, b, c -> x, y, z
+   whose three witness tests agree on each shape (h[a][b][c], h[b][c][a], h[c][a][b] of one
+   sign: a well-defined geodesic triangle), +1 when the two triangles turn the same way
+   (the signs of the sums agree), -1 when not, weighted by the smaller |sum|. A proper map
+   gives 1 whatever the pose, a mirror image -1. */
+static double ravac__sides_agreement(const ravac__flip_search *f)
+{
+    const ravac__sides *A = f->sides_s, *B = f->sides_t;
+    double agree = 0.0, total = 0.0;
+    uint32_t i, j, k;
+    for (i = 0; i < f->n; ++i)
+        for (j = i + 1; j < f->n; ++j)
+            for (k = j + 1; k < f->n; ++k) {
+                uint32_t a = f->source[i], b = f->source[j], c = f->source[k];
+                uint32_t x = f->target[i], y = f->target[j], z = f->target[k];
+                double s1 = A->h[a][b][c], s2 = A->h[b][c][a], s3 = A->h[c][a][b];
+                double t1 = B->h[x][y][z], t2 = B->h[y][z][x], t3 = B->h[z][x][y], hs, ht, w;
+                int ps = (s1 > 0.0) + (s2 > 0.0) + (s3 > 0.0);
+                int pt = (t1 > 0.0) + (t2 > 0.0) + (t3 > 0.0);
+                if (ps == 1 || ps == 2 || pt == 1 || pt == 2) continue;
+                hs = s1 + s2 + s3;
+                ht = t1 + t2 + t3;
+                w = fabs(hs) < fabs(ht) ? fabs(hs) : fabs(ht);
+                agree += hs * ht > 0.0 ? w : -w;
+                total += w;
+            }
+    return total > 0.0 ? agree / total : 0.0;
+}
+
 /* The objective of a choice: the relative residual of the proper fit, plus the mean
    relative vote given up against the combining choice (so that votes still count), plus
    the weighted geodesic distortion, plus the weighted excess of the proper residual over
-   the mirrored one, plus the weighted chirality disagreement (1 - chirality) / 2. The
-   chirality term is not negative and costs O(n^4): it is added only when the rest is
-   below bound (the caller's best so far), else the rest is returned, which the caller
-   rejects all the same. */
+   the mirrored one, plus the weighted sides disagreement (1 - sides) / 2, plus the
+   weighted chirality disagreement (1 - chirality) / 2. The chirality term is not negative
+   and costs O(n^4): it is added only when the rest is below bound (the caller's best so
+   far), else the rest is returned, which the caller rejects all the same. */
 static double ravac__flip_fit(const ravac__flip_search *f, double bound)
 {
     double y[3 * RAVAC__MAX_MATCH] = {0.0}, loss = 0.0, proper, mirrored, fit;
@@ -3888,6 +4050,7 @@ static double ravac__flip_fit(const ravac__flip_search *f, double bound)
     proper = ravac__fits(f->x, y, f->n, &mirrored);
     fit = proper + loss / f->n + RAVAC__FLIP_ISOMETRY_WEIGHT * ravac__flip_distortion(f) +
           (proper > mirrored ? RAVAC__FLIP_MIRROR_WEIGHT * (proper - mirrored) : 0.0);
+    if (f->sides > 0.0) fit += f->sides * 0.5 * (1.0 - ravac__sides_agreement(f));
     if (f->chirality > 0.0 && fit < bound)
         fit += f->chirality * 0.5 * (1.0 - ravac__chirality(f->x, y, f->n));
     return fit;
@@ -4112,20 +4275,56 @@ static int ravac__flip_alternatives(ravac__flip_search *f)
     return 1;
 }
 
+/* The search over the targets from the choice in f: every choice when there are at most
+   20000 (a mirror flip swaps several pairs at once, which single steps cannot reach), else
+   a local search by single moves and swaps from it and from the second start. Returns the
+   fit of the choice it leaves in f. */
+static double ravac__flip_targets(ravac__flip_search *f)
+{
+    double fit = ravac__flip_fit(f, INFINITY), combinations;
+    uint32_t i, n = f->n;
+    for (i = 0, combinations = 1.0; i < n; ++i) combinations *= f->option_count[i];
+    if (combinations <= 20000.0) {
+        unsigned char used[RAVAC__MAX_MATCH];
+        uint32_t best[RAVAC__MAX_MATCH];
+        memset(used, 0, sizeof used);
+        memcpy(best, f->target, n * sizeof *best);
+        ravac__flip_exhaustive(f, 0, used, &fit, best);
+        memcpy(f->target, best, n * sizeof *best);
+    } else {
+        ravac__flip_local(f, &fit);
+        if (RAVAC__FLIP_SECOND_START) { /* the second start, and the better end */
+            uint32_t first[RAVAC__MAX_MATCH];
+            double second = INFINITY;
+            memcpy(first, f->target, n * sizeof *first);
+            if (ravac__flip_alternatives(f)) {
+                second = ravac__flip_fit(f, INFINITY);
+                ravac__flip_local(f, &second);
+            }
+            if (second < fit) fit = second;
+            else memcpy(f->target, first, n * sizeof *first);
+        }
+    }
+    return fit;
+}
+
 /* Replaces the targets of the matches by a near-equal choice (near-equal votes, or near-equal
-   estimates when rank is given: RAVAC__FLIP_ESTIMATE_SLACK) that fits the layout better:
-   every choice when there are at most 20000 (a mirror flip swaps several pairs at once,
-   which single steps cannot reach), else a local search by single moves and swaps; then
-   the sources (ravac__flip_sources). With handedness (RAVAC_HANDEDNESS) its votes tell the
-   twins apart: no estimates, no chirality, no moves of the sources. */
+   estimates when rank is given: RAVAC__FLIP_ESTIMATE_SLACK) that fits the layout better
+   (ravac__flip_targets), then the sources (ravac__flip_sources). With the outward normals
+   of both shapes (normal_s, normal_t; NULL: none) the search runs again with the sides
+   term, weighted by the distortion of the first search's choice (RAVAC__FLIP_SIDES_WEIGHT),
+   from that choice and from the combining choice; the better end is kept. With handedness (RAVAC_HANDEDNESS) its votes tell the twins
+   apart: no estimates, no chirality, no moves of the sources. */
 static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side *T,
                                          const double *gamma, const ravac__ranking *rank,
                                          double tolerance, int handedness,
+                                         const float *normal_s, const float *normal_t,
                                          ravac__match_pair *m, uint32_t n, ravac__pool *pool)
 {
     ravac__flip_search *f;
-    uint32_t i, j;
-    double fit, combinations;
+    ravac__sides *sides = NULL;
+    uint32_t i, j, start[RAVAC__MAX_MATCH], end[RAVAC__MAX_MATCH];
+    double fit, second;
     if (n < 4) return RAVAC_OK; /* three points always fit a proper rotation */
     f = RAVAC__ALLOC(pool, ravac__flip_search, 1);
     if (!f) return RAVAC_ERROR_OUT_OF_MEMORY;
@@ -4151,27 +4350,24 @@ static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side
                   rank->estimate[row + j] <= rank->estimate[row + m[i].target] + RAVAC__FLIP_ESTIMATE_SLACK)))
                 f->options[i][f->option_count[i]++] = j;
     }
-    fit = ravac__flip_fit(f, INFINITY);
-    for (i = 0, combinations = 1.0; i < n; ++i) combinations *= f->option_count[i];
-    if (combinations <= 20000.0) {
-        unsigned char used[RAVAC__MAX_MATCH];
-        uint32_t best[RAVAC__MAX_MATCH];
-        memset(used, 0, sizeof used);
-        memcpy(best, f->target, n * sizeof *best);
-        ravac__flip_exhaustive(f, 0, used, &fit, best);
-        memcpy(f->target, best, n * sizeof *best);
-    } else {
-        ravac__flip_local(f, &fit);
-        if (RAVAC__FLIP_SECOND_START) { /* the second start, and the better end */
-            uint32_t first[RAVAC__MAX_MATCH];
-            double second = INFINITY;
-            memcpy(first, f->target, n * sizeof *first);
-            if (ravac__flip_alternatives(f)) {
-                second = ravac__flip_fit(f, INFINITY);
-                ravac__flip_local(f, &second);
-            }
+    memcpy(start, f->target, n * sizeof *start);
+    fit = ravac__flip_targets(f);
+    if (normal_s && normal_t && RAVAC__FLIP_SIDES_WEIGHT > 0.0) {
+        double gate = 1.0 - ravac__flip_distortion(f) / RAVAC__FLIP_SIDES_GATE;
+        if (gate > 0.0) {
+            sides = RAVAC__ALLOC(pool, ravac__sides, 2);
+            if (!sides) return RAVAC_ERROR_OUT_OF_MEMORY;
+            ravac__sides_build(S, normal_s, &sides[0]);
+            ravac__sides_build(T, normal_t, &sides[1]);
+            f->sides_s = &sides[0];
+            f->sides_t = &sides[1];
+            f->sides = RAVAC__FLIP_SIDES_WEIGHT * gate;
+            fit = ravac__flip_targets(f); /* from the first search's choice */
+            memcpy(end, f->target, n * sizeof *end);
+            memcpy(f->target, start, n * sizeof *start); /* and from the combining choice */
+            second = ravac__flip_targets(f);
             if (second < fit) fit = second;
-            else memcpy(f->target, first, n * sizeof *first);
+            else memcpy(f->target, end, n * sizeof *end);
         }
     }
     if (!handedness) ravac__flip_sources(f, tolerance, &fit);
@@ -4181,6 +4377,7 @@ static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side
         m[i].confidence = gamma[f->source[i] * RAVAC__MAX_MATCH + f->target[i]];
     }
     ravac__sort_matches(m, n);
+    ravac__free(pool, sides);
     ravac__free(pool, f);
     return RAVAC_OK;
 }
@@ -5424,10 +5621,16 @@ static ravac_status ravac__match_run(const ravac_shape *source, const ravac_shap
         status = ravac__combine(gamma, S->n, T->n, cfg, matches, &count, &c->stats.combining_rounds, scratch);
         if (status != RAVAC_OK) return status;
     }
-    if (!(cfg->flags & (RAVAC_INTRINSIC_ONLY | RAVAC_ABLATE_VOTING)))
+    if (!(cfg->flags & (RAVAC_INTRINSIC_ONLY | RAVAC_ABLATE_VOTING))) {
+        /* the normals of the sides term; the dense stage takes them too (the voting is done:
+           S->normal no longer means RAVAC_HANDEDNESS there) */
+        if (!S->normal) S->normal = ravac__outward_normals(&S->shape->mesh, scratch);
+        if (!T->normal) T->normal = ravac__outward_normals(&T->shape->mesh, scratch);
+        if (!S->normal || !T->normal) return RAVAC_ERROR_OUT_OF_MEMORY;
         status = ravac__resolve_flips(S, T, gamma, (cfg->flags & RAVAC_ABLATE_RANKING) ? NULL : rank,
-                                      cfg->flip_tolerance,
-                                      (cfg->flags & RAVAC_HANDEDNESS) != 0, matches, count, scratch);
+                                      cfg->flip_tolerance, (cfg->flags & RAVAC_HANDEDNESS) != 0,
+                                      S->normal, T->normal, matches, count, scratch);
+    }
     if (status != RAVAC_OK) return status;
     count = ravac__reachability_filter(S, T, matches, count);
     if (RAVAC__CUT_FILTER) status = ravac__cut_filter(S, T, matches, &count, scratch);

@@ -418,3 +418,75 @@ TEST_CASE("outward normals are those of a consistently wound mesh whatever the w
     ravac__pool_release(&pool);
     ravac_shape_destroy(good);
 }
+
+/* A side of the given extremity vertices, with their fields in storage. */
+static void side_of(ravac__side &side, const ravac_shape *shape, const std::vector<uint32_t> &v,
+                    std::vector<float> &storage, ravac__pool *pool)
+{
+    const uint32_t n = shape->mesh.vertex_count;
+    ravac__dijkstra w;
+    REQUIRE(ravac__dijkstra_init(&w, n, pool) == RAVAC_OK);
+    storage.assign(v.size() * (size_t)n, 0.0f);
+    std::memset(&side, 0, sizeof side);
+    side.shape = shape;
+    side.n = (uint32_t)v.size();
+    for (size_t l = 0; l < v.size(); ++l) {
+        float *f = storage.data() + l * n;
+        ravac__geodesic_field(&shape->mesh.graph, &w, f, &v[l], 1, shape->edges_only);
+        side.vertex[l] = v[l];
+        side.is_max[l] = 1;
+        side.field[l] = f;
+    }
+    for (size_t a = 0; a < v.size(); ++a)
+        for (size_t b = 0; b < v.size(); ++b) side.g[a * RAVAC__MAX_MATCH + b] = side.field[a][v[b]];
+}
+
+/* The sides test of the flip resolution: a map of six points of a lumpy ellipsoid onto
+   themselves agrees (1), onto the same points of its mirror image disagrees (-1), with two
+   points swapped lies between, and the table is antisymmetric in its first two
+   extremities. */
+TEST_CASE("the sides agreement tells a map from its mirror image")
+{
+    const int rings = 13, around = 24;
+    ravac_shape *shapes[2] = {lumpy_ellipsoid(false, rings, around), lumpy_ellipsoid(true, rings, around)};
+    ravac_allocator none;
+    std::memset(&none, 0, sizeof none);
+    ravac__pool pool;
+    ravac__pool_init(&pool, &none);
+    const std::vector<uint32_t> points = {2 * around, 2 * around + 12, 6 * around + 6,
+                                          10 * around + 3, 10 * around + 15, 6 * around + 18};
+    ravac__side side[2];
+    std::vector<float> storage[2];
+    std::unique_ptr<ravac__sides[]> table(new ravac__sides[2]);
+    for (int q = 0; q < 2; ++q) {
+        side_of(side[q], shapes[q], points, storage[q], &pool);
+        float *normal = ravac__outward_normals(&shapes[q]->mesh, &pool);
+        REQUIRE(normal != nullptr);
+        ravac__sides_build(&side[q], normal, &table[q]);
+    }
+    size_t defined = 0;
+    for (uint32_t a = 0; a < 6; ++a)
+        for (uint32_t b = 0; b < 6; ++b)
+            for (uint32_t c = 0; c < 6; ++c) {
+                CHECK(table[0].h[a][b][c] == -table[0].h[b][a][c]);
+                defined += table[0].h[a][b][c] != 0.0f;
+            }
+    CHECK(defined >= 60); /* most of the 120 ordered (a, b; c) */
+    ravac__flip_search f;
+    std::memset(&f, 0, sizeof f);
+    f.n = 6;
+    for (uint32_t i = 0; i < 6; ++i) f.source[i] = f.target[i] = i;
+    f.sides_s = &table[0];
+    f.sides_t = &table[0];
+    CHECK(ravac__sides_agreement(&f) == doctest::Approx(1.0));
+    f.sides_t = &table[1];
+    CHECK(ravac__sides_agreement(&f) < -0.9);
+    f.sides_t = &table[0];
+    std::swap(f.target[0], f.target[1]); /* two points swapped: neither a proper map nor a mirror */
+    const double mixed = ravac__sides_agreement(&f);
+    CHECK(mixed < 0.9);
+    CHECK(mixed > -0.9);
+    ravac__pool_release(&pool);
+    ravac_shape_destroy(shapes[0]);
+    ravac_shape_destroy(shapes[1]);
+}

@@ -752,6 +752,23 @@ TEST_CASE("match: the flip resolution tells two hands apart by the layout's chir
     check_template_pair("meshes/scape/mesh002.obj", "meshes/scape/mesh020.obj", 5);
 }
 
+/* The flip resolution's sides term (an intrinsic orientation test, which poses cannot fool):
+   on FAUST tr_reg_000 -> the scaled copy of tr_reg_001 the pose makes the right map look
+   mirrored to the layout terms (chirality -0.33), and the search took the mirror image.
+   Measured: extremity D_grd 0.535 without the term, 0.007 with it. */
+TEST_CASE("match: the flip resolution keeps the orientation of the surface against the pose on a real FAUST pair")
+{
+    check_template_pair("meshes/faust/tr_reg_000.obj", "meshes/faust-lps/tr_reg_001-scaled.obj", 12);
+}
+
+/* The same on SCAPE mesh001 -> mesh012: both hands and both feet swapped, heels for toes
+   (extremity D_grd 0.679), the true map giving up much of the vote. Measured with the sides
+   term: 0.042. */
+TEST_CASE("match: the flip resolution undoes a whole mirror flip by the sides of the surface on a real SCAPE pair")
+{
+    check_template_pair("meshes/scape/mesh001.obj", "meshes/scape/mesh012.obj", 6);
+}
+
 /* Extremities only (RAVAC_NO_DENSE), through a two-thread parallel_for: the large pairs. */
 static ravac_match_options two_thread_extremity_options()
 {
