@@ -3842,7 +3842,8 @@ static int ravac__has_outlier(const ravac__match_pair *m, uint32_t n, double jum
    - the 88 pairs of sets 1 and 2: 0.0593 -> 0.0515 (weight 1.25: 0.0589, 1.75: 0.0515, 2:
      0.0533 with one start); scape 0.097 -> 0.018, tosca-lowres-michael 0.038 -> 0.027,
      tosca-hires-part 0.024 -> 0.019, tosca-lowres-centaur-human 0.078 -> 0.083 (2: 0.102);
-   - all 20 SCAPE pairs 0.111 -> 0.068, all 36 faust-scaled pairs 0.155 -> 0.062;
+   - the 32 hi-res pairs 0.0905 -> 0.0880; all 20 SCAPE pairs 0.111 -> 0.068, all 36
+     faust-scaled pairs 0.155 -> 0.062;
    - without the gate and without the filter of the three witness tests (weight 1): the 88
      pairs 0.0643, tosca-lowres-gorilla-human 0.056 -> 0.142. */
 #ifndef RAVAC__FLIP_SIDES_WEIGHT
