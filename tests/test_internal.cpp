@@ -292,42 +292,68 @@ static ravac_shape *lumpy_ellipsoid(bool mirrored, int rings, int around)
     return shape;
 }
 
+/* A side of the given extremity vertices, with their fields in storage. */
+static void side_of(ravac__side &side, const ravac_shape *shape, const std::vector<uint32_t> &v,
+                    std::vector<float> &storage, ravac__pool *pool)
+{
+    const uint32_t n = shape->mesh.vertex_count;
+    ravac__dijkstra w;
+    REQUIRE(ravac__dijkstra_init(&w, n, pool) == RAVAC_OK);
+    storage.assign(v.size() * (size_t)n, 0.0f);
+    std::memset(&side, 0, sizeof side);
+    side.shape = shape;
+    side.n = (uint32_t)v.size();
+    for (size_t l = 0; l < v.size(); ++l) {
+        float *f = storage.data() + l * n;
+        ravac__geodesic_field(&shape->mesh.graph, &w, f, &v[l], 1, shape->edges_only);
+        side.vertex[l] = v[l];
+        side.is_max[l] = 1;
+        side.field[l] = f;
+    }
+    for (size_t a = 0; a < v.size(); ++a)
+        for (size_t b = 0; b < v.size(); ++b) side.g[a * RAVAC__MAX_MATCH + b] = side.field[a][v[b]];
+}
+
+/* A lumpy ellipsoid (shapes[0]) and its mirror image (shapes[1]), and a pool. */
+struct MirrorPair {
+    static constexpr int rings = 13, around = 24;
+    ravac_shape *shapes[2];
+    ravac__pool pool;
+    MirrorPair()
+    {
+        ravac_allocator none;
+        std::memset(&none, 0, sizeof none);
+        ravac__pool_init(&pool, &none);
+        shapes[0] = lumpy_ellipsoid(false, rings, around);
+        shapes[1] = lumpy_ellipsoid(true, rings, around);
+    }
+    ~MirrorPair()
+    {
+        ravac__pool_release(&pool);
+        ravac_shape_destroy(shapes[0]);
+        ravac_shape_destroy(shapes[1]);
+    }
+};
+
 /* The handedness term of the dense matching: a shape S onto its mirror image T, one triplet
    of three points on the equator (fixed by the mirror). Distances alone are matched best by
    the reflection (vertex i to vertex i, an exact isometry); with the handedness term, the
    samples off the equator keep their side instead (the map turns nothing over). */
 TEST_CASE("the dense matching's handedness term keeps a triplet's samples on their side")
 {
-    const int rings = 13, around = 24;
-    ravac_shape *shapes[2] = {lumpy_ellipsoid(false, rings, around), lumpy_ellipsoid(true, rings, around)};
-    ravac_allocator none;
-    std::memset(&none, 0, sizeof none);
-    ravac__pool pool;
-    ravac__pool_init(&pool, &none);
+    MirrorPair mp;
+    ravac_shape *const *shapes = mp.shapes;
+    ravac__pool &pool = mp.pool;
+    const int rings = MirrorPair::rings, around = MirrorPair::around;
     const uint32_t n = shapes[0]->mesh.vertex_count;
-    const uint32_t equator[3] = {(uint32_t)(rings / 2 * around), (uint32_t)(rings / 2 * around + 8),
-                                 (uint32_t)(rings / 2 * around + 16)};
+    const std::vector<uint32_t> equator = {(uint32_t)(rings / 2 * around), (uint32_t)(rings / 2 * around + 8),
+                                           (uint32_t)(rings / 2 * around + 16)};
     ravac__side side[2];
-    std::vector<float> fields(2 * 3 * (size_t)n);
-    ravac__dijkstra w;
-    REQUIRE(ravac__dijkstra_init(&w, n, &pool) == RAVAC_OK);
-    for (int q = 0; q < 2; ++q) {
-        std::memset(&side[q], 0, sizeof side[q]);
-        side[q].shape = shapes[q];
-        side[q].n = 3;
-        for (int l = 0; l < 3; ++l) {
-            float *f = fields.data() + (size_t)(3 * q + l) * n;
-            ravac__geodesic_field(&shapes[q]->mesh.graph, &w, f, &equator[l], 1, shapes[q]->edges_only);
-            side[q].vertex[l] = equator[l];
-            side[q].is_max[l] = 1;
-            side[q].field[l] = f;
-        }
-        for (int a = 0; a < 3; ++a)
-            for (int b = 0; b < 3; ++b) side[q].g[a * RAVAC__MAX_MATCH + b] = side[q].field[a][equator[b]];
-    }
+    std::vector<float> fields[2];
+    for (int q = 0; q < 2; ++q) side_of(side[q], shapes[q], equator, fields[q], &pool);
     ravac__match_pair pairs[3];
     for (uint32_t l = 0; l < 3; ++l) pairs[l].source = pairs[l].target = l, pairs[l].confidence = 1.0;
-    std::vector<uint32_t> samples(equator, equator + 3), match(RAVAC__MAX_DENSE);
+    std::vector<uint32_t> samples(equator), match(RAVAC__MAX_DENSE);
     const float *ps = shapes[0]->mesh.positions, *pt = shapes[1]->mesh.positions;
     for (uint32_t v = 0; v < n; ++v)
         if (std::fabs(ps[3 * v + 2]) > 0.3f) samples.push_back(v);
@@ -371,9 +397,6 @@ TEST_CASE("the dense matching's handedness term keeps a triplet's samples on the
         if (with_term) CHECK(kept >= 9 * (R.ns - 3) / 10);
         else CHECK(turned >= 9 * (R.ns - 3) / 10); /* the reflection: vertex i to vertex i */
     }
-    ravac__pool_release(&pool);
-    ravac_shape_destroy(shapes[0]);
-    ravac_shape_destroy(shapes[1]);
 }
 
 /* Consistent winding: the outward normals of a closed shape do not change when some of its
@@ -419,40 +442,16 @@ TEST_CASE("outward normals are those of a consistently wound mesh whatever the w
     ravac_shape_destroy(good);
 }
 
-/* A side of the given extremity vertices, with their fields in storage. */
-static void side_of(ravac__side &side, const ravac_shape *shape, const std::vector<uint32_t> &v,
-                    std::vector<float> &storage, ravac__pool *pool)
-{
-    const uint32_t n = shape->mesh.vertex_count;
-    ravac__dijkstra w;
-    REQUIRE(ravac__dijkstra_init(&w, n, pool) == RAVAC_OK);
-    storage.assign(v.size() * (size_t)n, 0.0f);
-    std::memset(&side, 0, sizeof side);
-    side.shape = shape;
-    side.n = (uint32_t)v.size();
-    for (size_t l = 0; l < v.size(); ++l) {
-        float *f = storage.data() + l * n;
-        ravac__geodesic_field(&shape->mesh.graph, &w, f, &v[l], 1, shape->edges_only);
-        side.vertex[l] = v[l];
-        side.is_max[l] = 1;
-        side.field[l] = f;
-    }
-    for (size_t a = 0; a < v.size(); ++a)
-        for (size_t b = 0; b < v.size(); ++b) side.g[a * RAVAC__MAX_MATCH + b] = side.field[a][v[b]];
-}
-
 /* The sides test of the flip resolution: a map of six points of a lumpy ellipsoid onto
    themselves agrees (1), onto the same points of its mirror image disagrees (-1), with two
    points swapped lies between, and the table is antisymmetric in its first two
    extremities. */
 TEST_CASE("the sides agreement tells a map from its mirror image")
 {
-    const int rings = 13, around = 24;
-    ravac_shape *shapes[2] = {lumpy_ellipsoid(false, rings, around), lumpy_ellipsoid(true, rings, around)};
-    ravac_allocator none;
-    std::memset(&none, 0, sizeof none);
-    ravac__pool pool;
-    ravac__pool_init(&pool, &none);
+    MirrorPair mp;
+    ravac_shape *const *shapes = mp.shapes;
+    ravac__pool &pool = mp.pool;
+    const int around = MirrorPair::around;
     const std::vector<uint32_t> points = {2 * around, 2 * around + 12, 6 * around + 6,
                                           10 * around + 3, 10 * around + 15, 6 * around + 18};
     ravac__side side[2];
@@ -486,7 +485,4 @@ TEST_CASE("the sides agreement tells a map from its mirror image")
     const double mixed = ravac__sides_agreement(&f);
     CHECK(mixed < 0.9);
     CHECK(mixed > -0.9);
-    ravac__pool_release(&pool);
-    ravac_shape_destroy(shapes[0]);
-    ravac_shape_destroy(shapes[1]);
 }
