@@ -2484,7 +2484,9 @@ typedef struct ravac__side {
     int is_max[RAVAC__MAX_MATCH];
     const float *field[RAVAC__MAX_MATCH];        /* g(extremity, welded vertex) */
     double g[RAVAC__MAX_MATCH * RAVAC__MAX_MATCH];
-    float *normal;                               /* with RAVAC_HANDEDNESS, else NULL */
+    float *normal;                               /* outward normals: from the start with
+                                                    RAVAC_HANDEDNESS, else from the flip
+                                                    resolution when it needs them; or NULL */
 } ravac__side;
 
 static void ravac__side_init(ravac__side *side, const ravac_shape *s)
@@ -4020,9 +4022,9 @@ static double ravac__sides_agreement(const ravac__flip_search *f)
                 uint32_t x = f->target[i], y = f->target[j], z = f->target[k];
                 double s1 = A->h[a][b][c], s2 = A->h[b][c][a], s3 = A->h[c][a][b];
                 double t1 = B->h[x][y][z], t2 = B->h[y][z][x], t3 = B->h[z][x][y], hs, ht, w;
-                int ps = (s1 > 0.0) + (s2 > 0.0) + (s3 > 0.0);
-                int pt = (t1 > 0.0) + (t2 > 0.0) + (t3 > 0.0);
-                if (ps == 1 || ps == 2 || pt == 1 || pt == 2) continue;
+                int ps = (s1 > 0.0) + (s2 > 0.0) + (s3 > 0.0), ms = (s1 < 0.0) + (s2 < 0.0) + (s3 < 0.0);
+                int pt = (t1 > 0.0) + (t2 > 0.0) + (t3 > 0.0), mt = (t1 < 0.0) + (t2 < 0.0) + (t3 < 0.0);
+                if ((ps != 3 && ms != 3) || (pt != 3 && mt != 3)) continue; /* a 0 is undefined */
                 hs = s1 + s2 + s3;
                 ht = t1 + t2 + t3;
                 w = fabs(hs) < fabs(ht) ? fabs(hs) : fabs(ht);
@@ -4036,8 +4038,8 @@ static double ravac__sides_agreement(const ravac__flip_search *f)
    relative vote given up against the combining choice (so that votes still count), plus
    the weighted geodesic distortion, plus the weighted excess of the proper residual over
    the mirrored one, plus the weighted sides disagreement (1 - sides) / 2, plus the
-   weighted chirality disagreement (1 - chirality) / 2. The chirality term is not negative
-   and costs O(n^4): it is added only when the rest is below bound (the caller's best so
+   weighted chirality disagreement (1 - chirality) / 2. These two are not negative and cost
+   O(n^3) and O(n^4): each is added only when the rest is below bound (the caller's best so
    far), else the rest is returned, which the caller rejects all the same. */
 static double ravac__flip_fit(const ravac__flip_search *f, double bound)
 {
@@ -4051,7 +4053,7 @@ static double ravac__flip_fit(const ravac__flip_search *f, double bound)
     proper = ravac__fits(f->x, y, f->n, &mirrored);
     fit = proper + loss / f->n + RAVAC__FLIP_ISOMETRY_WEIGHT * ravac__flip_distortion(f) +
           (proper > mirrored ? RAVAC__FLIP_MIRROR_WEIGHT * (proper - mirrored) : 0.0);
-    if (f->sides > 0.0) fit += f->sides * 0.5 * (1.0 - ravac__sides_agreement(f));
+    if (f->sides > 0.0 && fit < bound) fit += f->sides * 0.5 * (1.0 - ravac__sides_agreement(f));
     if (f->chirality > 0.0 && fit < bound)
         fit += f->chirality * 0.5 * (1.0 - ravac__chirality(f->x, y, f->n));
     return fit;
@@ -4279,13 +4281,14 @@ static int ravac__flip_alternatives(ravac__flip_search *f)
 /* The search over the targets from the choice in f: every choice when there are at most
    20000 (a mirror flip swaps several pairs at once, which single steps cannot reach), else
    a local search by single moves and swaps from it and from the second start. Returns the
-   fit of the choice it leaves in f. */
-static double ravac__flip_targets(ravac__flip_search *f)
+   fit of the choice it leaves in f; *exhaustive tells which search ran. */
+static double ravac__flip_targets(ravac__flip_search *f, int *exhaustive)
 {
     double fit = ravac__flip_fit(f, INFINITY), combinations;
     uint32_t i, n = f->n;
     for (i = 0, combinations = 1.0; i < n; ++i) combinations *= f->option_count[i];
-    if (combinations <= 20000.0) {
+    *exhaustive = combinations <= 20000.0;
+    if (*exhaustive) {
         unsigned char used[RAVAC__MAX_MATCH];
         uint32_t best[RAVAC__MAX_MATCH];
         memset(used, 0, sizeof used);
@@ -4312,20 +4315,23 @@ static double ravac__flip_targets(ravac__flip_search *f)
 /* Replaces the targets of the matches by a near-equal choice (near-equal votes, or near-equal
    estimates when rank is given: RAVAC__FLIP_ESTIMATE_SLACK) that fits the layout better
    (ravac__flip_targets), then the sources (ravac__flip_sources). With the outward normals
-   of both shapes (normal_s, normal_t; NULL: none) the search runs again with the sides
-   term, weighted by the distortion of the first search's choice (RAVAC__FLIP_SIDES_WEIGHT),
-   from that choice and from the combining choice; the better end is kept. With handedness (RAVAC_HANDEDNESS) its votes tell the twins
+   of both shapes (normal_s, normal_t: NULL pointers for none; the normals themselves are
+   computed here when they are needed and still NULL, and left there) the search runs again
+   with the sides term, weighted by the distortion of the first search's choice
+   (RAVAC__FLIP_SIDES_WEIGHT), from that choice and from the combining choice; the better
+   end is kept. With handedness (RAVAC_HANDEDNESS) its votes tell the twins
    apart: no estimates, no chirality, no moves of the sources. */
 static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side *T,
                                          const double *gamma, const ravac__ranking *rank,
                                          double tolerance, int handedness,
-                                         const float *normal_s, const float *normal_t,
+                                         float **normal_s, float **normal_t,
                                          ravac__match_pair *m, uint32_t n, ravac__pool *pool)
 {
     ravac__flip_search *f;
     ravac__sides *sides = NULL;
     uint32_t i, j, start[RAVAC__MAX_MATCH], end[RAVAC__MAX_MATCH];
     double fit, second;
+    int exhaustive;
     if (n < 4) return RAVAC_OK; /* three points always fit a proper rotation */
     f = RAVAC__ALLOC(pool, ravac__flip_search, 1);
     if (!f) return RAVAC_ERROR_OUT_OF_MEMORY;
@@ -4352,23 +4358,27 @@ static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side
                 f->options[i][f->option_count[i]++] = j;
     }
     memcpy(start, f->target, n * sizeof *start);
-    fit = ravac__flip_targets(f);
+    fit = ravac__flip_targets(f, &exhaustive);
     if (normal_s && normal_t && RAVAC__FLIP_SIDES_WEIGHT > 0.0) {
         double gate = 1.0 - ravac__flip_distortion(f) / RAVAC__FLIP_SIDES_GATE;
         if (gate > 0.0) {
+            if (!*normal_s) *normal_s = ravac__outward_normals(&S->shape->mesh, pool);
+            if (!*normal_t) *normal_t = ravac__outward_normals(&T->shape->mesh, pool);
             sides = RAVAC__ALLOC(pool, ravac__sides, 2);
-            if (!sides) return RAVAC_ERROR_OUT_OF_MEMORY;
-            ravac__sides_build(S, normal_s, &sides[0]);
-            ravac__sides_build(T, normal_t, &sides[1]);
+            if (!*normal_s || !*normal_t || !sides) return RAVAC_ERROR_OUT_OF_MEMORY;
+            ravac__sides_build(S, *normal_s, &sides[0]);
+            ravac__sides_build(T, *normal_t, &sides[1]);
             f->sides_s = &sides[0];
             f->sides_t = &sides[1];
             f->sides = RAVAC__FLIP_SIDES_WEIGHT * gate;
-            fit = ravac__flip_targets(f); /* from the first search's choice */
-            memcpy(end, f->target, n * sizeof *end);
-            memcpy(f->target, start, n * sizeof *start); /* and from the combining choice */
-            second = ravac__flip_targets(f);
-            if (second < fit) fit = second;
-            else memcpy(f->target, end, n * sizeof *end);
+            fit = ravac__flip_targets(f, &exhaustive); /* from the first search's choice */
+            if (!exhaustive) { /* and from the combining choice (every choice: the same end) */
+                memcpy(end, f->target, n * sizeof *end);
+                memcpy(f->target, start, n * sizeof *start);
+                second = ravac__flip_targets(f, &exhaustive);
+                if (second < fit) fit = second;
+                else memcpy(f->target, end, n * sizeof *end);
+            }
         }
     }
     if (!handedness) ravac__flip_sources(f, tolerance, &fit);
@@ -5319,7 +5329,8 @@ static void ravac__spread_order(const ravac__side *S, ravac__match_pair *m, uint
 }
 
 /* D's outward vertex normals, for the handedness of the dense matching and the orientation
-   filter: the voting's when it computed them (RAVAC_HANDEDNESS), else computed here. */
+   filter: the sides' when they were computed (RAVAC_HANDEDNESS, or the flip resolution),
+   else computed here. */
 static ravac_status ravac__dense_normals(ravac__dense *D, ravac__pool *pool)
 {
     D->normal_s = D->S->normal ? D->S->normal : ravac__outward_normals(&D->S->shape->mesh, pool);
@@ -5622,16 +5633,12 @@ static ravac_status ravac__match_run(const ravac_shape *source, const ravac_shap
         status = ravac__combine(gamma, S->n, T->n, cfg, matches, &count, &c->stats.combining_rounds, scratch);
         if (status != RAVAC_OK) return status;
     }
-    if (!(cfg->flags & (RAVAC_INTRINSIC_ONLY | RAVAC_ABLATE_VOTING))) {
-        /* the normals of the sides term; the dense stage takes them too (the voting is done:
-           S->normal no longer means RAVAC_HANDEDNESS there) */
-        if (!S->normal) S->normal = ravac__outward_normals(&S->shape->mesh, scratch);
-        if (!T->normal) T->normal = ravac__outward_normals(&T->shape->mesh, scratch);
-        if (!S->normal || !T->normal) return RAVAC_ERROR_OUT_OF_MEMORY;
+    if (!(cfg->flags & (RAVAC_INTRINSIC_ONLY | RAVAC_ABLATE_VOTING)))
+        /* the sides term's normals, when computed, are kept for the dense stage (the voting is
+           done: S->normal no longer means RAVAC_HANDEDNESS) */
         status = ravac__resolve_flips(S, T, gamma, (cfg->flags & RAVAC_ABLATE_RANKING) ? NULL : rank,
                                       cfg->flip_tolerance, (cfg->flags & RAVAC_HANDEDNESS) != 0,
-                                      S->normal, T->normal, matches, count, scratch);
-    }
+                                      &S->normal, &T->normal, matches, count, scratch);
     if (status != RAVAC_OK) return status;
     count = ravac__reachability_filter(S, T, matches, count);
     if (RAVAC__CUT_FILTER) status = ravac__cut_filter(S, T, matches, &count, scratch);

@@ -432,8 +432,9 @@ TEST_CASE("outward normals are those of a consistently wound mesh whatever the w
         std::vector<float> raw(3 * (size_t)n);
         std::vector<double> work(5 * (size_t)shape->mesh.component_count);
         ravac__vertex_normals(&shape->mesh, nullptr, raw.data(), work.data());
-        size_t same = 0, raw_same = 0; /* equal values (a zero may change its sign) */
-        for (size_t k = 0; k < raw.size(); ++k) same += normal[k] == reference[k], raw_same += raw[k] == reference[k];
+        size_t same = 0, raw_same = 0; /* equal within rounding (contracted products may differ) */
+        for (size_t k = 0; k < raw.size(); ++k)
+            same += std::fabs(normal[k] - reference[k]) <= 1e-6f, raw_same += std::fabs(raw[k] - reference[k]) <= 1e-6f;
         CHECK(same == raw.size());
         if (variant < 2) CHECK(raw_same < raw.size());
         ravac_shape_destroy(shape);
@@ -456,21 +457,31 @@ TEST_CASE("the sides agreement tells a map from its mirror image")
                                           10 * around + 3, 10 * around + 15, 6 * around + 18};
     ravac__side side[2];
     std::vector<float> storage[2];
-    std::unique_ptr<ravac__sides[]> table(new ravac__sides[2]);
+    std::unique_ptr<ravac__sides[]> table(new ravac__sides[3]);
+    float *normal[2];
     for (int q = 0; q < 2; ++q) {
         side_of(side[q], shapes[q], points, storage[q], &pool);
-        float *normal = ravac__outward_normals(&shapes[q]->mesh, &pool);
-        REQUIRE(normal != nullptr);
-        ravac__sides_build(&side[q], normal, &table[q]);
+        normal[q] = ravac__outward_normals(&shapes[q]->mesh, &pool);
+        REQUIRE(normal[q] != nullptr);
+        ravac__sides_build(&side[q], normal[q], &table[q]);
     }
-    size_t defined = 0;
+    /* the points in reverse order: each path is measured from its other end, so the table
+       must come out negated (as far as the band agrees) */
+    ravac__side reversed;
+    std::vector<float> reversed_storage;
+    side_of(reversed, shapes[0], std::vector<uint32_t>(points.rbegin(), points.rend()), reversed_storage, &pool);
+    ravac__sides_build(&reversed, normal[0], &table[2]);
+    size_t defined = 0, opposite = 0;
     for (uint32_t a = 0; a < 6; ++a)
-        for (uint32_t b = 0; b < 6; ++b)
+        for (uint32_t b = a + 1; b < 6; ++b)
             for (uint32_t c = 0; c < 6; ++c) {
-                CHECK(table[0].h[a][b][c] == -table[0].h[b][a][c]);
-                defined += table[0].h[a][b][c] != 0.0f;
+                if (c == a || c == b) continue;
+                const float h = table[0].h[a][b][c], r = table[2].h[5 - b][5 - a][5 - c];
+                defined += h != 0.0f;
+                opposite += h * r < 0.0f && std::fabs(h + r) <= 0.1f * std::fabs(h) + 1e-3f;
             }
-    CHECK(defined >= 60); /* most of the 120 ordered (a, b; c) */
+    CHECK(defined >= 50); /* most of the 60 (a < b; c) */
+    CHECK(opposite >= defined - 2);
     ravac__flip_search f;
     std::memset(&f, 0, sizeof f);
     f.n = 6;
