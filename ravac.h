@@ -4314,12 +4314,11 @@ static double ravac__flip_targets(ravac__flip_search *f, int *exhaustive)
 
 /* Replaces the targets of the matches by a near-equal choice (near-equal votes, or near-equal
    estimates when rank is given: RAVAC__FLIP_ESTIMATE_SLACK) that fits the layout better
-   (ravac__flip_targets), then the sources (ravac__flip_sources). With the outward normals
-   of both shapes (normal_s, normal_t: NULL pointers for none; the normals themselves are
-   computed here when they are needed and still NULL, and left there) the search runs again
-   with the sides term, weighted by the distortion of the first search's choice
-   (RAVAC__FLIP_SIDES_WEIGHT), from that choice and from the combining choice; the better
-   end is kept. With handedness (RAVAC_HANDEDNESS) its votes tell the twins
+   (ravac__flip_targets), then the sources (ravac__flip_sources). Between near-isometric
+   shapes the search runs again with the sides term, weighted by the distortion of the first
+   search's choice (RAVAC__FLIP_SIDES_WEIGHT), from that choice and from the combining
+   choice; the better end is kept. Its outward normals are *normal_s and *normal_t,
+   computed here when still NULL and left there. With handedness (RAVAC_HANDEDNESS) its votes tell the twins
    apart: no estimates, no chirality, no moves of the sources. */
 static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side *T,
                                          const double *gamma, const ravac__ranking *rank,
@@ -4359,7 +4358,7 @@ static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side
     }
     memcpy(start, f->target, n * sizeof *start);
     fit = ravac__flip_targets(f, &exhaustive);
-    if (normal_s && normal_t && RAVAC__FLIP_SIDES_WEIGHT > 0.0) {
+    if (RAVAC__FLIP_SIDES_WEIGHT > 0.0) {
         double gate = 1.0 - ravac__flip_distortion(f) / RAVAC__FLIP_SIDES_GATE;
         if (gate > 0.0) {
             if (!*normal_s) *normal_s = ravac__outward_normals(&S->shape->mesh, pool);
