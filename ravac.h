@@ -4439,6 +4439,17 @@ static double ravac__pair_scale(const ravac__side *S, const ravac__side *T,
 #ifndef RAVAC__EXTEND_TOLERANCE
 #define RAVAC__EXTEND_TOLERANCE 0.08 /* relative geodesic disagreement of a counterpart */
 #endif
+/* A bent tail: on TOSCA low-res horse0 -> horse5 the tails' disagreement is 0.087 and no
+   other pairing of either comes near it (the next: 0.29), but the tolerance kept the tail
+   out of the landmarks, and its vertices took images from the far hooves and ears (errors
+   of 0.12-0.14 of the diameter; vertex map D_grd 0.018). Mirror twins are rivals of each
+   other, with near-equal disagreements, so they still need RAVAC__EXTEND_TOLERANCE. */
+#ifndef RAVAC__EXTEND_UNIQUE_TOLERANCE
+#define RAVAC__EXTEND_UNIQUE_TOLERANCE 0.16
+#endif
+#ifndef RAVAC__EXTEND_RATIO
+#define RAVAC__EXTEND_RATIO 0.5
+#endif
 
 /* Where the geodesics of extremity e of side A (the source when source_side) to the matches
    m (all but the one at index skip) point on side B: the vertex w of B with the least
@@ -5268,35 +5279,47 @@ static ravac_status ravac__full_map(const ravac__dense *D, const ravac__sample_s
 /* Beyond the paper: the dense map needs landmarks spread over the common part, and the
    combining may keep pairs from one region only (the fingertips of two hands, say). Each
    unmatched source extremity i and unmatched target extremity j whose geodesics to the
-   matched pairs agree, mean |g_S(i, s) - kappa g_T(j, t)| below RAVAC__EXTEND_TOLERANCE
-   times mean g_S(i, s), join the landmarks, the best first. Returns the new count. */
+   matched pairs agree, e(i, j) = mean |g_S(i, s) - kappa g_T(j, t)| / mean g_S(i, s) below
+   RAVAC__EXTEND_TOLERANCE, join the landmarks, the best first. A pair without a rival joins
+   up to RAVAC__EXTEND_UNIQUE_TOLERANCE: its e is below RAVAC__EXTEND_RATIO times that of
+   every other pairing of i or of j still open. Returns the new count. */
 static uint32_t ravac__extend_matches(const ravac__side *S, const ravac__side *T, double kappa,
                                       ravac__match_pair *m, uint32_t count)
 {
     unsigned char used_s[RAVAC__MAX_MATCH], used_t[RAVAC__MAX_MATCH];
+    double e[RAVAC__MAX_MATCH][RAVAC__MAX_MATCH];
     uint32_t i, j, l, base = count;
+    if (count < 3) return count;
     memset(used_s, 0, sizeof used_s);
     memset(used_t, 0, sizeof used_t);
     for (l = 0; l < count; ++l) used_s[m[l].source] = used_t[m[l].target] = 1;
-    while (count >= 3 && count < S->n && count < T->n) {
-        double best = RAVAC__EXTEND_TOLERANCE;
-        uint32_t bi = RAVAC_NO_MATCH, bj = RAVAC_NO_MATCH;
-        for (i = 0; i < S->n; ++i) {
-            if (used_s[i]) continue;
-            for (j = 0; j < T->n; ++j) {
-                double err = 0.0, size = 0.0;
-                if (used_t[j] || S->is_max[i] != T->is_max[j]) continue;
-                for (l = 0; l < base; ++l) { /* against the combined pairs only */
-                    double a = ravac__g(S, i, m[l].source), b = ravac__g(T, j, m[l].target);
-                    if (a == INFINITY || b == INFINITY) break;
-                    err += fabs(a - kappa * b);
-                    size += a;
-                }
-                if (l < base || !(size > 0.0)) continue;
-                if (err / size < best) best = err / size, bi = i, bj = j;
+    for (i = 0; i < S->n; ++i)
+        for (j = 0; j < T->n; ++j) {
+            double err = 0.0, size = 0.0;
+            e[i][j] = INFINITY;
+            if (used_s[i] || used_t[j] || S->is_max[i] != T->is_max[j]) continue;
+            for (l = 0; l < base; ++l) { /* against the combined pairs only */
+                double a = ravac__g(S, i, m[l].source), b = ravac__g(T, j, m[l].target);
+                if (a == INFINITY || b == INFINITY) break;
+                err += fabs(a - kappa * b);
+                size += a;
             }
+            if (l == base && size > 0.0) e[i][j] = err / size;
         }
-        if (bi == RAVAC_NO_MATCH) break;
+    while (count < S->n && count < T->n) {
+        double best = INFINITY, other = INFINITY;
+        uint32_t bi = RAVAC_NO_MATCH, bj = RAVAC_NO_MATCH;
+        for (i = 0; i < S->n; ++i)
+            for (j = 0; j < T->n; ++j)
+                if (!used_s[i] && !used_t[j] && e[i][j] < best) best = e[i][j], bi = i, bj = j;
+        if (bi == RAVAC_NO_MATCH || best == INFINITY) break;
+        for (l = 0; l < T->n; ++l)
+            if (l != bj && !used_t[l] && e[bi][l] < other) other = e[bi][l];
+        for (l = 0; l < S->n; ++l)
+            if (l != bi && !used_s[l] && e[l][bj] < other) other = e[l][bj];
+        if (!(best < RAVAC__EXTEND_TOLERANCE ||
+              (best < RAVAC__EXTEND_UNIQUE_TOLERANCE && best < RAVAC__EXTEND_RATIO * other)))
+            break;
         m[count].source = bi;
         m[count].target = bj;
         m[count].confidence = 0.0;
