@@ -4318,8 +4318,8 @@ static double ravac__flip_targets(ravac__flip_search *f, int *exhaustive)
    shapes the search runs again with the sides term, weighted by the distortion of the first
    search's choice (RAVAC__FLIP_SIDES_WEIGHT), from that choice and from the combining
    choice; the better end is kept. Its outward normals are *normal_s and *normal_t,
-   computed here when still NULL and left there. With handedness (RAVAC_HANDEDNESS) its votes tell the twins
-   apart: no estimates, no chirality, no moves of the sources. */
+   computed here when still NULL and left there. With handedness (RAVAC_HANDEDNESS) its
+   votes tell the twins apart: no estimates, no chirality, no moves of the sources. */
 static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side *T,
                                          const double *gamma, const ravac__ranking *rank,
                                          double tolerance, int handedness,
@@ -5312,7 +5312,7 @@ static uint32_t ravac__extend_matches(const ravac__side *S, const ravac__side *T
         for (i = 0; i < S->n; ++i)
             for (j = 0; j < T->n; ++j)
                 if (!used_s[i] && !used_t[j] && e[i][j] < best) best = e[i][j], bi = i, bj = j;
-        if (bi == RAVAC_NO_MATCH || best == INFINITY) break;
+        if (bi == RAVAC_NO_MATCH) break;
         for (l = 0; l < T->n; ++l)
             if (l != bj && !used_t[l] && e[bi][l] < other) other = e[bi][l];
         for (l = 0; l < S->n; ++l)
