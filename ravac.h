@@ -3047,7 +3047,28 @@ static void ravac__qualify(const ravac__side *S, const ravac__side *T, ravac__ra
 #define RAVAC__MAX_DENSE 384u  /* dense samples per region at most */
 
 /* Per-task buffers for one shape: a Dijkstra workspace and the arrays of sampling. */
+/* One reached vertex of a run from a source (a landmark's field, a sample's disk). */
+typedef struct ravac__reach {
+    uint32_t vertex;
+    float dist;
+} ravac__reach;
+
+/* Cached covers (the dense stage: a sample is covered again in every region it lies in).
+   Vertex v's disk is item[at[v] .. at[v] + length[v]): the vertices within radius[v] of v
+   alone, with their distances. */
+typedef struct ravac__disks {
+    size_t *at;             /* per vertex, or RAVAC__NO_DISK */
+    uint32_t *length;
+    float *radius, *dist;   /* dist: INFINITY between runs */
+    ravac__reach *item;
+    size_t count, capacity;
+    ravac__pool *pool;
+} ravac__disks;
+#define RAVAC__NO_DISK ((size_t)-1)
+#define RAVAC__DISK_SLACK 1.25f /* a disk reaches this much farther, for larger radii later */
+
 typedef struct ravac__sampling_work {
+    ravac__disks *disks;    /* NULL: no cache */
     ravac__dijkstra dijkstra;
     float *nearest;         /* distance to the nearest sample within the radius, else INFINITY */
     uint32_t *dirty, dirty_count; /* vertices whose nearest is finite */
@@ -3063,12 +3084,38 @@ static ravac_status ravac__sampling_work_init(ravac__sampling_work *w, uint32_t 
     w->dirty = RAVAC__ALLOC(pool, uint32_t, (size_t)n * 2); /* one run adds at most n */
     w->mask = RAVAC__ALLOC(pool, unsigned char, n);
     w->region = RAVAC__ALLOC(pool, uint32_t, n);
+    w->disks = NULL;
     if (status != RAVAC_OK || !w->nearest || !w->dirty || !w->mask || !w->region)
         return RAVAC_ERROR_OUT_OF_MEMORY;
     w->region_count = 0;
     ravac__fill(w->nearest, n, INFINITY);
     w->dirty_count = 0;
     return RAVAC_OK;
+}
+
+static ravac_status ravac__disks_init(ravac__disks *k, uint32_t n, ravac__pool *pool)
+{
+    uint32_t v;
+    k->pool = pool;
+    k->count = k->capacity = 0;
+    k->item = NULL;
+    k->at = RAVAC__ALLOC(pool, size_t, n);
+    k->length = RAVAC__ALLOC(pool, uint32_t, n);
+    k->radius = RAVAC__ALLOC(pool, float, n);
+    k->dist = RAVAC__ALLOC(pool, float, n);
+    if (!k->at || !k->length || !k->radius || !k->dist) return RAVAC_ERROR_OUT_OF_MEMORY;
+    for (v = 0; v < n; ++v) k->at[v] = RAVAC__NO_DISK;
+    ravac__fill(k->dist, n, INFINITY);
+    return RAVAC_OK;
+}
+
+static void ravac__disks_free(ravac__disks *k)
+{
+    ravac__free(k->pool, k->item);
+    ravac__free(k->pool, k->dist);
+    ravac__free(k->pool, k->radius);
+    ravac__free(k->pool, k->length);
+    ravac__free(k->pool, k->at);
 }
 
 /* The region of interest of a triplet (members m[0..3)) as a per-vertex byte mask in
@@ -3116,15 +3163,56 @@ static double ravac__region(const ravac__side *side, const uint32_t *m,
 /* Adds sample v: an incremental multi-source Dijkstra that only enters vertices closer to
    v than to every earlier sample, and within radius. A vertex is covered when its nearest
    sample is within radius: the same cover as a ball around every sample, for a fraction
-   of the work (each vertex is settled again only when a nearer sample arrives). */
+   of the work (each vertex is settled again only when a nearer sample arrives). With a
+   cache (w->disks), v's disk (the vertices within RAVAC__DISK_SLACK radius of v alone) is
+   computed once and read at every later cover, without a heap: the same cover up to
+   rounding (where two samples are equally near a vertex at the edge of the radius, the
+   last bit of a path sum can decide it differently). The dense stage covers each sample again in every region it lies in; measured
+   (medians of 7 and 3 runs), its time went 0.23 -> 0.10 s on SCAPE mesh000 -> mesh001 and
+   1.34 -> 0.57 s on tosca-hires horse0 -> horse5. Of 37 pairs of 13 suites (set D of the
+   notes) 36 gave the same bits; tosca-lowres gorilla1 -> gorilla5 got 5 more dense
+   samples (dense D_grd 0.039 -> 0.032, full map 0.0238 -> 0.0240, coverage 0.80 -> 0.89). */
 static void ravac__cover(const ravac_shape *shape, ravac__sampling_work *w, uint32_t v, float radius)
 {
     uint32_t i;
     ravac__dijkstra *d = &w->dijkstra;
-    ravac__dijkstra_run(&shape->mesh.graph, d, w->nearest, &v, 1, radius, 1,
-                        RAVAC_NO_MATCH);
-    for (i = 0; i < d->touched_count; ++i) w->dirty[w->dirty_count++] = d->touched[i];
-    ravac__dijkstra_clear(d, NULL);
+    ravac__disks *k = w->disks;
+    if (k && (k->at[v] == RAVAC__NO_DISK || k->radius[v] < radius)) { /* v's disk, once */
+        float reach = radius * RAVAC__DISK_SLACK;
+        ravac__dijkstra_run(&shape->mesh.graph, d, k->dist, &v, 1, reach, 1, RAVAC_NO_MATCH);
+        if (k->count + d->touched_count > k->capacity) {
+            size_t grown = 2 * k->capacity + d->touched_count + shape->mesh.vertex_count / 8;
+            ravac__reach *bigger = RAVAC__ALLOC(k->pool, ravac__reach, grown);
+            if (bigger) {
+                if (k->count) memcpy(bigger, k->item, k->count * sizeof *bigger);
+                ravac__free(k->pool, k->item);
+                k->item = bigger, k->capacity = grown;
+            }
+        }
+        if (k->count + d->touched_count <= k->capacity) {
+            k->at[v] = k->count;
+            k->length[v] = d->touched_count;
+            k->radius[v] = reach;
+            for (i = 0; i < d->touched_count; ++i) {
+                k->item[k->count].vertex = d->touched[i];
+                k->item[k->count++].dist = k->dist[d->touched[i]];
+            }
+        } /* else: out of memory, the plain run below (the same cover) */
+        ravac__dijkstra_clear(d, k->dist);
+    }
+    if (k && k->at[v] != RAVAC__NO_DISK && k->radius[v] >= radius) {
+        const ravac__reach *r = k->item + k->at[v];
+        for (i = 0; i < k->length[v]; ++i)
+            if (r[i].dist <= radius && r[i].dist < w->nearest[r[i].vertex]) {
+                w->nearest[r[i].vertex] = r[i].dist;
+                w->dirty[w->dirty_count++] = r[i].vertex;
+            }
+    } else {
+        ravac__dijkstra_run(&shape->mesh.graph, d, w->nearest, &v, 1, radius, 1,
+                            RAVAC_NO_MATCH);
+        for (i = 0; i < d->touched_count; ++i) w->dirty[w->dirty_count++] = d->touched[i];
+        ravac__dijkstra_clear(d, NULL);
+    }
     if (w->dirty_count > shape->mesh.vertex_count) {
         /* compact: keep each vertex once (a vertex is listed once per improvement) */
         uint32_t keep = 0;
@@ -4762,9 +4850,14 @@ static ravac_status ravac__dense_regions(ravac__dense *D, ravac__sample_set *ss,
     double radius_sum = 0.0;
     unsigned char give_way_s[RAVAC__MAX_MATCH], give_way_t[RAVAC__MAX_MATCH];
     ravac__sampling_work ws, wt;
+    ravac__disks disks[2];  /* a sample's cover is the same in every region it lies in */
     ravac_status status = ravac__sampling_work_init(&ws, ms->vertex_count, pool);
     if (status == RAVAC_OK) status = ravac__sampling_work_init(&wt, mt->vertex_count, pool);
+    if (status == RAVAC_OK) status = ravac__disks_init(&disks[0], ms->vertex_count, pool);
+    if (status == RAVAC_OK) status = ravac__disks_init(&disks[1], mt->vertex_count, pool);
     if (status != RAVAC_OK) return status;
+    ws.disks = &disks[0];
+    wt.disks = &disks[1];
     D->triplet_count = (size_t)n * (n - 1) * (n - 2) / 6;
     D->triplets = RAVAC__ALLOC(pool, ravac__dense_triplet, D->triplet_count + 1);
     if (!D->triplets) return RAVAC_ERROR_OUT_OF_MEMORY;
@@ -4818,6 +4911,8 @@ static ravac_status ravac__dense_regions(ravac__dense *D, ravac__sample_set *ss,
                     return RAVAC_ERROR_CANCELLED;
             }
     *radius = t ? radius_sum / (double)t : 0.0;
+    ravac__disks_free(&disks[1]);
+    ravac__disks_free(&disks[0]);
     return RAVAC_OK;
 }
 
@@ -4888,12 +4983,6 @@ static ravac_status ravac__dense_blend(const ravac__dense *D, const ravac__sampl
     ravac__free(pool, offsets);
     return RAVAC_OK;
 }
-
-/* One reached vertex of a landmark's run. */
-typedef struct ravac__reach {
-    uint32_t vertex;
-    float dist;
-} ravac__reach;
 
 /* Bounded fields from landmarks, stored by vertex: the landmarks within radius of vertex
    v are id[offsets[v] .. offsets[v + 1]) (ascending), at distances dist[...]. The runs
