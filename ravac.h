@@ -4686,8 +4686,14 @@ struct ravac_correspondence {
 #ifndef RAVAC__FIT_TOLERANCE
 #define RAVAC__FIT_TOLERANCE 0.2 /* a vertex whose fit residual is larger gets no match */
 #endif
+/* Passes of the full map at most: the first, then passes that move the dense landmarks to
+   the images of their samples until none moves (a fixed point). Measured (full map D_grd,
+   ravac-bench --threads 1; 2 passes, the former rule -> 8): tosca-lowres horse0 -> horse5
+   0.0104 -> 0.0091, scape (first 8) 0.0216 -> 0.0207, tosca-hires-horse 0.0060 -> 0.0057,
+   37 pairs of 13 suites 0.0340 -> 0.0337 (coverage 0.935 -> 0.942), the 17 full -> crop
+   pairs 0.0330 -> 0.0320; 4 passes: horse0 -> horse5 0.0093. */
 #ifndef RAVAC__FIT_ROUNDS
-#define RAVAC__FIT_ROUNDS 2u      /* passes of the full map, each with the previous images */
+#define RAVAC__FIT_ROUNDS 8u
 #endif
 #define RAVAC__DESCENT_STEPS 256u /* moves of one descent, at most */
 typedef struct ravac__dense_triplet {
@@ -5262,27 +5268,31 @@ static uint32_t ravac__fit_descend(const ravac__fit *F, uint32_t v, uint32_t w)
 }
 
 /* The full map over the covered source vertices (welded), breadth first from the dense
-   samples; image[v] = target welded vertex or RAVAC_NO_MATCH. RAVAC__FIT_ROUNDS passes,
-   each with the dense landmarks moved to the previous pass's images of the samples (a
-   landmark that did not move keeps its field: only the moved ones are rerun). Then
-   a vertex keeps no match when its distances disagree (residual above
-   RAVAC__FIT_TOLERANCE), or when it lands on the target's boundary (a hole or a cut: the
-   descent slides a part with no counterpart to the nearest edge of what is there) while
-   it is not on the source's own boundary; and what these cut off from every landmark
-   extremity keeps no match either. */
+   samples; image[v] = target welded vertex or RAVAC_NO_MATCH. Then passes, each with the
+   dense landmarks moved to the previous pass's images of the samples, until none moves or
+   RAVAC__FIT_ROUNDS passes have run. A pass reruns only the fields of the landmarks that
+   moved, and descends again only from the vertices whose fields contain one of them: the
+   energy of the others is the one their image already minimises. Then a vertex keeps no
+   match when its distances disagree (residual above RAVAC__FIT_TOLERANCE), or when it lands
+   on the target's boundary (a hole or a cut: the descent slides a part with no counterpart
+   to the nearest edge of what is there) while it is not on the source's own boundary; and
+   what these cut off from every landmark extremity keeps no match either. */
 static ravac_status ravac__full_map(const ravac__dense *D, const ravac__sample_set *ss,
                                     const ravac__local_fields *ls, const uint32_t *blend,
                                     const unsigned char *covered, double radius, uint32_t *image,
                                     const ravac_hooks *hooks, ravac__pool *pool)
 {
     const ravac__mesh *ms = &D->S->shape->mesh, *mt = &D->T->shape->mesh;
-    uint32_t n = ms->vertex_count, i, head = 0, tail = 0, next_report, round;
+    uint32_t n = ms->vertex_count, i, head = 0, tail = 0, next_report, round, moved = 1;
     uint32_t *queue = RAVAC__ALLOC(pool, uint32_t, n), *from = RAVAC__ALLOC(pool, uint32_t, n);
     uint32_t *targets = RAVAC__ALLOC(pool, uint32_t, ss->count + 1);
+    unsigned char *move = RAVAC__ALLOC(pool, unsigned char, 2 * (size_t)ss->count + 1), *ever;
     ravac__local_fields lt, previous;
     ravac__fit F;
     ravac_status status;
-    if (!queue || !from || !targets) return RAVAC_ERROR_OUT_OF_MEMORY;
+    if (!queue || !from || !targets || !move) return RAVAC_ERROR_OUT_OF_MEMORY;
+    ever = move + ss->count;  /* landmarks moved since the first pass */
+    memset(ever, 0, ss->count);
     memset(&previous, 0, sizeof previous);
     for (i = 0; i < ss->count; ++i) targets[i] = blend[i];
     F.D = D;
@@ -5291,15 +5301,19 @@ static ravac_status ravac__full_map(const ravac__dense *D, const ravac__sample_s
     F.target_radius = RAVAC__LOCAL_RADIUS * radius / D->kappa;
     F.local = 1;
     F.r0 = radius;
-    for (round = 0; round < RAVAC__FIT_ROUNDS; ++round) {
+    for (round = 0;; ++round) {
+        int last = round + 1 == RAVAC__FIT_ROUNDS;
         status = ravac__local_fields_build(D->T->shape, targets, ss->count, (float)F.target_radius,
-                                           round ? &previous : NULL, round + 1 < RAVAC__FIT_ROUNDS,
-                                           &lt, pool);
+                                           round ? &previous : NULL, !last, &lt, pool);
         if (status != RAVAC_OK) return status;
         if (round > 0) {
             ravac__local_fields_free(pool, &previous);
-            for (i = 0; i < n; ++i)
-                if (image[i] != RAVAC_NO_MATCH) image[i] = ravac__fit_descend(&F, i, image[i]);
+            for (i = 0; i < ss->count; ++i) { /* the samples only: they are the landmarks */
+                uint32_t v = ss->list[i], k = ls->offsets[v], end = ls->offsets[v + 1];
+                if (image[v] == RAVAC_NO_MATCH) continue;
+                while (k < end && !move[ls->id[k]]) ++k;
+                if (k < end) image[v] = ravac__fit_descend(&F, v, image[v]);
+            }
         } else {
             for (i = 0; i < n; ++i) image[i] = RAVAC_NO_MATCH, from[i] = RAVAC_NO_MATCH;
             for (i = 0; i < ss->count; ++i) {
@@ -5325,43 +5339,55 @@ static ravac_status ravac__full_map(const ravac__dense *D, const ravac__sample_s
                 }
             }
         }
-        F.local = 1;
-        if (round + 1 == RAVAC__FIT_ROUNDS) /* no counterpart: see ravac__full_map */
-            for (i = 0; i < n; ++i)
-                if (image[i] != RAVAC_NO_MATCH &&
-                    ((mt->boundary[image[i]] && !ms->boundary[i]) ||
-                     ravac__fit_residual(&F, i, image[i]) > RAVAC__FIT_TOLERANCE))
-                    image[i] = RAVAC_NO_MATCH;
-        if (round + 1 == RAVAC__FIT_ROUNDS) { /* keep what is connected to a landmark */
-            for (i = 0; i < n; ++i) from[i] = RAVAC_NO_MATCH; /* from: reached marks now */
-            head = tail = 0;
-            for (i = 0; i < D->pair_count; ++i) {
-                uint32_t v = D->S->vertex[D->pairs[i].source];
-                if (image[v] == RAVAC_NO_MATCH || from[v] == 0) continue;
-                from[v] = 0;
-                queue[tail++] = v;
-            }
-            while (head < tail) {
-                uint32_t v = queue[head++], j;
-                for (j = ms->graph.offsets[v]; j < ms->graph.edge_end[v]; ++j) {
-                    uint32_t u = ms->graph.targets[j];
-                    if (image[u] == RAVAC_NO_MATCH || from[u] == 0) continue;
-                    from[u] = 0;
-                    queue[tail++] = u;
-                }
-            }
-            for (i = 0; i < n; ++i)
-                if (from[i] != 0) image[i] = RAVAC_NO_MATCH;
+        /* the next pass's dense landmarks: the images of the samples under this map */
+        for (i = 0, moved = 0; i < ss->count; ++i) {
+            uint32_t w = image[ss->list[i]];
+            move[i] = w != RAVAC_NO_MATCH && w != targets[i];
+            moved += move[i];
         }
-        ravac__local_fields_keep_runs(pool, &lt); /* the next round reruns only the moved */
+        if (last || !moved) break;
+        ravac__local_fields_keep_runs(pool, &lt); /* the next pass reruns only the moved */
         previous = lt;
-        /* the next round's dense landmarks: the images of the samples under this map */
         for (i = 0; i < ss->count; ++i)
-            if (image[ss->list[i]] != RAVAC_NO_MATCH) targets[i] = image[ss->list[i]];
+            if (move[i]) targets[i] = image[ss->list[i]], ever[i] = 1;
         if (ravac__progress(hooks, 0.5f + 0.5f * (float)(round + 1) / RAVAC__FIT_ROUNDS, "vertex map"))
             return RAVAC_ERROR_CANCELLED;
     }
-    ravac__local_fields_free(pool, &previous);
+    for (i = 0; i < n; ++i) { /* the other vertices, with the final landmarks */
+        uint32_t k = ls->offsets[i], end = ls->offsets[i + 1];
+        if (image[i] == RAVAC_NO_MATCH || ss->index[i] != RAVAC_NO_MATCH) continue;
+        while (k < end && !ever[ls->id[k]]) ++k;
+        if (k < end) image[i] = ravac__fit_descend(&F, i, image[i]);
+    }
+    for (i = 0; i < n; ++i) /* no counterpart: see above */
+        if (image[i] != RAVAC_NO_MATCH &&
+            ((mt->boundary[image[i]] && !ms->boundary[i]) ||
+             ravac__fit_residual(&F, i, image[i]) > RAVAC__FIT_TOLERANCE))
+            image[i] = RAVAC_NO_MATCH;
+    for (i = 0; i < n; ++i) from[i] = RAVAC_NO_MATCH; /* keep what is connected to a landmark */
+    head = tail = 0;
+    for (i = 0; i < D->pair_count; ++i) {
+        uint32_t v = D->S->vertex[D->pairs[i].source];
+        if (image[v] == RAVAC_NO_MATCH || from[v] == 0) continue;
+        from[v] = 0;
+        queue[tail++] = v;
+    }
+    while (head < tail) {
+        uint32_t v = queue[head++], j;
+        for (j = ms->graph.offsets[v]; j < ms->graph.edge_end[v]; ++j) {
+            uint32_t u = ms->graph.targets[j];
+            if (image[u] == RAVAC_NO_MATCH || from[u] == 0) continue;
+            from[u] = 0;
+            queue[tail++] = u;
+        }
+    }
+    for (i = 0; i < n; ++i)
+        if (from[i] != 0) image[i] = RAVAC_NO_MATCH;
+    ravac__local_fields_free(pool, &lt);
+    ravac__free(pool, move);
+    ravac__free(pool, targets);
+    ravac__free(pool, from);
+    ravac__free(pool, queue);
     return RAVAC_OK;
 }
 

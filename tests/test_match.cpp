@@ -929,17 +929,19 @@ TEST_CASE("dense: the dense matching keeps a torso's front on its front on a rea
    was covered). Then the tail was covered but took its images from the far hooves and
    ears (D_grd 0.018, errors up to 0.14 of the diameter on the tail): the two tails
    disagree by 0.087 against the matched pairs, above the landmark tolerance, with no rival
-   near (0.29). A pair without a rival now joins the landmarks (ravac__extend_matches).
-   Measured: coverage 1.000, D_grd 0.0103. The truth is the corpus's per-vertex map
+   near (0.29). A pair without a rival now joins the landmarks (ravac__extend_matches):
+   D_grd 0.0103. Then the vertex map's passes went on until its landmarks stopped moving
+   (RAVAC__FIT_ROUNDS; two passes had left the torso about three edges toward the tail).
+   Measured: coverage 1.000, D_grd 0.0090. The truth is the corpus's per-vertex map
    (approximate on tosca-lowres, see the data README). */
-TEST_CASE("dense: the vertex map of a horse follows a tail that has no extremity pair")
+TEST_CASE("dense: the vertex map of a horse follows its tail, and its landmarks settle")
 {
     CorpusMapFigures f;
     if (!corpus_map_figures("meshes/tosca-lowres/horse0.obj", "meshes/tosca-lowres/horse5.obj",
                             "truth/tosca-lowres/horse0--horse5.map", f))
         return;
     CHECK(f.coverage > 0.95);
-    CHECK(f.error < 0.014);
+    CHECK(f.error < 0.0099);
 }
 
 /* A full body to its crop: false matches below 0.2, coverage above 0.8, D_grd below
