@@ -497,3 +497,54 @@ TEST_CASE("the sides agreement tells a map from its mirror image")
     CHECK(mixed < 0.9);
     CHECK(mixed > -0.9);
 }
+
+/* The dense stage's cover cache (ravac__disks): regions sampled with every sample's disk
+   computed once give the samples that the incremental runs give, also when a later region
+   asks for a larger radius than a disk holds (it is then computed again), and they leave
+   the work clean (no covered vertex) for the next region. */
+TEST_CASE("cached covers give the dense samples that fresh covers give")
+{
+    ravac_shape *shape = wavy_grid(40);
+    const uint32_t n = shape->mesh.vertex_count;
+    ravac_allocator none;
+    std::memset(&none, 0, sizeof none);
+    ravac__pool pool;
+    ravac__pool_init(&pool, &none);
+    ravac__sampling_work plain, cached;
+    ravac__disks disks;
+    REQUIRE(ravac__sampling_work_init(&plain, n, &pool) == RAVAC_OK);
+    REQUIRE(ravac__sampling_work_init(&cached, n, &pool) == RAVAC_OK);
+    REQUIRE(ravac__disks_init(&disks, n, &pool) == RAVAC_OK);
+    cached.disks = &disks;
+    std::vector<uint32_t> a(RAVAC__MAX_DENSE), b(RAVAC__MAX_DENSE), first;
+    const float radii[] = {2.0f, 2.0f, 1.5f, 3.5f, 2.0f};
+    size_t recomputed = 0, total = 0;
+    for (int r = 0; r < 5; ++r) {
+        /* a band of the grid, shifted per region, so that regions overlap */
+        for (ravac__sampling_work *w : {&plain, &cached}) {
+            w->region_count = 0;
+            for (uint32_t v = 0; v < n; ++v) {
+                w->mask[v] = (v % 40 + 5 * r) % 40 < 24;
+                if (w->mask[v]) w->region[w->region_count++] = v;
+            }
+        }
+        size_t before = disks.count;
+        uint32_t ca = ravac__dense_samples(shape, &plain, first.data(), (uint32_t)first.size(), radii[r], a.data());
+        uint32_t cb = ravac__dense_samples(shape, &cached, first.data(), (uint32_t)first.size(), radii[r], b.data());
+        REQUIRE(ca == cb);
+        CHECK(ca > 20);
+        CHECK(std::memcmp(a.data(), b.data(), ca * sizeof a[0]) == 0);
+        if (r == 3) recomputed = disks.count - before; /* a larger radius than the disks hold */
+        total += ca;
+        /* the next region starts from these samples, as ravac__resample_region does */
+        first.assign(b.begin(), b.begin() + (cb < 40 ? cb : 40));
+        uint32_t still = 0;
+        for (uint32_t v = 0; v < n; ++v) still += cached.nearest[v] != INFINITY;
+        CHECK(still == 0);
+    }
+    CHECK(recomputed > 0);
+    CHECK(total > 100);
+    ravac__disks_free(&disks);
+    ravac__pool_release(&pool);
+    ravac_shape_destroy(shape);
+}
