@@ -5268,11 +5268,13 @@ static uint32_t ravac__fit_descend(const ravac__fit *F, uint32_t v, uint32_t w)
 }
 
 /* The full map over the covered source vertices (welded), breadth first from the dense
-   samples; image[v] = target welded vertex or RAVAC_NO_MATCH. Then passes, each with the
-   dense landmarks moved to the previous pass's images of the samples, until none moves or
-   RAVAC__FIT_ROUNDS passes have run. A pass reruns only the fields of the landmarks that
-   moved, and descends again only from the vertices whose fields contain one of them: the
-   energy of the others is the one their image already minimises. Then a vertex keeps no
+   samples; image[v] = target welded vertex or RAVAC_NO_MATCH. Then passes over the samples
+   alone (their images are the next pass's landmarks, and nothing else feeds back), each
+   with the dense landmarks moved to the previous pass's images of the samples, until none
+   moves or RAVAC__FIT_ROUNDS passes have run. A pass reruns only the fields of the
+   landmarks that moved, and descends again only from the samples whose fields contain one
+   of them: the energy of the others is the one their image already minimises. Then the
+   other vertices descend once more where a landmark of theirs moved. Then a vertex keeps no
    match when its distances disagree (residual above RAVAC__FIT_TOLERANCE), or when it lands
    on the target's boundary (a hole or a cut: the descent slides a part with no counterpart
    to the nearest edge of what is there) while it is not on the source's own boundary; and
