@@ -3063,6 +3063,7 @@ typedef struct ravac__disks {
     ravac__reach *item;
     size_t count, capacity;
     ravac__pool *pool;
+    int failed;             /* an allocation failed (the cover then ran without the cache) */
 } ravac__disks;
 #define RAVAC__NO_DISK ((size_t)-1)
 #define RAVAC__DISK_SLACK 1.25f /* a disk reaches this much farther, for larger radii later */
@@ -3097,6 +3098,7 @@ static ravac_status ravac__disks_init(ravac__disks *k, uint32_t n, ravac__pool *
 {
     uint32_t v;
     k->pool = pool;
+    k->failed = 0;
     k->count = k->capacity = 0;
     k->item = NULL;
     k->at = RAVAC__ALLOC(pool, size_t, n);
@@ -3187,6 +3189,8 @@ static void ravac__cover(const ravac_shape *shape, ravac__sampling_work *w, uint
                 if (k->count) memcpy(bigger, k->item, k->count * sizeof *bigger);
                 ravac__free(k->pool, k->item);
                 k->item = bigger, k->capacity = grown;
+            } else {
+                k->failed = 1;
             }
         }
         if (k->count + d->touched_count <= k->capacity) {
@@ -3197,7 +3201,7 @@ static void ravac__cover(const ravac_shape *shape, ravac__sampling_work *w, uint
                 k->item[k->count].vertex = d->touched[i];
                 k->item[k->count++].dist = k->dist[d->touched[i]];
             }
-        } /* else: out of memory, the plain run below (the same cover) */
+        } /* else: out of memory, the plain run below (the caller reports it) */
         ravac__dijkstra_clear(d, k->dist);
     }
     if (k && k->at[v] != RAVAC__NO_DISK && k->radius[v] >= radius) {
@@ -4913,6 +4917,7 @@ static ravac_status ravac__dense_regions(ravac__dense *D, ravac__sample_set *ss,
                 radius_sum += r;
                 R->ns = ravac__resample_region(D->S->shape, &ws, ss, fs, (float)r, R->source);
                 R->nt = ravac__resample_region(D->T->shape, &wt, ts, ft, (float)(r / R->kappa), R->target);
+                if (disks[0].failed || disks[1].failed) return RAVAC_ERROR_OUT_OF_MEMORY;
                 if (ravac__progress(hooks, 0.5f * (float)(t + 1) / (float)D->triplet_count, "dense"))
                     return RAVAC_ERROR_CANCELLED;
             }
