@@ -3046,7 +3046,6 @@ static void ravac__qualify(const ravac__side *S, const ravac__side *T, ravac__ra
 
 #define RAVAC__MAX_DENSE 384u  /* dense samples per region at most */
 
-/* Per-task buffers for one shape: a Dijkstra workspace and the arrays of sampling. */
 /* One reached vertex of a run from a source (a landmark's field, a sample's disk). */
 typedef struct ravac__reach {
     uint32_t vertex;
@@ -3068,6 +3067,7 @@ typedef struct ravac__disks {
 #define RAVAC__NO_DISK ((size_t)-1)
 #define RAVAC__DISK_SLACK 1.25f /* a disk reaches this much farther, for larger radii later */
 
+/* Per-task buffers for one shape: a Dijkstra workspace and the arrays of sampling. */
 typedef struct ravac__sampling_work {
     ravac__disks *disks;    /* NULL: no cache */
     ravac__dijkstra dijkstra;
@@ -3169,11 +3169,12 @@ static double ravac__region(const ravac__side *side, const uint32_t *m,
    cache (w->disks), v's disk (the vertices within RAVAC__DISK_SLACK radius of v alone) is
    computed once and read at every later cover, without a heap: the same cover up to
    rounding (where two samples are equally near a vertex at the edge of the radius, the
-   last bit of a path sum can decide it differently). The dense stage covers each sample again in every region it lies in; measured
-   (medians of 7 and 3 runs), its time went 0.23 -> 0.10 s on SCAPE mesh000 -> mesh001 and
-   1.34 -> 0.57 s on tosca-hires horse0 -> horse5. Of 37 pairs of 13 suites (set D of the
-   notes) 36 gave the same bits; tosca-lowres gorilla1 -> gorilla5 got 5 more dense
-   samples (dense D_grd 0.039 -> 0.032, full map 0.0238 -> 0.0240, coverage 0.80 -> 0.89). */
+   last bit of a path sum can decide it differently). The dense stage covers each sample
+   again in every region it lies in; measured (medians of 7 and 3 runs), its time went 0.23
+   -> 0.10 s on SCAPE mesh000 -> mesh001 and 1.34 -> 0.57 s on tosca-hires horse0 ->
+   horse5. Of 37 pairs of 13 suites (set D of the notes) 36 gave the same bits;
+   tosca-lowres gorilla1 -> gorilla5 got 5 more dense samples (dense D_grd 0.039 -> 0.032,
+   full map 0.0238 -> 0.0240, coverage 0.80 -> 0.89). */
 static void ravac__cover(const ravac_shape *shape, ravac__sampling_work *w, uint32_t v, float radius)
 {
     uint32_t i;
@@ -5272,6 +5273,15 @@ static uint32_t ravac__fit_descend(const ravac__fit *F, uint32_t v, uint32_t w)
     return w;
 }
 
+/* Whether the local fields that reach source vertex v include a landmark with flag set. */
+static int ravac__reached_by(const ravac__local_fields *ls, uint32_t v, const unsigned char *flag)
+{
+    uint32_t k;
+    for (k = ls->offsets[v]; k < ls->offsets[v + 1]; ++k)
+        if (flag[ls->id[k]]) return 1;
+    return 0;
+}
+
 /* The full map over the covered source vertices (welded), breadth first from the dense
    samples; image[v] = target welded vertex or RAVAC_NO_MATCH. Then passes over the samples
    alone (their images are the next pass's landmarks, and nothing else feeds back), each
@@ -5290,7 +5300,7 @@ static ravac_status ravac__full_map(const ravac__dense *D, const ravac__sample_s
                                     const ravac_hooks *hooks, ravac__pool *pool)
 {
     const ravac__mesh *ms = &D->S->shape->mesh, *mt = &D->T->shape->mesh;
-    uint32_t n = ms->vertex_count, i, head = 0, tail = 0, next_report, round, moved = 1;
+    uint32_t n = ms->vertex_count, i, head = 0, tail = 0, next_report, round, moved;
     uint32_t *queue = RAVAC__ALLOC(pool, uint32_t, n), *from = RAVAC__ALLOC(pool, uint32_t, n);
     uint32_t *targets = RAVAC__ALLOC(pool, uint32_t, ss->count + 1);
     unsigned char *move = RAVAC__ALLOC(pool, unsigned char, 2 * (size_t)ss->count + 1), *ever;
@@ -5316,10 +5326,9 @@ static ravac_status ravac__full_map(const ravac__dense *D, const ravac__sample_s
         if (round > 0) {
             ravac__local_fields_free(pool, &previous);
             for (i = 0; i < ss->count; ++i) { /* the samples only: they are the landmarks */
-                uint32_t v = ss->list[i], k = ls->offsets[v], end = ls->offsets[v + 1];
-                if (image[v] == RAVAC_NO_MATCH) continue;
-                while (k < end && !move[ls->id[k]]) ++k;
-                if (k < end) image[v] = ravac__fit_descend(&F, v, image[v]);
+                uint32_t v = ss->list[i];
+                if (image[v] != RAVAC_NO_MATCH && ravac__reached_by(ls, v, move))
+                    image[v] = ravac__fit_descend(&F, v, image[v]);
             }
         } else {
             for (i = 0; i < n; ++i) image[i] = RAVAC_NO_MATCH, from[i] = RAVAC_NO_MATCH;
@@ -5360,12 +5369,10 @@ static ravac_status ravac__full_map(const ravac__dense *D, const ravac__sample_s
         if (ravac__progress(hooks, 0.5f + 0.5f * (float)(round + 1) / RAVAC__FIT_ROUNDS, "vertex map"))
             return RAVAC_ERROR_CANCELLED;
     }
-    for (i = 0; i < n; ++i) { /* the other vertices, with the final landmarks */
-        uint32_t k = ls->offsets[i], end = ls->offsets[i + 1];
-        if (image[i] == RAVAC_NO_MATCH || ss->index[i] != RAVAC_NO_MATCH) continue;
-        while (k < end && !ever[ls->id[k]]) ++k;
-        if (k < end) image[i] = ravac__fit_descend(&F, i, image[i]);
-    }
+    for (i = 0; i < n; ++i) /* the other vertices, with the final landmarks */
+        if (image[i] != RAVAC_NO_MATCH && ss->index[i] == RAVAC_NO_MATCH &&
+            ravac__reached_by(ls, i, ever))
+            image[i] = ravac__fit_descend(&F, i, image[i]);
     for (i = 0; i < n; ++i) /* no counterpart: see above */
         if (image[i] != RAVAC_NO_MATCH &&
             ((mt->boundary[image[i]] && !ms->boundary[i]) ||
