@@ -5282,6 +5282,67 @@ static int ravac__reached_by(const ravac__local_fields *ls, uint32_t v, const un
     return 0;
 }
 
+#ifndef RAVAC__RIM_BAND
+#define RAVAC__RIM_BAND 3.0  /* sampling radii: an image this near the target's boundary is at the rim */
+#endif
+#ifndef RAVAC__RIM_SLACK
+#define RAVAC__RIM_SLACK 1.0 /* sampling radii: the distances may disagree this much */
+#endif
+#ifndef RAVAC__RIM_TEST
+#define RAVAC__RIM_TEST 1
+#endif
+
+/* Beyond the rim: a part of the source with no counterpart (a crop's removed head, the inside
+   of a hole) has its images pressed against the target's boundary, near it but seldom on it.
+   The images within band (target units) of the boundary are "at the rim"; the other matched
+   vertices are the anchors. A source vertex v at the rim keeps its match when its distance to
+   the anchors, g_S(v, anchors), is at most kappa g_T(image(v), their images) + slack: so it is
+   beside a cut, or between holes. Beyond a cut, g_S grows with the depth of v in the removed
+   part while its image stays at the rim. Such vertices get no match. Measured (false
+   matches per suite, ravac-bench --threads 1, 16 generated crops of tosca-lowres and SCAPE
+   poses cut across broad parts; see the README, "Beyond the rim"): horse 0.347 -> 0.051,
+   wolf 0.145 -> 0.015, michael 0.120 -> 0.051, dog 0.469 -> 0.382, coverage unchanged within
+   0.004; the corpus's 17 full -> crop pairs 0.280 -> 0.279. */
+static ravac_status ravac__beyond_rim(const ravac__mesh *ms, const ravac__mesh *mt, double kappa,
+                                      double band, double slack, uint32_t *image,
+                                      ravac__pool *pool)
+{
+    uint32_t i, count = 0, n = ms->vertex_count, m = mt->vertex_count;
+    size_t big = n > m ? n : m;
+    float *rim = RAVAC__ALLOC(pool, float, m), *gs = RAVAC__ALLOC(pool, float, n);
+    float *gt = RAVAC__ALLOC(pool, float, m);
+    uint32_t *list = RAVAC__ALLOC(pool, uint32_t, big);
+    ravac__dijkstra w;
+    ravac_status status = ravac__dijkstra_init(&w, (uint32_t)big, pool);
+    if (!rim || !gs || !gt || !list || status != RAVAC_OK) return RAVAC_ERROR_OUT_OF_MEMORY;
+    for (i = 0; i < m; ++i)
+        if (mt->boundary[i]) list[count++] = i;
+    if (count) {
+        ravac__fill(rim, m, INFINITY);
+        ravac__dijkstra_run(&mt->graph, &w, rim, list, count, (float)band, 1, RAVAC_NO_MATCH);
+        ravac__dijkstra_clear(&w, NULL);
+        for (i = 0, count = 0; i < n; ++i) /* the anchors */
+            if (image[i] != RAVAC_NO_MATCH && rim[image[i]] == INFINITY) list[count++] = i;
+        if (count) {
+            ravac__geodesic_field(&ms->graph, &w, gs, list, count, 1);
+            for (i = 0; i < count; ++i) list[i] = image[list[i]];
+            ravac__geodesic_field(&mt->graph, &w, gt, list, count, 1);
+            for (i = 0; i < n; ++i)
+                if (image[i] != RAVAC_NO_MATCH && rim[image[i]] != INFINITY &&
+                    gs[i] > kappa * gt[image[i]] + slack)
+                    image[i] = RAVAC_NO_MATCH;
+        }
+    }
+    ravac__free(pool, w.touched);
+    ravac__free(pool, w.slot);
+    ravac__free(pool, w.heap);
+    ravac__free(pool, list);
+    ravac__free(pool, gt);
+    ravac__free(pool, gs);
+    ravac__free(pool, rim);
+    return RAVAC_OK;
+}
+
 /* The full map over the covered source vertices (welded), breadth first from the dense
    samples; image[v] = target welded vertex or RAVAC_NO_MATCH. Then passes over the samples
    alone (their images are the next pass's landmarks, and nothing else feeds back), each
@@ -5373,6 +5434,11 @@ static ravac_status ravac__full_map(const ravac__dense *D, const ravac__sample_s
         if (image[i] != RAVAC_NO_MATCH && ss->index[i] == RAVAC_NO_MATCH &&
             ravac__reached_by(ls, i, ever))
             image[i] = ravac__fit_descend(&F, i, image[i]);
+    if (RAVAC__RIM_TEST) {
+        status = ravac__beyond_rim(ms, mt, D->kappa, RAVAC__RIM_BAND * radius / D->kappa,
+                                   RAVAC__RIM_SLACK * radius, image, pool);
+        if (status != RAVAC_OK) return status;
+    }
     for (i = 0; i < n; ++i) /* no counterpart: see above */
         if (image[i] != RAVAC_NO_MATCH &&
             ((mt->boundary[image[i]] && !ms->boundary[i]) ||

@@ -852,23 +852,13 @@ struct CorpusMapFigures {
     size_t dense_count = 0;
 };
 
-static bool corpus_map_figures(const char *source, const char *target, const char *truth_file,
-                               CorpusMapFigures &f)
+/* The figures of the default match of s -> t against truth (per source vertex). */
+static void map_figures(const ravac_shape *s, const ravac_shape *t,
+                        const std::vector<uint32_t> &truth, CorpusMapFigures &f)
 {
-    TestMesh a, b;
-    ShapeHolder s, t;
-    if (!corpus_shapes(source, target, truth_file ? truth_file : target, a, b, s, t)) return false;
-    std::vector<uint32_t> truth;
-    if (truth_file) {
-        std::ifstream in(corpus_dir() + "/" + truth_file);
-        long x;
-        while (in >> x) truth.push_back(x < 0 ? RAVAC_NO_MATCH : (uint32_t)x);
-    } else { /* one template: vertex i <-> vertex i */
-        for (uint32_t v = 0; v < a.vertex_count(); ++v) truth.push_back(v);
-    }
-    REQUIRE(truth.size() == a.vertex_count());
+    REQUIRE(truth.size() == ravac_shape_vertex_count(s));
     CorrespondenceHolder c;
-    REQUIRE(ravac_match(s.shape, t.shape, nullptr, &c.c) == RAVAC_OK);
+    REQUIRE(ravac_match(s, t, nullptr, &c.c) == RAVAC_OK);
     const uint32_t *map = ravac_correspondence_vertex_map(c.c);
     REQUIRE(map);
     std::vector<ravac_pair> pairs;
@@ -883,13 +873,36 @@ static bool corpus_map_figures(const char *source, const char *target, const cha
         if (map[v] != RAVAC_NO_MATCH) pairs.push_back({v, map[v], 1.0f});
     }
     size_t evaluated = 0;
-    REQUIRE(ravac_geodesic_error(t.shape, pairs.data(), pairs.size(), truth.data(), &f.error,
+    REQUIRE(ravac_geodesic_error(t, pairs.data(), pairs.size(), truth.data(), &f.error,
                                  &evaluated) == RAVAC_OK);
     f.coverage = with ? (double)pairs.size() / (double)with : 0.0;
     f.false_share = without ? (double)false_count / (double)without : 0.0;
     f.dense_count = ravac_correspondence_dense_count(c.c);
-    REQUIRE(ravac_geodesic_error(t.shape, ravac_correspondence_dense(c.c), f.dense_count,
+    REQUIRE(ravac_geodesic_error(t, ravac_correspondence_dense(c.c), f.dense_count,
                                  truth.data(), &f.dense_error, &evaluated) == RAVAC_OK);
+}
+
+static bool read_truth(const char *truth_file, std::vector<uint32_t> &truth)
+{
+    std::ifstream in(corpus_dir() + "/" + truth_file);
+    long x;
+    while (in >> x) truth.push_back(x < 0 ? RAVAC_NO_MATCH : (uint32_t)x);
+    return !truth.empty();
+}
+
+static bool corpus_map_figures(const char *source, const char *target, const char *truth_file,
+                               CorpusMapFigures &f)
+{
+    TestMesh a, b;
+    ShapeHolder s, t;
+    if (!corpus_shapes(source, target, truth_file ? truth_file : target, a, b, s, t)) return false;
+    std::vector<uint32_t> truth;
+    if (truth_file) {
+        REQUIRE(read_truth(truth_file, truth));
+    } else { /* one template: vertex i <-> vertex i */
+        for (uint32_t v = 0; v < a.vertex_count(); ++v) truth.push_back(v);
+    }
+    map_figures(s.shape, t.shape, truth, f);
     return true;
 }
 
@@ -979,6 +992,67 @@ TEST_CASE("match: a full body to a crop without its left foot leaves the foot un
                        "truth/scape--scape-part/mesh012--crop-of-mesh012-left-foot.map", 0.03);
 }
 
+/* m without the vertices within radius (geodesic, on shape) of vertex tip and their
+   triangles; index[v] gets v's index in the result, or RAVAC_NO_MATCH. */
+static TestMesh without_ball(const TestMesh &m, const ravac_shape *shape, uint32_t tip, float radius,
+                             std::vector<uint32_t> &index)
+{
+    std::vector<float> g(m.vertex_count());
+    REQUIRE(ravac_shape_geodesics(shape, &tip, 1, g.data()) == RAVAC_OK);
+    index.assign(m.vertex_count(), RAVAC_NO_MATCH);
+    TestMesh out;
+    for (uint32_t t = 0; t < m.triangle_count(); ++t) {
+        const uint32_t *v = &m.indices[3 * t];
+        if (g[v[0]] <= radius || g[v[1]] <= radius || g[v[2]] <= radius) continue;
+        for (int k = 0; k < 3; ++k) {
+            if (index[v[k]] == RAVAC_NO_MATCH) {
+                index[v[k]] = (uint32_t)out.vertex_count();
+                out.positions.insert(out.positions.end(), &m.positions[3 * v[k]], &m.positions[3 * v[k]] + 3);
+            }
+            out.indices.push_back(index[v[k]]);
+        }
+    }
+    return out;
+}
+
+/* A crop cut across a broad part, not at a narrow wrist: tosca-lowres horse5 -> horse0
+   without the 563 vertices within 0.19 g_max of the tip of its muzzle (the extremity of
+   least y): the face and the ears. The full map pressed the removed head against the cut,
+   its images near the boundary but seldom on it, so the boundary check kept them: false
+   matches 0.334. The rim test (ravac__beyond_rim) compares, at the rim, the distances to the
+   vertices mapped away from it on both sides. Measured now: false matches 0.046, coverage
+   0.923, D_grd 0.071 (a wrong extremity pair near the cut). */
+TEST_CASE("dense: a horse to a crop without its face leaves the face unmatched")
+{
+    TestMesh a, b;
+    if (!load_corpus_pair("meshes/tosca-lowres/horse5.obj", "meshes/tosca-lowres/horse0.obj", a, b,
+                          "full map of a horse to a crop without its face"))
+        return;
+    std::vector<uint32_t> truth, index;
+    REQUIRE(read_truth("truth/tosca-lowres/horse5--horse0.map", truth));
+    ShapeHolder s(create_shape(a)), whole(create_shape(b));
+    REQUIRE(s.shape);
+    REQUIRE(whole.shape);
+    const ravac_extremity *e = ravac_shape_extremities(whole.shape);
+    uint32_t tip = e[0].vertex;
+    for (size_t k = 1; k < ravac_shape_extremity_count(whole.shape); ++k)
+        if (b.positions[3 * e[k].vertex + 1] < b.positions[3 * tip + 1]) tip = e[k].vertex;
+    TestMesh crop = without_ball(b, whole.shape, tip, 0.19f * ravac_shape_diameter(whole.shape), index);
+    ShapeHolder t(create_shape(crop));
+    REQUIRE(t.shape);
+    size_t removed = 0;
+    for (uint32_t &x : truth) {
+        if (x != RAVAC_NO_MATCH) x = index[x];
+        removed += x == RAVAC_NO_MATCH;
+    }
+    CHECK(removed > 500);
+    CorpusMapFigures f;
+    map_figures(s.shape, t.shape, truth, f);
+    CHECK(f.false_share < 0.15);
+    CHECK(f.coverage > 0.9);
+    CHECK(f.error < 0.09);
+}
+
 /* The match estimate bounds the measured peak on a real pair with many extremities
    (tosca-lowres centaur0 -> horse0: 16 and 10). With N the smaller count, as before, the
    estimate was 13.6 MB against a peak of 15.5 MB. */
@@ -1004,3 +1078,4 @@ TEST_CASE("memory: the match estimate bounds a real pair with many extremities")
         CHECK((double)estimate <= 1.6 * (double)st.peak_bytes);
     }
 }
+
