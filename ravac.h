@@ -4585,49 +4585,35 @@ static uint32_t ravac__agreeing_vertex(const ravac__side *S, const ravac__side *
 #define RAVAC__CUT_RIM 0.05 /* a rim reaching this share of the diameter from its tip: a cut */
 #endif
 
-#ifndef RAVAC__CUT_NEAR
-#define RAVAC__CUT_NEAR 0.04 /* a tip this near (share of the diameter) a rim lies on it */
-#endif
-
-/* Does extremity e lie on a cut: within RAVAC__CUT_NEAR times the shape's diameter of a
-   boundary vertex whose rim (the boundary vertices connected to it through graph links
-   between boundary vertices) spans at least RAVAC__CUT_RIM times the diameter in distance
-   from e (its farthest vertex from e minus its nearest)? A crop's cut limb has a rim of about
-   the limb's width (SCAPE crops: 0.08); the small holes of the corpus meshes, some at a tip,
-   span at most 0.03. A cut across a broad part can leave its extremity a few rings inside
-   the rim. seen and stack: scratch of vertex_count entries; seen all 0, and left so. */
+/* Does extremity e lie on a cut: on the mesh boundary, with boundary vertices connected to
+   it (through graph links between boundary vertices) as far as RAVAC__CUT_RIM times the
+   shape's diameter from it? A crop's cut limb has a rim of about the limb's width (SCAPE
+   crops: 0.08); the small holes of the corpus meshes, some at a tip, reach at most 0.03.
+   seen and stack: scratch of vertex_count entries; seen all 0, and left so. */
 static int ravac__on_cut(const ravac__side *side, uint32_t e, unsigned char *seen, uint32_t *stack)
 {
     const ravac__mesh *mesh = &side->shape->mesh;
     const ravac__graph *g = &mesh->graph;
     const float *f = side->field[e];
     float reach = (float)RAVAC__CUT_RIM * side->shape->diameter;
-    float near = (float)RAVAC__CUT_NEAR * side->shape->diameter;
-    uint32_t n = mesh->vertex_count, top = 0, count = 0, s, v, j, i;
+    uint32_t top = 0, count = 0, v = side->vertex[e], j, i;
     int cut = 0;
-    for (s = 0; s < n && !cut; ++s) { /* every rim near e, from a vertex of it */
-        float lo, hi;
-        if (!mesh->boundary[s] || seen[s] || !(f[s] <= near)) continue;
-        lo = hi = f[s];
-        seen[s] = 1;
-        stack[top++] = s;
-        while (top && !cut) {
-            v = stack[--top];
-            stack[n - 1 - count++] = v; /* visited, from the back, to clear */
-            if (f[v] < lo) lo = f[v];
-            if (f[v] > hi) hi = f[v];
-            if (hi - lo >= reach) cut = 1;
-            for (j = g->offsets[v]; j < g->edge_end[v]; ++j) {
-                uint32_t u = g->targets[j];
-                if (!mesh->boundary[u] || seen[u]) continue;
-                seen[u] = 1;
-                stack[top++] = u;
-            }
+    if (!mesh->boundary[v]) return 0;
+    seen[v] = 1;
+    stack[top++] = v;
+    while (top && !cut) {
+        v = stack[--top];
+        stack[mesh->vertex_count - 1 - count++] = v; /* visited, from the back, to clear */
+        if (f[v] >= reach) cut = 1;
+        for (j = g->offsets[v]; j < g->edge_end[v]; ++j) {
+            uint32_t u = g->targets[j];
+            if (!mesh->boundary[u] || seen[u]) continue;
+            seen[u] = 1;
+            stack[top++] = u;
         }
-        for (i = 0; i < top; ++i) seen[stack[i]] = 0, stack[n - 1 - count++] = stack[i];
-        top = 0;
     }
-    for (i = 0; i < count; ++i) seen[stack[n - 1 - i]] = 0;
+    for (i = 0; i < top; ++i) seen[stack[i]] = 0;
+    for (i = 0; i < count; ++i) seen[stack[mesh->vertex_count - 1 - i]] = 0;
     return cut;
 }
 

@@ -7,7 +7,6 @@
 
 #include <doctest/doctest.h>
 
-#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <memory>
@@ -548,61 +547,4 @@ TEST_CASE("cached covers give the dense samples that fresh covers give")
     ravac__disks_free(&disks);
     ravac__pool_release(&pool);
     ravac_shape_destroy(shape);
-}
-
-/* An open tube along z: around x up vertices, radius r, height h (both ends are rims). Vertex
-   (i, j) is j * around + i. */
-static ravac_shape *open_tube(int around, int up, float r, float h)
-{
-    std::vector<float> p;
-    std::vector<uint32_t> t;
-    for (int j = 0; j < up; ++j)
-        for (int i = 0; i < around; ++i) {
-            double a = 6.283185307179586 * i / around;
-            p.push_back((float)(r * std::cos(a)));
-            p.push_back((float)(r * std::sin(a)));
-            p.push_back(h * (float)j / (float)(up - 1));
-        }
-    for (int j = 0; j + 1 < up; ++j)
-        for (int i = 0; i < around; ++i) {
-            uint32_t a = (uint32_t)(j * around + i), b = (uint32_t)(j * around + (i + 1) % around);
-            uint32_t c = a + (uint32_t)around, d = b + (uint32_t)around;
-            t.insert(t.end(), {a, b, d, a, d, c});
-        }
-    ravac_shape *shape = shape_of(p, t);
-    REQUIRE(shape->mesh.vertex_count == p.size() / 3);
-    return shape;
-}
-
-/* ravac__on_cut: an extremity lies on a cut when a rim spanning RAVAC__CUT_RIM of the diameter
-   is within RAVAC__CUT_NEAR of it: on a wide tube (rims of span pi, diameter about 5), a tip on
-   the rim and one a ring (0.1) inside it are on the cut, one five rings inside (0.5) and the
-   middle are not; on a thin tube (rims of span 0.16 against a diameter of 4) no tip is. */
-TEST_CASE("a tip on or just inside a wide rim lies on a cut; a narrow rim is no cut")
-{
-    ravac_allocator none;
-    std::memset(&none, 0, sizeof none);
-    ravac__pool pool;
-    ravac__pool_init(&pool, &none);
-    const int around = 64, up = 41;
-    for (float r : {1.0f, 0.025f}) {
-        CAPTURE(r);
-        ravac_shape *shape = open_tube(around, up, r, 4.0f);
-        const uint32_t n = shape->mesh.vertex_count, top = (uint32_t)((up - 1) * around);
-        std::vector<uint32_t> tips = {top, top - (uint32_t)around, top - 5u * (uint32_t)around,
-                                      (uint32_t)((up / 2) * around)};
-        std::vector<float> storage;
-        ravac__side side;
-        side_of(side, shape, tips, storage, &pool);
-        std::vector<unsigned char> seen(n, 0);
-        std::vector<uint32_t> stack(n);
-        const int expect[2][4] = {{1, 1, 0, 0}, {0, 0, 0, 0}};
-        for (uint32_t e = 0; e < 4; ++e) {
-            CAPTURE(e);
-            CHECK(ravac__on_cut(&side, e, seen.data(), stack.data()) == expect[r < 0.5f][e]);
-            CHECK(std::count(seen.begin(), seen.end(), 0) == (long)n); /* left cleared */
-        }
-        ravac_shape_destroy(shape);
-    }
-    ravac__pool_release(&pool);
 }
