@@ -147,6 +147,7 @@ test: all $(B)/ravac-tests-asan
 	  "ThreadSanitizer: shared shapes, threaded parallel_for=$(MAKE) --no-print-directory tsan" \
 	  "minimal example=$(B)/minimal" \
 	  "command-line tool=sh tests/test_cli.sh $(B)/ravac-match" \
+	  "evaluation harness (--crop, --renumber)=sh tests/test_bench.sh $(B)" \
 	  "shared library exports only ravac_ symbols=sh tests/check_symbols.sh $(B)/libravac.so" \
 	  "Python binding through libravac.so=sh tests/test_python.sh $(B)" \
 	  "fuzzing, a bounded run (libFuzzer, ASan, UBSan)=$(MAKE) --no-print-directory fuzz FUZZ_SECONDS=90" \

@@ -5299,10 +5299,9 @@ static int ravac__reached_by(const ravac__local_fields *ls, uint32_t v, const un
    the anchors, g_S(v, anchors), is at most kappa g_T(image(v), their images) + slack: so it is
    beside a cut, or between holes. Beyond a cut, g_S grows with the depth of v in the removed
    part while its image stays at the rim. Such vertices get no match. Measured (false
-   matches per suite, ravac-bench --threads 1, 16 generated crops of tosca-lowres and SCAPE
-   poses cut across broad parts; see the README, "Beyond the rim"): horse 0.347 -> 0.051,
-   wolf 0.145 -> 0.015, michael 0.120 -> 0.051, dog 0.469 -> 0.382, coverage unchanged within
-   0.004; the corpus's 17 full -> crop pairs 0.280 -> 0.279. */
+   matches, ravac-bench --threads 1 --limit 4 --crop 1 / --crop 2, 24 generated crops each;
+   see the README, "Beyond the rim"): 0.286 -> 0.266 and 0.357 -> 0.334, coverage within
+   0.003; the corpus's 17 full -> crop pairs 0.280 -> 0.279. */
 static ravac_status ravac__beyond_rim(const ravac__mesh *ms, const ravac__mesh *mt, double kappa,
                                       double band, double slack, uint32_t *image,
                                       ravac__pool *pool)

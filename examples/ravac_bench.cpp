@@ -5,7 +5,7 @@
 // Build and run from the project root:
 //   make build/ravac.o build/ravac-bench
 //   build/ravac-bench [--data DIR] [--suite NAME]... [--all] [--limit N] [--report FILE.md]
-//                     [--tsv FILE] [--threads N] [--scale H] [--tolerance T] [--renumber SEED]
+//                     [--tsv FILE] [--threads N] [--scale H] [--tolerance T] [--renumber SEED] [--crop SEED]
 //                     [--quiet]   (and the match options of --help)
 //
 // Per pair (source -> target, truth[source vertex] = target vertex or RAVAC_NO_MATCH):
@@ -72,7 +72,7 @@ const char *const kDefaultSuites[] = {
 const char *const kUsage =
     "usage: build/ravac-bench [--data DIR] [--suite NAME]... [--all] [--limit N]\n"
     "                         [--report FILE.md] [--tsv FILE] [--threads N] [--scale H]\n"
-    "                         [--tolerance T] [--renumber SEED] [--quiet]\n"
+    "                         [--tolerance T] [--renumber SEED] [--crop SEED] [--quiet]\n"
     "  --data DIR       evaluation corpus (default ../shared/data; suites in DIR/pairs)\n"
     "  --suite NAME     run this suite (repeatable; default: a fixed list of 14 suites)\n"
     "  --all            run every suite file\n"
@@ -94,6 +94,11 @@ const char *const kUsage =
     "  --renumber SEED  shuffle every mesh's vertices and triangles (and rotate each\n"
     "                   triangle's corners) before ravac sees it, the truth carried over;\n"
     "                   the order comes from SEED and the mesh path (0 = no shuffle)\n"
+    "  --crop SEED      cut every target: without the vertices within 0.08-0.22 of its\n"
+    "                   diameter (edge-graph geodesics) of one of its 8 farthest-point\n"
+    "                   samples, the largest piece left, scaled by 0.3, 1, 2.5 or 10; the\n"
+    "                   truth carried over (cut vertices: no counterpart); the cut comes\n"
+    "                   from SEED and the mesh path (0 = no cut)\n"
     "  --tolerance T    repeatability and landmark-truth radius, fraction of the diameter\n"
     "                   (default 0.05)\n"
     "  --quiet          no progress line\n";
@@ -289,6 +294,7 @@ struct Options {
     float extremum_radius = 0; // ravac_shape_options.extremum_radius
     int base_vertices = 0;     // ravac_shape_options.base_vertex_count
     unsigned long renumber = 0; // --renumber: the seed of the shuffles (0 = none)
+    unsigned long crop = 0;     // --crop: the seed of the targets' cuts (0 = none)
     double tolerance = 0.05;
     std::string command_line;
 };
@@ -369,6 +375,9 @@ bool parse_value(const std::string &flag, const char *value, Options &o, std::st
     } else if (flag == "--renumber") {
         ok = parse_real(value, 0, 4294967295.0, x) && x == std::floor(x);
         o.renumber = (unsigned long)x;
+    } else if (flag == "--crop") {
+        ok = parse_real(value, 0, 4294967295.0, x) && x == std::floor(x);
+        o.crop = (unsigned long)x;
     } else if (flag == "--tolerance") {
         ok = parse_real(value, 1e-6, 1, x);
         o.tolerance = x;
@@ -383,7 +392,7 @@ bool parse_value(const std::string &flag, const char *value, Options &o, std::st
 bool is_value_flag(const std::string &a)
 {
     for (const char *f : {"--data", "--suite", "--report", "--tsv", "--limit", "--threads",
-                          "--scale", "--ablate", "--flags", "--vote-scale", "--flip-tolerance", "--minima", "--extremum-radius", "--base-vertices", "--max-maps", "--renumber", "--tolerance"})
+                          "--scale", "--ablate", "--flags", "--vote-scale", "--flip-tolerance", "--minima", "--extremum-radius", "--base-vertices", "--max-maps", "--renumber", "--crop", "--tolerance"})
         if (a == f) return true;
     return false;
 }
@@ -497,7 +506,8 @@ struct ShapeDeleter {
 struct ShapeEntry {
     std::string path; // relative to the data directory
     std::unique_ptr<ravac_shape, ShapeDeleter> shape;
-    std::vector<uint32_t> renumbered; // --renumber: new index of file vertex i; else empty
+    std::vector<uint32_t> renumbered; // --renumber, --crop: new index of file vertex i (crop:
+                                      // RAVAC_NO_MATCH when cut away); else empty
     ShapeFigures fig;
     std::string error; // empty when the shape exists
 };
@@ -557,8 +567,122 @@ std::vector<uint32_t> renumber_mesh(mesh_io_mesh &mesh, unsigned long seed, cons
     return order;
 }
 
+// --crop: Dijkstra on the mesh edges (Euclidean lengths) from one vertex.
+std::vector<double> edge_geodesics(const std::vector<std::vector<std::pair<uint32_t, double>>> &graph,
+                                   uint32_t from)
+{
+    std::vector<double> d(graph.size(), INFINITY);
+    std::vector<std::pair<double, uint32_t>> heap{{0.0, from}};
+    d[from] = 0.0;
+    auto later = [](const std::pair<double, uint32_t> &a, const std::pair<double, uint32_t> &b) {
+        return a.first > b.first;
+    };
+    while (!heap.empty()) {
+        std::pop_heap(heap.begin(), heap.end(), later);
+        std::pair<double, uint32_t> top = heap.back();
+        heap.pop_back();
+        if (top.first > d[top.second]) continue;
+        for (const auto &e : graph[top.second])
+            if (top.first + e.second < d[e.first]) {
+                d[e.first] = top.first + e.second;
+                heap.push_back({d[e.first], e.first});
+                std::push_heap(heap.begin(), heap.end(), later);
+            }
+    }
+    return d;
+}
+
+// --crop: cuts the mesh in place (see the usage text); returns the new index of each file
+// vertex, RAVAC_NO_MATCH for the vertices cut away or left in smaller pieces. The generator is
+// seeded by seed and the mesh path.
+std::vector<uint32_t> crop_mesh(mesh_io_mesh &mesh, unsigned long seed, const std::string &rel)
+{
+    uint32_t hash = 2166136261u; // FNV-1a
+    for (unsigned char c : rel) hash = (hash ^ c) * 16777619u;
+    std::mt19937 rng((uint32_t)seed ^ hash ^ 0x9e3779b9u);
+    uint32_t n = (uint32_t)mesh.vertex_count, m = (uint32_t)mesh.triangle_count;
+    std::vector<std::vector<std::pair<uint32_t, double>>> graph(n);
+    for (uint32_t t = 0; t < m; ++t)
+        for (int k = 0; k < 3; ++k) {
+            uint32_t a = mesh.indices[3 * (size_t)t + k], b = mesh.indices[3 * (size_t)t + (k + 1) % 3];
+            const float *p = mesh.positions + 3 * (size_t)a, *q = mesh.positions + 3 * (size_t)b;
+            double len = std::sqrt((double)(p[0] - q[0]) * (p[0] - q[0]) + (double)(p[1] - q[1]) * (p[1] - q[1]) +
+                                   (double)(p[2] - q[2]) * (p[2] - q[2]));
+            graph[a].push_back({b, len});
+            graph[b].push_back({a, len});
+        }
+    auto farthest = [n](const std::vector<double> &d) {
+        uint32_t best = 0;
+        for (uint32_t v = 1; v < n; ++v)
+            if (d[v] != INFINITY && (d[best] == INFINITY || d[v] > d[best])) best = v;
+        return best;
+    };
+    std::vector<double> from_first = edge_geodesics(graph, below(rng, n));
+    uint32_t first = farthest(from_first);
+    std::vector<double> nearest = edge_geodesics(graph, first);
+    double diameter = nearest[farthest(nearest)];
+    std::vector<uint32_t> tips{first};
+    while (tips.size() < 8) { // farthest-point samples
+        tips.push_back(farthest(nearest));
+        std::vector<double> d = edge_geodesics(graph, tips.back());
+        for (uint32_t v = 0; v < n; ++v) nearest[v] = std::min(nearest[v], d[v]);
+    }
+    uint32_t tip = tips[below(rng, 8)];
+    double radius = (0.08 + 0.14 * below(rng, 1001) / 1000.0) * diameter;
+    static const float scales[4] = {0.3f, 1.0f, 2.5f, 10.0f};
+    float scale = scales[below(rng, 4)];
+    std::vector<double> d = edge_geodesics(graph, tip);
+    std::vector<uint32_t> kept, piece(n, RAVAC_NO_MATCH), order(n, RAVAC_NO_MATCH);
+    std::vector<std::vector<uint32_t>> around(n);
+    for (uint32_t t = 0; t < m; ++t) {
+        const uint32_t *c = mesh.indices + 3 * (size_t)t;
+        if (d[c[0]] <= radius || d[c[1]] <= radius || d[c[2]] <= radius) continue;
+        kept.push_back(t);
+        for (int k = 0; k < 3; ++k) around[c[k]].push_back(t);
+    }
+    // the largest piece left (by triangles)
+    std::vector<uint32_t> tri_piece(m, RAVAC_NO_MATCH), size;
+    for (uint32_t t : kept) {
+        if (tri_piece[t] != RAVAC_NO_MATCH) continue;
+        uint32_t id = (uint32_t)size.size(), count = 0;
+        std::vector<uint32_t> stack{t};
+        tri_piece[t] = id;
+        while (!stack.empty()) {
+            uint32_t u = stack.back();
+            stack.pop_back();
+            ++count;
+            for (int k = 0; k < 3; ++k)
+                for (uint32_t w : around[mesh.indices[3 * (size_t)u + k]])
+                    if (tri_piece[w] == RAVAC_NO_MATCH) tri_piece[w] = id, stack.push_back(w);
+        }
+        size.push_back(count);
+    }
+    uint32_t largest = (uint32_t)(std::max_element(size.begin(), size.end()) - size.begin());
+    uint32_t vertices = 0, triangles = 0;
+    for (uint32_t t : kept) {
+        if (size.empty() || tri_piece[t] != largest) continue;
+        for (int k = 0; k < 3; ++k) piece[mesh.indices[3 * (size_t)t + k]] = 0;
+    }
+    for (uint32_t v = 0; v < n; ++v) // compact in file order
+        if (piece[v] == 0) {
+            order[v] = vertices;
+            for (int k = 0; k < 3; ++k) mesh.positions[3 * (size_t)vertices + k] = scale * mesh.positions[3 * (size_t)v + k];
+            ++vertices;
+        }
+    for (uint32_t t : kept) {
+        if (tri_piece[t] != largest) continue;
+        for (int k = 0; k < 3; ++k)
+            mesh.indices[3 * (size_t)triangles + k] = order[mesh.indices[3 * (size_t)t + k]];
+        ++triangles;
+    }
+    mesh.vertex_count = vertices;
+    mesh.triangle_count = triangles;
+    return order;
+}
+
 ShapeEntry make_shape(const std::string &full, const std::string &rel,
-                      const ravac_shape_options &options, unsigned long renumber)
+                      const ravac_shape_options &options, unsigned long renumber,
+                      unsigned long crop)
 {
     ShapeEntry e;
     e.path = rel;
@@ -568,7 +692,19 @@ ShapeEntry make_shape(const std::string &full, const std::string &rel,
         e.error = error;
         return e;
     }
+    std::vector<uint32_t> cut;
+    if (crop) cut = crop_mesh(mesh, crop, rel);
+    if (crop && mesh.triangle_count == 0) {
+        e.error = full + ": --crop left nothing";
+        mesh_io_free(&mesh);
+        return e;
+    }
     if (renumber) e.renumbered = renumber_mesh(mesh, renumber, rel);
+    if (crop) { // the file index -> the cut index -> the shuffled one
+        for (uint32_t &x : cut)
+            if (x != RAVAC_NO_MATCH && !e.renumbered.empty()) x = e.renumbered[x];
+        e.renumbered = cut;
+    }
     ravac_mesh_desc desc = {};
     desc.positions = mesh.positions;
     desc.vertex_count = mesh.vertex_count;
@@ -591,7 +727,8 @@ ShapeEntry make_shape(const std::string &full, const std::string &rel,
 // The shapes of one suite, each mesh loaded once; all freed with the cache.
 class ShapeCache {
 public:
-    ShapeCache(const Options &o, HookContext *hooks) : data_(o.data), renumber_(o.renumber)
+    ShapeCache(const Options &o, HookContext *hooks)
+        : data_(o.data), renumber_(o.renumber), crop_(o.crop)
     {
         options_ = ravac_shape_options{};
         options_.sampling_scale = o.scale;
@@ -602,12 +739,16 @@ public:
         options_.hooks.progress = on_progress;
         options_.hooks.user = hooks;
     }
-    const ShapeEntry &get(const std::string &rel)
+    // as_target: with --crop, the cut copy
+    const ShapeEntry &get(const std::string &rel, bool as_target = false)
     {
-        auto it = map_.find(rel);
+        bool cut = as_target && crop_;
+        std::string key = cut ? rel + " (cut)" : rel;
+        auto it = map_.find(key);
         if (it != map_.end()) return it->second;
         std::string full = (fs::path(data_) / rel).string();
-        it = map_.emplace(rel, make_shape(full, rel, options_, renumber_)).first;
+        it = map_.emplace(key, make_shape(full, rel, options_, renumber_, cut ? crop_ : 0)).first;
+        if (cut) it->second.path = key;
         order_.push_back(&it->second);
         return it->second;
     }
@@ -620,7 +761,7 @@ public:
 
 private:
     std::string data_;
-    unsigned long renumber_;
+    unsigned long renumber_, crop_;
     ravac_shape_options options_;
     std::map<std::string, ShapeEntry> map_;
     std::vector<const ShapeEntry *> order_;
@@ -718,7 +859,7 @@ ravac_status spread_landmarks(const ravac_shape *source, const Landmarks &marks,
     return RAVAC_OK;
 }
 
-// --renumber: a truth in file indices into the shuffled ones (rs, rt: the new index of each
+// --renumber, --crop: a truth in file indices into the new ones (rs, rt: the new index of each
 // file vertex of the source and the target).
 std::vector<uint32_t> renumber_truth(const std::vector<uint32_t> &truth,
                                      const std::vector<uint32_t> &rs, const std::vector<uint32_t> &rt)
@@ -735,23 +876,32 @@ std::string load_truth(const std::string &data, const std::string &spec, const r
                        const ravac_shape *target, const std::vector<uint32_t> &rs,
                        const std::vector<uint32_t> &rt, double tolerance, std::vector<uint32_t> &truth)
 {
-    size_t ns = ravac_shape_vertex_count(source), nt = ravac_shape_vertex_count(target);
+    // the file's vertex counts: a --renumber or --crop order has one entry per file vertex
+    size_t ns = rs.empty() ? ravac_shape_vertex_count(source) : rs.size();
+    size_t nt = rt.empty() ? ravac_shape_vertex_count(target) : rt.size();
     std::string kind = truth_kind(spec), path = (fs::path(data) / spec).string(), error;
-    bool renumbered = !rs.empty() && !rt.empty();
+    std::vector<uint32_t> is(rs.empty() && !rt.empty() ? ns : 0), it(rt.empty() && !rs.empty() ? nt : 0);
+    for (size_t i = 0; i < is.size(); ++i) is[i] = (uint32_t)i;
+    for (size_t i = 0; i < it.size(); ++i) it[i] = (uint32_t)i;
+    const std::vector<uint32_t> &ors = rs.empty() ? is : rs, &ort = rt.empty() ? it : rt;
+    bool renumbered = !ors.empty() && !ort.empty();
     if (kind == "identity" || kind == "map") {
         if (kind == "map") error = read_map(path, ns, nt, truth);
         else if (ns != nt) error = strf("identity truth, but %zu and %zu vertices", ns, nt);
         else
             for (size_t i = 0; i < ns; ++i) truth.push_back((uint32_t)i);
-        if (error.empty() && renumbered) truth = renumber_truth(truth, rs, rt);
+        if (error.empty() && renumbered) truth = renumber_truth(truth, ors, ort);
         return error;
     }
     if (kind != "pairs") return "unknown truth kind '" + spec + "'";
-    Landmarks marks;
+    Landmarks marks, kept;
     error = read_landmarks(path, ns, nt, marks);
     if (!error.empty()) return error;
-    if (renumbered)
-        for (auto &mark : marks) mark = {rs[mark.first], rt[mark.second]};
+    if (renumbered) {
+        for (auto &mark : marks) // a landmark cut away has no counterpart
+            if (ort[mark.second] != RAVAC_NO_MATCH) kept.push_back({ors[mark.first], ort[mark.second]});
+        marks = kept;
+    }
     float radius = (float)(tolerance * ravac_shape_diameter(source));
     ravac_status status = spread_landmarks(source, marks, radius, truth);
     return status == RAVAC_OK ? "" : path + ": landmark geodesics: " + ravac_status_string(status);
@@ -1048,7 +1198,7 @@ PairRecord run_pair(const Options &o, const PairSpec &spec, ShapeCache &cache)
 {
     PairRecord r{spec, PairFigures{}, ""};
     const ShapeEntry &source = cache.get(spec.source);
-    const ShapeEntry &target = cache.get(spec.target);
+    const ShapeEntry &target = cache.get(spec.target, true);
     if (!source.error.empty() || !target.error.empty()) {
         r.error = !source.error.empty() ? source.error : target.error;
         return r;
