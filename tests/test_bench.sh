@@ -15,13 +15,8 @@ if [ -z "$b" ] || [ ! -x "$b/ravac-bench" ] || [ ! -x "$b/ravac-make-pair" ]; th
     echo "usage: sh tests/test_bench.sh BUILD_DIR (with ravac-bench and ravac-make-pair)" >&2
     exit 2
 fi
-tmp=$(mktemp -d "${TMPDIR:-/tmp}/ravac-bench.XXXXXX") || exit 2
-trap 'rm -rf "$tmp"' EXIT
-trap 'exit 2' HUP INT PIPE TERM
-passed=0
-failed=0
-pass() { passed=$((passed + 1)); echo "ok $1"; }
-fail() { failed=$((failed + 1)); echo "FAIL $1: $2"; }
+check=bench
+. "$(dirname "$0")/check_common.sh" # $tmp, pass NAME, fail NAME WHY
 
 mkdir -p "$tmp/data/meshes" "$tmp/data/pairs"
 "$b/ravac-make-pair" "$tmp/data/meshes" >/dev/null || { echo "FAIL ravac-make-pair"; exit 1; }

@@ -17,15 +17,8 @@ fi
 data=${RAVAC_DATA:-../shared/data}
 horses=$data/meshes/tosca-lowres
 
-tmp=$(mktemp -d "${TMPDIR:-/tmp}/ravac-cli.XXXXXX") || exit 2
-trap 'rm -rf "$tmp"' EXIT
-trap 'exit 2' HUP INT PIPE TERM
-passed=0
-failed=0
-
-# pass NAME / fail NAME WHY: one line per check.
-pass() { passed=$((passed + 1)); echo "ok $1"; }
-fail() { failed=$((failed + 1)); echo "FAIL $1: $2"; }
+check=cli
+. "$(dirname "$0")/check_common.sh" # $tmp, pass NAME, fail NAME WHY
 
 # run ARGS...: runs the tool; exit status in $rc, output in $tmp/out and $tmp/err.
 run() {
