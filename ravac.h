@@ -4656,6 +4656,71 @@ static ravac_status ravac__cut_filter(const ravac__side *S, const ravac__side *T
     return RAVAC_OK;
 }
 
+#ifndef RAVAC__NEAR_SWAPS
+#define RAVAC__NEAR_SWAPS 1
+#endif
+#ifndef RAVAC__NEAR_SWAP_RADIUS
+#define RAVAC__NEAR_SWAP_RADIUS 0.15 /* share of the diameter: two tips of one part */
+#endif
+#ifndef RAVAC__NEAR_SWAP_GAIN
+#define RAVAC__NEAR_SWAP_GAIN 0.03   /* the relative distortion a swap must save */
+#endif
+
+/* The geodesic distortion of matches m: sum |g_S - kappa g_T| / sum g_S over their pairs. */
+static double ravac__match_distortion(const ravac__side *S, const ravac__side *T,
+                                      const ravac__match_pair *m, uint32_t count)
+{
+    double kappa = ravac__pair_scale(S, T, m, count), gs = 0.0, deviation = 0.0, a, b;
+    uint32_t i, j;
+    for (i = 0; i < count; ++i)
+        for (j = i + 1; j < count; ++j) {
+            a = ravac__g(S, m[i].source, m[j].source);
+            b = ravac__g(T, m[i].target, m[j].target);
+            if (a == INFINITY || b == INFINITY) continue;
+            gs += a;
+            deviation += fabs(a - kappa * b);
+        }
+    return gs > 0.0 ? deviation / gs : 0.0;
+}
+
+/* Beyond the paper: two tips of one part (a heel and the toe of a foot) can take each
+   other's partners, and the mirror-twin search does not look at them (they are no twins):
+   SCAPE mesh001 -> mesh012 had one foot's heel and toe crossed, the true pairs without a vote.
+   Two matches whose tips lie within RAVAC__NEAR_SWAP_RADIUS of the diameter of each other on
+   both shapes swap their targets when that lowers the geodesic distortion of the whole map
+   by RAVAC__NEAR_SWAP_GAIN of it; the best such swap first, until none is left. Measured
+   (extremity D_grd, ravac-bench --threads 1 --flags 3): the 88 pairs of sets (1) and (2),
+   --limit 8, 0.0515 -> 0.0509 (SCAPE mesh001 -> mesh012 0.042 -> 0.014, tosca-lowres
+   centaur0 -> michael0 0.051 -> 0.024, centaur1 -> horse5 0.087 -> 0.089); all 20 SCAPE pairs
+   0.0675 -> 0.0661; the 32 hi-res pairs and the 17 full -> crop pairs unchanged. */
+static void ravac__near_swaps(const ravac__side *S, const ravac__side *T, const double *gamma,
+                              ravac__match_pair *m, uint32_t count)
+{
+    double rs = RAVAC__NEAR_SWAP_RADIUS * S->shape->diameter;
+    double rt = RAVAC__NEAR_SWAP_RADIUS * T->shape->diameter;
+    uint32_t round, i, j;
+    for (round = 0; round < count; ++round) {
+        double base = ravac__match_distortion(S, T, m, count), best = base * (1.0 - RAVAC__NEAR_SWAP_GAIN);
+        uint32_t bi = RAVAC_NO_MATCH, bj = 0, x;
+        for (i = 0; i < count; ++i)
+            for (j = i + 1; j < count; ++j) {
+                double d;
+                if (!(ravac__g(S, m[i].source, m[j].source) <= rs) ||
+                    !(ravac__g(T, m[i].target, m[j].target) <= rt))
+                    continue;
+                x = m[i].target, m[i].target = m[j].target, m[j].target = x;
+                d = ravac__match_distortion(S, T, m, count);
+                x = m[i].target, m[i].target = m[j].target, m[j].target = x;
+                if (d < best) best = d, bi = i, bj = j;
+            }
+        if (bi == RAVAC_NO_MATCH) break;
+        x = m[bi].target, m[bi].target = m[bj].target, m[bj].target = x;
+        m[bi].confidence = gamma[m[bi].source * RAVAC__MAX_MATCH + m[bi].target];
+        m[bj].confidence = gamma[m[bj].source * RAVAC__MAX_MATCH + m[bj].target];
+    }
+    ravac__sort_matches(m, count);
+}
+
 /* >>dense ============================================================================== */
 
 struct ravac_correspondence {
@@ -5856,6 +5921,7 @@ static ravac_status ravac__match_run(const ravac_shape *source, const ravac_shap
                                       cfg->flip_tolerance, (cfg->flags & RAVAC_HANDEDNESS) != 0,
                                       &S->normal, &T->normal, matches, count, scratch);
     if (status != RAVAC_OK) return status;
+    if (RAVAC__NEAR_SWAPS) ravac__near_swaps(S, T, gamma, matches, count);
     count = ravac__reachability_filter(S, T, matches, count);
     if (RAVAC__CUT_FILTER) status = ravac__cut_filter(S, T, matches, &count, scratch);
     if (status != RAVAC_OK) return status;

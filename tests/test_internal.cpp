@@ -548,3 +548,38 @@ TEST_CASE("cached covers give the dense samples that fresh covers give")
     ravac__pool_release(&pool);
     ravac_shape_destroy(shape);
 }
+
+/* ravac__near_swaps: on a wavy grid matched onto itself (the identity is an exact isometry),
+   two tips 3 apart (0.07 of the diameter) with crossed targets are uncrossed; two far corners
+   crossed are not its business (the mirror-twin search decides those) and stay crossed. */
+TEST_CASE("near tips with crossed partners swap back; far ones are left alone")
+{
+    ravac_allocator none;
+    std::memset(&none, 0, sizeof none);
+    ravac__pool pool;
+    ravac__pool_init(&pool, &none);
+    const int cells = 30, w = cells + 1;
+    ravac_shape *shape = wavy_grid(cells);
+    std::vector<uint32_t> tips = {0u, (uint32_t)cells, (uint32_t)(cells * w), (uint32_t)(cells * w + cells),
+                                  (uint32_t)(cells * w + cells - 3)};
+    std::vector<float> storage;
+    ravac__side side;
+    side_of(side, shape, tips, storage, &pool);
+    std::vector<double> gamma(RAVAC__MAX_MATCH * RAVAC__MAX_MATCH, 0.5);
+    for (int crossed_far = 0; crossed_far < 2; ++crossed_far) {
+        CAPTURE(crossed_far);
+        ravac__match_pair m[5];
+        for (uint32_t i = 0; i < 5; ++i) m[i].source = m[i].target = i, m[i].confidence = 0.5;
+        if (crossed_far) m[0].target = 1, m[1].target = 0;
+        else m[3].target = 4, m[4].target = 3;
+        ravac__near_swaps(&side, &side, gamma.data(), m, 5);
+        for (uint32_t i = 0; i < 5; ++i) {
+            CAPTURE(m[i].source);
+            uint32_t expect = m[i].source;
+            if (crossed_far && m[i].source < 2) expect = 1 - m[i].source;
+            CHECK(m[i].target == expect);
+        }
+    }
+    ravac_shape_destroy(shape);
+    ravac__pool_release(&pool);
+}

@@ -1053,6 +1053,34 @@ TEST_CASE("dense: a horse to a crop without its face leaves the face unmatched")
     CHECK(f.error < 0.09);
 }
 
+/* Two tips of one part with crossed partners: SCAPE mesh001 -> mesh012 matched one foot's
+   heel to that foot's toe and the toe to the heel (extremity D_grd
+   0.042; the true pairs had no vote, and the mirror-twin search does not look at tips that
+   are no twins). ravac__near_swaps uncrosses them: measured 0.014. The truth is the identity
+   (one template). */
+TEST_CASE("match: the heel and the toe of one foot are not crossed")
+{
+    TestMesh a, b;
+    ShapeHolder s, t;
+    if (!corpus_shapes("meshes/scape/mesh001.obj", "meshes/scape/mesh012.obj", "heel and toe of SCAPE mesh001 -> mesh012",
+                       a, b, s, t))
+        return;
+    ravac_match_options o;
+    std::memset(&o, 0, sizeof o);
+    o.flags = RAVAC_NO_DENSE;
+    CorrespondenceHolder c;
+    REQUIRE(ravac_match(s.shape, t.shape, &o, &c.c) == RAVAC_OK);
+    std::vector<uint32_t> truth(a.vertex_count());
+    for (uint32_t v = 0; v < truth.size(); ++v) truth[v] = v;
+    double error = 1.0;
+    size_t evaluated = 0;
+    REQUIRE(ravac_geodesic_error(t.shape, ravac_correspondence_extremities(c.c),
+                                 ravac_correspondence_extremity_count(c.c), truth.data(), &error,
+                                 &evaluated) == RAVAC_OK);
+    CHECK(evaluated >= 5);
+    CHECK(error < 0.025);
+}
+
 /* The match estimate bounds the measured peak on a real pair with many extremities
    (tosca-lowres centaur0 -> horse0: 16 and 10). With N the smaller count, as before, the
    estimate was 13.6 MB against a peak of 15.5 MB. */
