@@ -5415,10 +5415,11 @@ static ravac_status ravac__beyond_rim(const ravac__mesh *ms, const ravac__mesh *
    landmarks that moved, and descends again only from the samples whose fields contain one
    of them: the energy of the others is the one their image already minimises. Then the
    other vertices descend once more where a landmark of theirs moved. Then a vertex keeps no
-   match when its distances disagree (residual above RAVAC__FIT_TOLERANCE), or when it lands
-   on the target's boundary (a hole or a cut: the descent slides a part with no counterpart
-   to the nearest edge of what is there) while it is not on the source's own boundary; and
-   what these cut off from every landmark extremity keeps no match either. */
+   match when it lies beyond the rim of a cut (ravac__beyond_rim), when its distances disagree
+   (residual above RAVAC__FIT_TOLERANCE), or when it lands on the target's boundary (a hole
+   or a cut: the descent slides a part with no counterpart to the nearest edge of what is
+   there) while it is not on the source's own boundary; and what these cut off from every
+   landmark extremity keeps no match either. */
 static ravac_status ravac__full_map(const ravac__dense *D, const ravac__sample_set *ss,
                                     const ravac__local_fields *ls, const uint32_t *blend,
                                     const unsigned char *covered, double radius, uint32_t *image,
