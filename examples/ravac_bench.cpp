@@ -540,14 +540,20 @@ uint32_t below(std::mt19937 &rng, uint32_t n)
     return (uint32_t)(x % n);
 }
 
+// --renumber, --crop: the FNV-1a hash of a mesh path, so that each mesh gets its own generator.
+uint32_t path_hash(const std::string &rel)
+{
+    uint32_t hash = 2166136261u;
+    for (unsigned char c : rel) hash = (hash ^ c) * 16777619u;
+    return hash;
+}
+
 // --renumber: shuffles the vertices (new index of vertex i: order[i]) and the triangles, and
 // rotates each triangle's corners (the winding kept), with a generator seeded by seed and
 // the mesh path, so that each mesh gets its own order.
 std::vector<uint32_t> renumber_mesh(mesh_io_mesh &mesh, unsigned long seed, const std::string &rel)
 {
-    uint32_t hash = 2166136261u; // FNV-1a
-    for (unsigned char c : rel) hash = (hash ^ c) * 16777619u;
-    std::mt19937 rng((uint32_t)seed ^ hash);
+    std::mt19937 rng((uint32_t)seed ^ path_hash(rel));
     uint32_t n = (uint32_t)mesh.vertex_count, m = (uint32_t)mesh.triangle_count;
     std::vector<uint32_t> order(n);
     for (uint32_t i = 0; i < n; ++i) order[i] = i;
@@ -597,9 +603,7 @@ std::vector<double> edge_geodesics(const std::vector<std::vector<std::pair<uint3
 // seeded by seed and the mesh path.
 std::vector<uint32_t> crop_mesh(mesh_io_mesh &mesh, unsigned long seed, const std::string &rel)
 {
-    uint32_t hash = 2166136261u; // FNV-1a
-    for (unsigned char c : rel) hash = (hash ^ c) * 16777619u;
-    std::mt19937 rng((uint32_t)seed ^ hash ^ 0x9e3779b9u);
+    std::mt19937 rng((uint32_t)seed ^ path_hash(rel) ^ 0x9e3779b9u);
     uint32_t n = (uint32_t)mesh.vertex_count, m = (uint32_t)mesh.triangle_count;
     std::vector<std::vector<std::pair<uint32_t, double>>> graph(n);
     for (uint32_t t = 0; t < m; ++t)
@@ -619,20 +623,19 @@ std::vector<uint32_t> crop_mesh(mesh_io_mesh &mesh, unsigned long seed, const st
     };
     std::vector<double> from_first = edge_geodesics(graph, below(rng, n));
     uint32_t first = farthest(from_first);
-    std::vector<double> nearest = edge_geodesics(graph, first);
+    std::vector<std::vector<double>> fields{edge_geodesics(graph, first)}; // of the tips
+    std::vector<double> nearest = fields[0];
     double diameter = nearest[farthest(nearest)];
-    std::vector<uint32_t> tips{first};
-    while (tips.size() < 8) { // farthest-point samples
-        tips.push_back(farthest(nearest));
-        std::vector<double> d = edge_geodesics(graph, tips.back());
-        for (uint32_t v = 0; v < n; ++v) nearest[v] = std::min(nearest[v], d[v]);
+    while (fields.size() < 8) { // farthest-point samples
+        fields.push_back(edge_geodesics(graph, farthest(nearest)));
+        for (uint32_t v = 0; v < n; ++v) nearest[v] = std::min(nearest[v], fields.back()[v]);
     }
-    uint32_t tip = tips[below(rng, 8)];
+    const std::vector<double> &d = fields[below(rng, 8)]; // from the tip of the cut
     double radius = (0.08 + 0.14 * below(rng, 1001) / 1000.0) * diameter;
     static const float scales[4] = {0.3f, 1.0f, 2.5f, 10.0f};
     float scale = scales[below(rng, 4)];
-    std::vector<double> d = edge_geodesics(graph, tip);
-    std::vector<uint32_t> kept, piece(n, RAVAC_NO_MATCH), order(n, RAVAC_NO_MATCH);
+    std::vector<uint32_t> kept, order(n, RAVAC_NO_MATCH);
+    std::vector<char> in_piece(n, 0);
     std::vector<std::vector<uint32_t>> around(n);
     for (uint32_t t = 0; t < m; ++t) {
         const uint32_t *c = mesh.indices + 3 * (size_t)t;
@@ -659,12 +662,11 @@ std::vector<uint32_t> crop_mesh(mesh_io_mesh &mesh, unsigned long seed, const st
     }
     uint32_t largest = (uint32_t)(std::max_element(size.begin(), size.end()) - size.begin());
     uint32_t vertices = 0, triangles = 0;
-    for (uint32_t t : kept) {
-        if (size.empty() || tri_piece[t] != largest) continue;
-        for (int k = 0; k < 3; ++k) piece[mesh.indices[3 * (size_t)t + k]] = 0;
-    }
+    for (uint32_t t : kept)
+        if (tri_piece[t] == largest)
+            for (int k = 0; k < 3; ++k) in_piece[mesh.indices[3 * (size_t)t + k]] = 1;
     for (uint32_t v = 0; v < n; ++v) // compact in file order
-        if (piece[v] == 0) {
+        if (in_piece[v]) {
             order[v] = vertices;
             for (int k = 0; k < 3; ++k) mesh.positions[3 * (size_t)vertices + k] = scale * mesh.positions[3 * (size_t)v + k];
             ++vertices;
