@@ -4028,29 +4028,40 @@ static void ravac__extremity_position(const ravac__side *side, uint32_t e, doubl
     p[2] = q[2];
 }
 
-/* The geodesic distortion of a choice: the summed |g_S - kappa g_T| over all pairs of its
-   matches, kappa the ratio of the summed geodesics, relative to the summed g_S. */
-static double ravac__flip_distortion(const ravac__flip_search *f)
+/* The geodesic distortion of matches m: sum |g_S - kappa g_T| / sum g_S over their pairs
+   (pairs between components left out), kappa = sum g_S / sum g_T; 0 when either sum is 0. */
+static double ravac__match_distortion(const ravac__side *S, const ravac__side *T,
+                                      const ravac__match_pair *m, uint32_t count)
 {
     double gs = 0.0, gt = 0.0, deviation = 0.0, kappa, a, b;
     uint32_t i, j;
-    for (i = 0; i < f->n; ++i)
-        for (j = i + 1; j < f->n; ++j) {
-            a = ravac__g(f->S, f->source[i], f->source[j]);
-            b = ravac__g(f->T, f->target[i], f->target[j]);
+    for (i = 0; i < count; ++i)
+        for (j = i + 1; j < count; ++j) {
+            a = ravac__g(S, m[i].source, m[j].source);
+            b = ravac__g(T, m[i].target, m[j].target);
             if (a == INFINITY || b == INFINITY) continue; /* other components */
             gs += a;
             gt += b;
         }
     if (!(gs > 0.0) || !(gt > 0.0)) return 0.0;
     kappa = gs / gt;
-    for (i = 0; i < f->n; ++i)
-        for (j = i + 1; j < f->n; ++j) {
-            a = ravac__g(f->S, f->source[i], f->source[j]);
-            b = ravac__g(f->T, f->target[i], f->target[j]);
+    for (i = 0; i < count; ++i)
+        for (j = i + 1; j < count; ++j) {
+            a = ravac__g(S, m[i].source, m[j].source);
+            b = ravac__g(T, m[i].target, m[j].target);
             if (a != INFINITY && b != INFINITY) deviation += fabs(a - kappa * b);
         }
     return deviation / gs;
+}
+
+/* The geodesic distortion of a choice: the summed |g_S - kappa g_T| over all pairs of its
+   matches, kappa the ratio of the summed geodesics, relative to the summed g_S. */
+static double ravac__flip_distortion(const ravac__flip_search *f)
+{
+    ravac__match_pair m[RAVAC__MAX_MATCH];
+    uint32_t i;
+    for (i = 0; i < f->n; ++i) m[i].source = f->source[i], m[i].target = f->target[i];
+    return ravac__match_distortion(f->S, f->T, m, f->n);
 }
 
 /* The signed volume of the tetrahedron (a, b, c, d), times 6. */
@@ -4665,23 +4676,6 @@ static ravac_status ravac__cut_filter(const ravac__side *S, const ravac__side *T
 #ifndef RAVAC__NEAR_SWAP_GAIN
 #define RAVAC__NEAR_SWAP_GAIN 0.03   /* the relative distortion a swap must save */
 #endif
-
-/* The geodesic distortion of matches m: sum |g_S - kappa g_T| / sum g_S over their pairs. */
-static double ravac__match_distortion(const ravac__side *S, const ravac__side *T,
-                                      const ravac__match_pair *m, uint32_t count)
-{
-    double kappa = ravac__pair_scale(S, T, m, count), gs = 0.0, deviation = 0.0, a, b;
-    uint32_t i, j;
-    for (i = 0; i < count; ++i)
-        for (j = i + 1; j < count; ++j) {
-            a = ravac__g(S, m[i].source, m[j].source);
-            b = ravac__g(T, m[i].target, m[j].target);
-            if (a == INFINITY || b == INFINITY) continue;
-            gs += a;
-            deviation += fabs(a - kappa * b);
-        }
-    return gs > 0.0 ? deviation / gs : 0.0;
-}
 
 /* Beyond the paper: two tips of one part (a heel and the toe of a foot) can take each
    other's partners, and the mirror-twin search does not look at them (they are no twins):
