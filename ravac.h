@@ -74,7 +74,10 @@
        choice's geodesic distortion between all its extremities, so that a pose cannot
        make a partial swap (two hands, nothing else) win; and an unmatched source
        extremity may take a match's target the same way (a full body's left foot had won
-       a crop's right foot, its twin: 8 full -> crop pairs, false matches 0.50 -> 0.38).
+       a crop's right foot, its twin: 8 full -> crop pairs, false matches 0.50 -> 0.38),
+       also with a new search of all the targets from there, when a wrong twin holds the
+       other matches in place (SCAPE mesh010 -> a renumbered mesh012: an elbow and both
+       hands).
        Between near-isometric shapes the objective also counts an intrinsic orientation
        test, which poses cannot fool: on which side of the geodesic path between two
        matched extremities a third one lies (the surface's handedness at the path's
@@ -4416,14 +4419,103 @@ static double ravac__flip_targets(ravac__flip_search *f, int *exhaustive)
     return fit;
 }
 
+/* The options of match i: its target first, then every target whose vote from its source is
+   within tolerance of that target's (or, with rank, a qualified target of the same kind whose
+   estimate is within RAVAC__FLIP_ESTIMATE_SLACK of it). */
+static void ravac__flip_options(ravac__flip_search *f, const ravac__ranking *rank,
+                                double tolerance, uint32_t i)
+{
+    size_t row = (size_t)f->source[i] * RAVAC__MAX_MATCH;
+    uint32_t j, t = f->target[i];
+    double g = f->gamma[row + t];
+    f->option_count[i] = 0;
+    f->options[i][f->option_count[i]++] = t;
+    for (j = 0; j < f->T->n; ++j)
+        if (j != t &&
+            (f->gamma[row + j] >= g * (1.0 - tolerance) ||
+             (rank && rank->qualified[row + j] && f->T->is_max[j] == f->S->is_max[f->source[i]] &&
+              rank->estimate[row + j] <= rank->estimate[row + t] + RAVAC__FLIP_ESTIMATE_SLACK)))
+            f->options[i][f->option_count[i]++] = j;
+}
+
+/* Joint moves, after the moves of the sources: an unmatched source extremity takes a
+   match's place (as ravac__flip_sources allows: its vote for the target within tolerance),
+   its options are those of its own votes, and the targets of all matches are searched again
+   from there (ravac__flip_targets). The best such move is made when it lowers the objective
+   by RAVAC__FLIP_JOINT_GAIN of it without raising the geodesic distortion of the choice;
+   again while one does. A wrong twin can hold the other matches in place: on SCAPE mesh010
+   -> mesh012 with the target renumbered, the two elbows' votes are near-equal, the
+   numbering decides which wins, and with the wrong elbow the hands fit best swapped; the
+   other elbow alone, or the hands swapped back alone, fit worse than both at once
+   (objective 0.514 with the wrong elbow, 0.577 and 0.532 with one change, 0.411 with both).
+   Measured (extremity D_grd, ravac-bench --threads 1 --flags 3, sets of the README):
+   - the 88 pairs of sets (1) and (2): 0.0509 -> 0.0480 in file order, 0.0495 -> 0.0498 and
+     0.0468 -> 0.0432 with --renumber 1 and 2; scape (first 8) 0.041 -> 0.016 with
+     --renumber 2 (mesh010 -> mesh012 0.215 -> 0.012); gains of 0.04-0.14 on tosca-lowres
+     gorilla1 -> gorilla5, centaur1 -> michael0, centaur1 -> horse5; losses on horse0 ->
+     centaur1 (--renumber 1, 0.063 -> 0.210), michael1 -> centaur0 (--renumber 2, 0.011 ->
+     0.048) and SCAPE mesh001 -> mesh012 (--renumber 1, 0.016 -> 0.033), each a choice of
+     lower distortion and objective that the truth does not share;
+   - without the gain margin and the distortion rule (any lower objective): file order
+     0.0476, but --renumber 2 0.0472 (FAUST tr_reg_001-rot -> tr_reg_000 took its mirror
+     image, distortion 0.024 -> 0.035, on the layout terms a pose fools: 0.015 -> 0.415). */
+#ifndef RAVAC__FLIP_JOINT
+#define RAVAC__FLIP_JOINT 1
+#endif
+#ifndef RAVAC__FLIP_JOINT_GAIN
+#define RAVAC__FLIP_JOINT_GAIN 0.05
+#endif
+static void ravac__flip_joint(ravac__flip_search *f, const ravac__ranking *rank,
+                              double tolerance, double *fit)
+{
+    unsigned char used[RAVAC__MAX_MATCH];
+    uint32_t i, s, step, keep[RAVAC__MAX_MATCH], best_target[RAVAC__MAX_MATCH];
+    uint32_t options[RAVAC__MAX_MATCH], option_count;
+    int exhaustive;
+    memset(used, 0, sizeof used);
+    for (i = 0; i < f->n; ++i) used[f->source[i]] = 1;
+    for (step = 0; step < f->n; ++step) {
+        double best = *fit * (1.0 - RAVAC__FLIP_JOINT_GAIN), x, distortion = ravac__flip_distortion(f);
+        uint32_t bi = RAVAC_NO_MATCH, bs = 0;
+        memcpy(keep, f->target, f->n * sizeof *keep);
+        for (i = 0; i < f->n; ++i) {
+            uint32_t old = f->source[i];
+            memcpy(options, f->options[i], sizeof options);
+            option_count = f->option_count[i];
+            for (s = 0; s < f->S->n; ++s) {
+                if (!ravac__flip_source_ok(f, used, tolerance, i, s)) continue;
+                ravac__flip_set_source(f, i, s);
+                ravac__flip_options(f, rank, tolerance, i);
+                x = ravac__flip_targets(f, &exhaustive);
+                if (x < best && ravac__flip_distortion(f) <= distortion) {
+                    best = x, bi = i, bs = s;
+                    memcpy(best_target, f->target, f->n * sizeof *best_target);
+                }
+                memcpy(f->target, keep, f->n * sizeof *keep);
+            }
+            ravac__flip_set_source(f, i, old);
+            memcpy(f->options[i], options, sizeof options);
+            f->option_count[i] = option_count;
+        }
+        if (bi == RAVAC_NO_MATCH) break;
+        used[f->source[bi]] = 0;
+        used[bs] = 1;
+        ravac__flip_set_source(f, bi, bs);
+        ravac__flip_options(f, rank, tolerance, bi);
+        memcpy(f->target, best_target, f->n * sizeof *best_target);
+        *fit = best;
+    }
+}
+
 /* Replaces the targets of the matches by a near-equal choice (near-equal votes, or near-equal
    estimates when rank is given: RAVAC__FLIP_ESTIMATE_SLACK) that fits the layout better
-   (ravac__flip_targets), then the sources (ravac__flip_sources). Between near-isometric
-   shapes the search runs again with the sides term, weighted by the distortion of the first
-   search's choice (RAVAC__FLIP_SIDES_WEIGHT), from that choice and from the combining
-   choice; the better end is kept. Its outward normals are *normal_s and *normal_t,
-   computed here when still NULL and left there. With handedness (RAVAC_HANDEDNESS) its
-   votes tell the twins apart: no estimates, no chirality, no moves of the sources. */
+   (ravac__flip_targets). Between near-isometric shapes the search runs again with the
+   sides term, weighted by the distortion of the first search's choice
+   (RAVAC__FLIP_SIDES_WEIGHT), from that choice and from the combining choice; the better
+   end is kept. Then the sources move (ravac__flip_sources), then sources and targets
+   together (ravac__flip_joint). Its outward normals are *normal_s and *normal_t, computed
+   here when still NULL and left there. With handedness (RAVAC_HANDEDNESS) its votes tell
+   the twins apart: no estimates, no chirality, no moves of the sources. */
 static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side *T,
                                          const double *gamma, const ravac__ranking *rank,
                                          double tolerance, int handedness,
@@ -4432,7 +4524,7 @@ static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side
 {
     ravac__flip_search *f;
     ravac__sides *sides = NULL;
-    uint32_t i, j, start[RAVAC__MAX_MATCH], end[RAVAC__MAX_MATCH];
+    uint32_t i, start[RAVAC__MAX_MATCH], end[RAVAC__MAX_MATCH];
     double fit, second;
     int exhaustive;
     if (n < 4) return RAVAC_OK; /* three points always fit a proper rotation */
@@ -4446,19 +4538,11 @@ static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side
     f->chirality = handedness ? 0.0 : RAVAC__FLIP_CHIRALITY_WEIGHT;
     if (handedness) rank = NULL;
     for (i = 0; i < n; ++i) {
-        size_t row = (size_t)m[i].source * RAVAC__MAX_MATCH;
-        double g = gamma[row + m[i].target];
         ravac__extremity_position(S, m[i].source, f->x + 3 * i);
         f->target[i] = m[i].target;
         f->source[i] = m[i].source;
-        f->top[i] = g;
-        f->options[i][f->option_count[i]++] = m[i].target;
-        for (j = 0; j < T->n; ++j)
-            if (j != m[i].target &&
-                (gamma[row + j] >= g * (1.0 - tolerance) ||
-                 (rank && rank->qualified[row + j] && T->is_max[j] == S->is_max[m[i].source] &&
-                  rank->estimate[row + j] <= rank->estimate[row + m[i].target] + RAVAC__FLIP_ESTIMATE_SLACK)))
-                f->options[i][f->option_count[i]++] = j;
+        f->top[i] = gamma[(size_t)m[i].source * RAVAC__MAX_MATCH + m[i].target];
+        ravac__flip_options(f, rank, tolerance, i);
     }
     memcpy(start, f->target, n * sizeof *start);
     fit = ravac__flip_targets(f, &exhaustive);
@@ -4485,6 +4569,7 @@ static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side
         }
     }
     if (!handedness) ravac__flip_sources(f, tolerance, &fit);
+    if (!handedness && RAVAC__FLIP_JOINT) ravac__flip_joint(f, rank, tolerance, &fit);
     for (i = 0; i < n; ++i) {
         m[i].source = f->source[i];
         m[i].target = f->target[i];

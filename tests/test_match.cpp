@@ -740,6 +740,44 @@ TEST_CASE("match: the flip resolution swaps two feet back at once on a real SCAP
     check_template_pair("meshes/scape/mesh012.obj", "meshes/scape/mesh020.obj", 7);
 }
 
+/* The flip resolution's joint moves (a source moves and the targets are searched again):
+   SCAPE mesh010 -> mesh012 with the target's vertices renumbered. The two elbows' votes are
+   near-equal and the numbering decides which one wins; with the wrong elbow, swapping the
+   hands is what fits best. Putting the other elbow in alone, or swapping the hands back
+   alone, fits worse: only both at once reach the right map. Measured with
+   RAVAC__FLIP_JOINT 0: seeds 2 and 3 took the swapped hands (extremity D_grd 0.215), seed 1
+   did not; with it, all three 0.012. */
+TEST_CASE("match: the flip resolution moves a source and the targets at once on renumbered SCAPE pairs")
+{
+    TestMesh a, b;
+    if (!load_corpus_pair("meshes/scape/mesh010.obj", "meshes/scape/mesh012.obj", a, b,
+                          "joint moves on SCAPE mesh010 -> renumbered mesh012"))
+        return;
+    ShapeHolder s;
+    s.shape = create_shape(a);
+    REQUIRE(s.shape);
+    ravac_match_options o;
+    std::memset(&o, 0, sizeof o);
+    o.flags = RAVAC_NO_DENSE;
+    for (unsigned seed : {1u, 2u, 3u}) {
+        CAPTURE(seed);
+        std::vector<uint32_t> truth; /* the identity, renumbered */
+        TestMesh r = renumber(b, seed, truth);
+        ShapeHolder t;
+        t.shape = create_shape(r);
+        REQUIRE(t.shape);
+        CorrespondenceHolder c;
+        REQUIRE(ravac_match(s.shape, t.shape, &o, &c.c) == RAVAC_OK);
+        size_t pairs = ravac_correspondence_extremity_count(c.c), evaluated = 0;
+        double error = 1.0;
+        REQUIRE(ravac_geodesic_error(t.shape, ravac_correspondence_extremities(c.c), pairs,
+                                     truth.data(), &error, &evaluated) == RAVAC_OK);
+        CHECK(pairs >= 7);
+        CHECK(evaluated == pairs);
+        CHECK(error < 0.05);
+    }
+}
+
 /* The flip resolution's alternatives include the ranking's near-equal estimates, and its
    objective the chirality of the layout: on SCAPE mesh002 -> mesh020 the two hands were
    swapped, the true pairs having votes 0.13 and 0 (few maps) against 0.47 and 0.51.
