@@ -4475,7 +4475,8 @@ static void ravac__flip_joint(ravac__flip_search *f, const ravac__ranking *rank,
     memset(used, 0, sizeof used);
     for (i = 0; i < f->n; ++i) used[f->source[i]] = 1;
     for (step = 0; step < f->n; ++step) {
-        double best = *fit * (1.0 - RAVAC__FLIP_JOINT_GAIN), x, distortion = ravac__flip_distortion(f);
+        double best = *fit - RAVAC__FLIP_JOINT_GAIN * fabs(*fit) - 1e-9, x;
+        double distortion = ravac__flip_distortion(f);
         uint32_t bi = RAVAC_NO_MATCH, bs = 0;
         memcpy(keep, f->target, f->n * sizeof *keep);
         for (i = 0; i < f->n; ++i) {
