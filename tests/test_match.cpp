@@ -638,8 +638,10 @@ struct TemplateMatch {
     double error = 1.0; /* extremity D_grd */
 };
 
+/* The truth is the identity, or with renumbered (b renumbered) b's index of each vertex of a. */
 static TemplateMatch match_template_pair(const TestMesh &a, const TestMesh &b,
-                                         const ravac_shape_options *so, const ravac_match_options &o)
+                                         const ravac_shape_options *so, const ravac_match_options &o,
+                                         const std::vector<uint32_t> *renumbered = nullptr)
 {
     TemplateMatch r;
     ShapeHolder s, t;
@@ -650,7 +652,7 @@ static TemplateMatch match_template_pair(const TestMesh &a, const TestMesh &b,
     CorrespondenceHolder c;
     REQUIRE(ravac_match(s.shape, t.shape, &o, &c.c) == RAVAC_OK);
     std::vector<uint32_t> truth(a.vertex_count());
-    for (uint32_t v = 0; v < truth.size(); ++v) truth[v] = v;
+    for (uint32_t v = 0; v < truth.size(); ++v) truth[v] = renumbered ? (*renumbered)[v] : v;
     r.pairs = ravac_correspondence_extremity_count(c.c);
     REQUIRE(ravac_geodesic_error(t.shape, ravac_correspondence_extremities(c.c), r.pairs, truth.data(),
                                  &r.error, &r.evaluated) == RAVAC_OK);
@@ -753,28 +755,17 @@ TEST_CASE("match: the flip resolution moves a source and the targets at once on 
     if (!load_corpus_pair("meshes/scape/mesh010.obj", "meshes/scape/mesh012.obj", a, b,
                           "joint moves on SCAPE mesh010 -> renumbered mesh012"))
         return;
-    ShapeHolder s;
-    s.shape = create_shape(a);
-    REQUIRE(s.shape);
     ravac_match_options o;
     std::memset(&o, 0, sizeof o);
     o.flags = RAVAC_NO_DENSE;
     for (unsigned seed : {1u, 2u, 3u}) {
         CAPTURE(seed);
-        std::vector<uint32_t> truth; /* the identity, renumbered */
-        TestMesh r = renumber(b, seed, truth);
-        ShapeHolder t;
-        t.shape = create_shape(r);
-        REQUIRE(t.shape);
-        CorrespondenceHolder c;
-        REQUIRE(ravac_match(s.shape, t.shape, &o, &c.c) == RAVAC_OK);
-        size_t pairs = ravac_correspondence_extremity_count(c.c), evaluated = 0;
-        double error = 1.0;
-        REQUIRE(ravac_geodesic_error(t.shape, ravac_correspondence_extremities(c.c), pairs,
-                                     truth.data(), &error, &evaluated) == RAVAC_OK);
-        CHECK(pairs >= 7);
-        CHECK(evaluated == pairs);
-        CHECK(error < 0.05);
+        std::vector<uint32_t> new_of_old;
+        TestMesh r = renumber(b, seed, new_of_old);
+        TemplateMatch m = match_template_pair(a, r, nullptr, o, &new_of_old);
+        CHECK(m.pairs >= 7);
+        CHECK(m.evaluated == m.pairs);
+        CHECK(m.error < 0.05);
     }
 }
 
