@@ -4465,16 +4465,23 @@ static void ravac__flip_options(ravac__flip_search *f, const ravac__ranking *ran
 #ifndef RAVAC__FLIP_JOINT_GAIN
 #define RAVAC__FLIP_JOINT_GAIN 0.05
 #endif
+/* At most this many searches of the targets in all (a bound on the time: each is a local
+   search when the choices are many). Seen: at most 15 per match set on faust, faust-scaled,
+   tosca-hires-part, the tosca-lowres centaur suites and hi-res centaur0 -> michael0 (7-13
+   matches). */
+#ifndef RAVAC__FLIP_JOINT_SEARCHES
+#define RAVAC__FLIP_JOINT_SEARCHES 256u
+#endif
 static void ravac__flip_joint(ravac__flip_search *f, const ravac__ranking *rank,
                               double tolerance, double *fit)
 {
     unsigned char used[RAVAC__MAX_MATCH];
-    uint32_t i, s, step, keep[RAVAC__MAX_MATCH], best_target[RAVAC__MAX_MATCH];
+    uint32_t i, s, step, searches = 0, keep[RAVAC__MAX_MATCH], best_target[RAVAC__MAX_MATCH];
     uint32_t options[RAVAC__MAX_MATCH], option_count;
     int exhaustive;
     memset(used, 0, sizeof used);
     for (i = 0; i < f->n; ++i) used[f->source[i]] = 1;
-    for (step = 0; step < f->n; ++step) {
+    for (step = 0; step < f->n && searches < RAVAC__FLIP_JOINT_SEARCHES; ++step) {
         double best = *fit - RAVAC__FLIP_JOINT_GAIN * fabs(*fit) - 1e-9, x;
         double distortion = ravac__flip_distortion(f);
         uint32_t bi = RAVAC_NO_MATCH, bs = 0;
@@ -4483,11 +4490,12 @@ static void ravac__flip_joint(ravac__flip_search *f, const ravac__ranking *rank,
             uint32_t old = f->source[i];
             memcpy(options, f->options[i], sizeof options);
             option_count = f->option_count[i];
-            for (s = 0; s < f->S->n; ++s) {
+            for (s = 0; s < f->S->n && searches < RAVAC__FLIP_JOINT_SEARCHES; ++s) {
                 if (!ravac__flip_source_ok(f, used, tolerance, i, s)) continue;
                 ravac__flip_set_source(f, i, s);
                 ravac__flip_options(f, rank, tolerance, i);
                 x = ravac__flip_targets(f, &exhaustive);
+                ++searches;
                 if (x < best && ravac__flip_distortion(f) <= distortion) {
                     best = x, bi = i, bs = s;
                     memcpy(best_target, f->target, f->n * sizeof *best_target);
