@@ -751,13 +751,13 @@ TEST_CASE("match: the flip resolution swaps two feet back at once on a real SCAP
    did not; with it, all three 0.012. */
 TEST_CASE("match: the flip resolution moves a source and the targets at once on renumbered SCAPE pairs")
 {
+    ravac_match_options o;
+    std::memset(&o, 0, sizeof o);
+    o.flags = RAVAC_NO_DENSE;
     TestMesh a, b;
     if (!load_corpus_pair("meshes/scape/mesh010.obj", "meshes/scape/mesh012.obj", a, b,
                           "joint moves on SCAPE mesh010 -> renumbered mesh012"))
         return;
-    ravac_match_options o;
-    std::memset(&o, 0, sizeof o);
-    o.flags = RAVAC_NO_DENSE;
     for (unsigned seed : {1u, 2u, 3u}) {
         CAPTURE(seed);
         std::vector<uint32_t> new_of_old;
