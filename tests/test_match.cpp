@@ -1089,25 +1089,10 @@ TEST_CASE("dense: a horse to a crop without its face leaves the face unmatched")
    (one template). */
 TEST_CASE("match: the heel and the toe of one foot are not crossed")
 {
-    TestMesh a, b;
-    ShapeHolder s, t;
-    if (!corpus_shapes("meshes/scape/mesh001.obj", "meshes/scape/mesh012.obj", "heel and toe of SCAPE mesh001 -> mesh012",
-                       a, b, s, t))
-        return;
-    ravac_match_options o;
-    std::memset(&o, 0, sizeof o);
-    o.flags = RAVAC_NO_DENSE;
-    CorrespondenceHolder c;
-    REQUIRE(ravac_match(s.shape, t.shape, &o, &c.c) == RAVAC_OK);
-    std::vector<uint32_t> truth(a.vertex_count());
-    for (uint32_t v = 0; v < truth.size(); ++v) truth[v] = v;
-    double error = 1.0;
-    size_t evaluated = 0;
-    REQUIRE(ravac_geodesic_error(t.shape, ravac_correspondence_extremities(c.c),
-                                 ravac_correspondence_extremity_count(c.c), truth.data(), &error,
-                                 &evaluated) == RAVAC_OK);
-    CHECK(evaluated >= 5);
-    CHECK(error < 0.025);
+    TemplateMatch r;
+    if (!corpus_template_match("meshes/scape/mesh001.obj", "meshes/scape/mesh012.obj", r)) return;
+    CHECK(r.evaluated >= 5);
+    CHECK(r.error < 0.025);
 }
 
 /* The match estimate bounds the measured peak on a real pair with many extremities
