@@ -1243,6 +1243,13 @@ static ravac_status ravac__component_seeds(ravac__mesh *m, ravac__pool *pool,
 
 /* >>geodesic =========================================================================== */
 
+/* A hint to fetch the cache line at p (GCC and Clang; elsewhere nothing). */
+#if defined(__GNUC__) || defined(__clang__)
+#define RAVAC__PREFETCH(p) __builtin_prefetch(p)
+#else
+#define RAVAC__PREFETCH(p) ((void)0)
+#endif
+
 #define RAVAC__UNSEEN 0xFFFFFFFFu
 #define RAVAC__POPPED 0xFFFFFFFEu
 
@@ -1328,7 +1335,12 @@ static void ravac__relax(ravac__dijkstra *w, float *dist, uint32_t v, float d)
 /* Multi-source Dijkstra into dist (which must hold INFINITY at every vertex the run may
    reach, e.g. after ravac__dijkstra_clear). Vertices farther than radius stay INFINITY and
    are never queued. Edges only, or edges and chords. The run ends early once vertex stop
-   (RAVAC_NO_MATCH: none) is settled; dist[stop] is then exact, the rest tentative. */
+   (RAVAC_NO_MATCH: none) is settled; dist[stop] is then exact, the rest tentative.
+   The row of the next vertex to settle (the heap's new top) is prefetched while this one
+   is scanned: on the 2-ring graph of a 12.5K-vertex mesh the rows do not fit in L2, and
+   their loads were most of the time of a run. Measured (medians of 7 alternating runs of
+   ravac-match, SCAPE mesh000 -> mesh001): sampling 1.21 -> 0.69 s and voting 0.59 -> 0.44 s
+   with the machine busy. The same bits: the order of the work does not change. */
 static void ravac__dijkstra_run(const ravac__graph *g, ravac__dijkstra *w, float *dist,
                                 const uint32_t *sources, size_t source_count, float radius,
                                 int edges_only, uint32_t stop)
@@ -1341,6 +1353,15 @@ static void ravac__dijkstra_run(const ravac__graph *g, ravac__dijkstra *w, float
         ravac__heap_item top = ravac__heap_pop(w);
         uint32_t j, end = ends[top.vertex];
         if (top.vertex == stop) break;
+        if (w->size) {
+            uint32_t first = offsets[w->heap[0].vertex], last = ends[w->heap[0].vertex];
+            RAVAC__PREFETCH(g->targets + first);
+            RAVAC__PREFETCH(g->weights + first);
+            if (last > first + 8) { /* a long row (chords) spans two lines */
+                RAVAC__PREFETCH(g->targets + last - 1);
+                RAVAC__PREFETCH(g->weights + last - 1);
+            }
+        }
         for (j = offsets[top.vertex]; j < end; ++j) {
             uint32_t v = g->targets[j];
             float d = top.key + g->weights[j];
