@@ -1303,10 +1303,20 @@ static ravac__heap_item ravac__heap_pop(ravac__dijkstra *w)
     for (;;) {
         uint32_t c = 4 * i + 1, best, k, end;
         if (c >= n) break;
-        best = c;
-        end = c + 4 < n ? c + 4 : n;
-        for (k = c + 1; k < end; ++k)
-            if (w->heap[k].key < w->heap[best].key) best = k;
+        if (c + 4 <= n) {
+            /* four children: a tournament, the earliest least winning as in the loop below,
+               in integer arithmetic (compilers branch on ?:, and these branches mispredict:
+               5-10% of sampling and voting on SCAPE, see ravac__dijkstra_run) */
+            const ravac__heap_item *h = w->heap;
+            uint32_t b01 = c + (uint32_t)(h[c + 1].key < h[c].key);
+            uint32_t b23 = c + 2 + (uint32_t)(h[c + 3].key < h[c + 2].key);
+            best = b01 ^ ((b01 ^ b23) & (0u - (uint32_t)(h[b23].key < h[b01].key)));
+        } else {
+            best = c;
+            end = n;
+            for (k = c + 1; k < end; ++k)
+                if (w->heap[k].key < w->heap[best].key) best = k;
+        }
         if (w->heap[best].key >= last.key) break;
         w->heap[i] = w->heap[best];
         w->slot[w->heap[i].vertex] = i;
