@@ -1305,8 +1305,9 @@ static ravac__heap_item ravac__heap_pop(ravac__dijkstra *w)
         if (c >= n) break;
         if (c + 4 <= n) {
             /* four children: a tournament, the earliest least winning as in the loop below,
-               in integer arithmetic (compilers branch on ?:, and these branches mispredict:
-               5-10% of sampling and voting on SCAPE, see ravac__dijkstra_run) */
+               in integer arithmetic (compilers branch on ?:, and these branches mispredict;
+               measured with the prefetch of ravac__dijkstra_run, medians of 7 runs on SCAPE
+               mesh000 -> mesh001: sampling 0.66 -> 0.61 s, voting 0.38 -> 0.35 s) */
             const ravac__heap_item *h = w->heap;
             uint32_t b01 = c + (uint32_t)(h[c + 1].key < h[c].key);
             uint32_t b23 = c + 2 + (uint32_t)(h[c + 3].key < h[c + 2].key);
@@ -1347,10 +1348,11 @@ static void ravac__relax(ravac__dijkstra *w, float *dist, uint32_t v, float d)
    are never queued. Edges only, or edges and chords. The run ends early once vertex stop
    (RAVAC_NO_MATCH: none) is settled; dist[stop] is then exact, the rest tentative.
    The row of the next vertex to settle (the heap's new top) is prefetched while this one
-   is scanned: on the 2-ring graph of a 12.5K-vertex mesh the rows do not fit in L2, and
-   their loads were most of the time of a run. Measured (medians of 7 alternating runs of
-   ravac-match, SCAPE mesh000 -> mesh001): sampling 1.21 -> 0.69 s and voting 0.59 -> 0.44 s
-   with the machine busy. The same bits: the order of the work does not change. */
+   is scanned: the 2-ring graph of a 12.5K-vertex mesh (about 2 MB) does not fit in L2, and
+   the first load of a row was the hottest instruction of a run (perf). Measured (medians of 7 alternating runs of
+   ravac-match, SCAPE mesh000 -> mesh001, with the machine busy): sampling 1.21 -> 0.69 s,
+   voting 0.59 -> 0.44 s; with the branchless heap (ravac__heap_pop) too, see the README's
+   "Limits and complexity". The same bits: the order of the work does not change. */
 static void ravac__dijkstra_run(const ravac__graph *g, ravac__dijkstra *w, float *dist,
                                 const uint32_t *sources, size_t source_count, float radius,
                                 int edges_only, uint32_t stop)
