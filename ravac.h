@@ -1349,10 +1349,11 @@ static void ravac__relax(ravac__dijkstra *w, float *dist, uint32_t v, float d)
    (RAVAC_NO_MATCH: none) is settled; dist[stop] is then exact, the rest tentative.
    The row of the next vertex to settle (the heap's new top) is prefetched while this one
    is scanned: the 2-ring graph of a 12.5K-vertex mesh (about 2 MB) does not fit in L2, and
-   the first load of a row was the hottest instruction of a run (perf). Measured (medians of 7 alternating runs of
-   ravac-match, SCAPE mesh000 -> mesh001, with the machine busy): sampling 1.21 -> 0.69 s,
-   voting 0.59 -> 0.44 s; with the branchless heap (ravac__heap_pop) too, see the README's
-   "Limits and complexity". The same bits: the order of the work does not change. */
+   the first load of a row was the hottest instruction of a run (perf). Measured (medians
+   of 7 alternating runs of ravac-match, SCAPE mesh000 -> mesh001, with the machine busy):
+   sampling 1.21 -> 0.69 s, voting 0.59 -> 0.44 s; with the branchless heap
+   (ravac__heap_pop) too, see the README's "Limits and complexity". The same bits: the
+   order of the work does not change. */
 static void ravac__dijkstra_run(const ravac__graph *g, ravac__dijkstra *w, float *dist,
                                 const uint32_t *sources, size_t source_count, float radius,
                                 int edges_only, uint32_t stop)
@@ -1369,7 +1370,7 @@ static void ravac__dijkstra_run(const ravac__graph *g, ravac__dijkstra *w, float
             uint32_t first = offsets[w->heap[0].vertex], last = ends[w->heap[0].vertex];
             RAVAC__PREFETCH(g->targets + first);
             RAVAC__PREFETCH(g->weights + first);
-            if (last > first + 8) { /* a long row (chords) spans two lines */
+            if (last > first + 8) { /* a long row (chords) may span two lines */
                 RAVAC__PREFETCH(g->targets + last - 1);
                 RAVAC__PREFETCH(g->weights + last - 1);
             }
