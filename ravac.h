@@ -1301,7 +1301,7 @@ static ravac__heap_item ravac__heap_pop(ravac__dijkstra *w)
     w->slot[top.vertex] = RAVAC__POPPED;
     if (n == 0) return top;
     for (;;) {
-        uint32_t c = 4 * i + 1, best, k, end;
+        uint32_t c = 4 * i + 1, best, k;
         if (c >= n) break;
         if (c + 4 <= n) {
             /* four children: a tournament, the earliest least winning as in the loop below,
@@ -1314,8 +1314,7 @@ static ravac__heap_item ravac__heap_pop(ravac__dijkstra *w)
             best = b01 ^ ((b01 ^ b23) & (0u - (uint32_t)(h[b23].key < h[b01].key)));
         } else {
             best = c;
-            end = n;
-            for (k = c + 1; k < end; ++k)
+            for (k = c + 1; k < n; ++k)
                 if (w->heap[k].key < w->heap[best].key) best = k;
         }
         if (w->heap[best].key >= last.key) break;
