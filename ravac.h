@@ -5406,28 +5406,55 @@ typedef struct ravac__fit {
     double target_radius;    /* of the target's local fields */
     int local;               /* use the local (dense) terms */
     double r0;               /* source distances are weighted by 1 / (distance + r0) */
+    double *weights;         /* room for the weights of the longest local list of ls */
 } ravac__fit;
+
+/* The source side of v's terms, read once for every w a descent tries: the extremity
+   pairs that reach v (their target extremity, g_S(v, s) and its weight), and the weights
+   of v's local terms (F->weights). */
+typedef struct ravac__fit_source {
+    uint32_t v, count;
+    uint32_t target[RAVAC__MAX_MATCH];
+    double a[RAVAC__MAX_MATCH], weight[RAVAC__MAX_MATCH];
+} ravac__fit_source;
 
 /* Non-isometric stretch grows with distance, so each term is weighted by
    1 / (g_S(v, landmark) + r0): near landmarks count most. */
-#define RAVAC__W(a) (1.0 / ((a) + F->r0))
-static double ravac__fit_energy(const ravac__fit *F, uint32_t v, uint32_t w)
+static void ravac__fit_source_init(const ravac__fit *F, uint32_t v, ravac__fit_source *src)
 {
     const ravac__dense *D = F->D;
-    double e = 0.0, kappa = D->kappa;
-    uint32_t l, i, j, ie = F->ls->offsets[v + 1], je = F->lt->offsets[w + 1];
+    uint32_t l, i;
+    src->v = v;
+    src->count = 0;
     for (l = 0; l < D->pair_count; ++l) {
-        float a = D->S->field[D->pairs[l].source][v], b = D->T->field[D->pairs[l].target][w];
+        float a = D->S->field[D->pairs[l].source][v];
         if (a == INFINITY) continue;
-        e += (b == INFINITY ? a + kappa * D->T->shape->diameter : fabs(a - kappa * b)) * RAVAC__W(a);
+        src->target[src->count] = D->pairs[l].target;
+        src->a[src->count] = a;
+        src->weight[src->count++] = 1.0 / (a + F->r0);
     }
     if (F->local)
-        for (i = F->ls->offsets[v], j = F->lt->offsets[w]; i < ie; ++i) { /* both ascending */
+        for (i = F->ls->offsets[v]; i < F->ls->offsets[v + 1]; ++i)
+            F->weights[i - F->ls->offsets[v]] = 1.0 / (F->ls->dist[i] + F->r0);
+}
+
+static double ravac__fit_energy(const ravac__fit *F, const ravac__fit_source *src, uint32_t w)
+{
+    const ravac__dense *D = F->D;
+    double e = 0.0, kappa = D->kappa, far = kappa * D->T->shape->diameter;
+    uint32_t l, i, j, v = src->v, ib = F->ls->offsets[v], ie = F->ls->offsets[v + 1];
+    uint32_t je = F->lt->offsets[w + 1];
+    for (l = 0; l < src->count; ++l) {
+        float b = D->T->field[src->target[l]][w];
+        e += (b == INFINITY ? src->a[l] + far : fabs(src->a[l] - kappa * b)) * src->weight[l];
+    }
+    if (F->local)
+        for (i = ib, j = F->lt->offsets[w]; i < ie; ++i) { /* both ascending */
         uint32_t k = F->ls->id[i];
         double a = F->ls->dist[i];
         while (j < je && F->lt->id[j] < k) ++j;
-        if (j < je && F->lt->id[j] == k) e += fabs(a - kappa * F->lt->dist[j]) * RAVAC__W(a);
-        else e += (kappa * F->target_radius - a) * RAVAC__W(a); /* farther than the field: at least this */
+        if (j < je && F->lt->id[j] == k) e += fabs(a - kappa * F->lt->dist[j]) * F->weights[i - ib];
+        else e += (kappa * F->target_radius - a) * F->weights[i - ib]; /* farther than the field: at least this */
     }
     return e;
 }
@@ -5435,22 +5462,26 @@ static double ravac__fit_energy(const ravac__fit *F, uint32_t v, uint32_t w)
 /* The energy at (v, w) per term: the mean relative disagreement of the distances. */
 static double ravac__fit_residual(const ravac__fit *F, uint32_t v, uint32_t w)
 {
-    const ravac__dense *D = F->D;
-    uint32_t l, terms = F->local ? F->ls->offsets[v + 1] - F->ls->offsets[v] : 0;
-    for (l = 0; l < D->pair_count; ++l) terms += D->S->field[D->pairs[l].source][v] != INFINITY;
-    return terms ? ravac__fit_energy(F, v, w) / terms : INFINITY;
+    ravac__fit_source src;
+    uint32_t terms;
+    ravac__fit_source_init(F, v, &src);
+    terms = src.count + (F->local ? F->ls->offsets[v + 1] - F->ls->offsets[v] : 0);
+    return terms ? ravac__fit_energy(F, &src, w) / terms : INFINITY;
 }
 
 /* Descent from w over the target's mesh edges (the chords add 20% time and no accuracy). */
 static uint32_t ravac__fit_descend(const ravac__fit *F, uint32_t v, uint32_t w)
 {
     const ravac__graph *g = &F->D->T->shape->mesh.graph;
-    double e = ravac__fit_energy(F, v, w);
+    ravac__fit_source src;
+    double e;
     uint32_t step;
+    ravac__fit_source_init(F, v, &src);
+    e = ravac__fit_energy(F, &src, w);
     for (step = 0; step < RAVAC__DESCENT_STEPS; ++step) {
         uint32_t j, best = w;
         for (j = g->offsets[w]; j < g->edge_end[w]; ++j) {
-            double x = ravac__fit_energy(F, v, g->targets[j]);
+            double x = ravac__fit_energy(F, &src, g->targets[j]);
             if (x < e) e = x, best = g->targets[j];
         }
         if (best == w) break;
@@ -5547,7 +5578,7 @@ static ravac_status ravac__full_map(const ravac__dense *D, const ravac__sample_s
                                     const ravac_hooks *hooks, ravac__pool *pool)
 {
     const ravac__mesh *ms = &D->S->shape->mesh, *mt = &D->T->shape->mesh;
-    uint32_t n = ms->vertex_count, i, head = 0, tail = 0, next_report, round, moved;
+    uint32_t n = ms->vertex_count, i, head = 0, tail = 0, next_report, round, moved, longest;
     uint32_t *queue = RAVAC__ALLOC(pool, uint32_t, n), *from = RAVAC__ALLOC(pool, uint32_t, n);
     uint32_t *targets = RAVAC__ALLOC(pool, uint32_t, ss->count + 1);
     unsigned char *move = RAVAC__ALLOC(pool, unsigned char, 2 * (size_t)ss->count + 1), *ever;
@@ -5565,6 +5596,10 @@ static ravac_status ravac__full_map(const ravac__dense *D, const ravac__sample_s
     F.target_radius = RAVAC__LOCAL_RADIUS * radius / D->kappa;
     F.local = 1;
     F.r0 = radius;
+    for (i = 0, longest = 1; i < n; ++i)
+        if (ls->offsets[i + 1] - ls->offsets[i] > longest) longest = ls->offsets[i + 1] - ls->offsets[i];
+    F.weights = RAVAC__ALLOC(pool, double, longest);
+    if (!F.weights) return RAVAC_ERROR_OUT_OF_MEMORY;
     for (round = 0;; ++round) {
         int last = round + 1 == RAVAC__FIT_ROUNDS;
         status = ravac__local_fields_build(D->T->shape, targets, ss->count, (float)F.target_radius,
@@ -5650,6 +5685,7 @@ static ravac_status ravac__full_map(const ravac__dense *D, const ravac__sample_s
     for (i = 0; i < n; ++i)
         if (from[i] != 0) image[i] = RAVAC_NO_MATCH;
     ravac__local_fields_free(pool, &lt);
+    ravac__free(pool, F.weights);
     ravac__free(pool, move);
     ravac__free(pool, targets);
     ravac__free(pool, from);
