@@ -5469,20 +5469,32 @@ static double ravac__fit_residual(const ravac__fit *F, uint32_t v, uint32_t w)
     return terms ? ravac__fit_energy(F, &src, w) / terms : INFINITY;
 }
 
-/* Descent from w over the target's mesh edges (the chords add 20% time and no accuracy). */
+/* Descent from w over the target's mesh edges (the chords add 20% time and no accuracy).
+   A step's neighbours include the vertex it left and some of that one's neighbours: the
+   energies of the last RAVAC__DESCENT_MEMO vertices tried are kept and read again. */
+#define RAVAC__DESCENT_MEMO 32u
 static uint32_t ravac__fit_descend(const ravac__fit *F, uint32_t v, uint32_t w)
 {
     const ravac__graph *g = &F->D->T->shape->mesh.graph;
     ravac__fit_source src;
-    double e;
-    uint32_t step;
+    uint32_t memo_vertex[RAVAC__DESCENT_MEMO], memo_count = 0, step;
+    double memo_energy[RAVAC__DESCENT_MEMO], e;
     ravac__fit_source_init(F, v, &src);
     e = ravac__fit_energy(F, &src, w);
+    memo_vertex[0] = w, memo_energy[0] = e, memo_count = 1;
     for (step = 0; step < RAVAC__DESCENT_STEPS; ++step) {
-        uint32_t j, best = w;
+        uint32_t j, k, best = w;
         for (j = g->offsets[w]; j < g->edge_end[w]; ++j) {
-            double x = ravac__fit_energy(F, &src, g->targets[j]);
-            if (x < e) e = x, best = g->targets[j];
+            uint32_t u = g->targets[j];
+            double x;
+            for (k = 0; k < memo_count && k < RAVAC__DESCENT_MEMO && memo_vertex[k] != u; ++k) {}
+            if (k < memo_count && k < RAVAC__DESCENT_MEMO) x = memo_energy[k];
+            else {
+                x = ravac__fit_energy(F, &src, u);
+                memo_vertex[memo_count % RAVAC__DESCENT_MEMO] = u;
+                memo_energy[memo_count++ % RAVAC__DESCENT_MEMO] = x;
+            }
+            if (x < e) e = x, best = u;
         }
         if (best == w) break;
         w = best;
