@@ -4871,20 +4871,58 @@ struct ravac_correspondence {
    precisely there (the far extremities alone hardly tell apart the sides of a limb). */
 
 #define RAVAC__DENSE_PAIRS 12u    /* extremity pairs whose triplets are resampled, at most */
+/* The dense map samples more densely than the voting: its radius is RAVAC__DENSE_MAP_RADIUS
+   times the voting's (dense_radius_factor), which gives 195-265 samples on a SCAPE pair,
+   as the paper's Table 2 (~250), instead of 130-175. The samples are the full map's
+   landmarks, and their fields reach RAVAC__LOCAL_RADIUS of these radii, along the mesh
+   edges: the distances are short, and both shapes err alike (the chords took a quarter
+   more time and measured no better, also between remeshed FAUST shapes); the weights' r0
+   stays the voting's radius (with the new one, the generated crops below had coverage
+   0.864, low-res TOSCA cat and gorilla 0.05-0.11 lower). Measured (full map D_grd,
+   ravac-bench --threads 1; the former radius and 2.5 radii along the chords -> 0.82 and
+   3.2 radii along the edges, the passes settled at 2%):
+   - the four functional-maps pairs: tosca-lowres horse0 -> horse5 0.0091 -> 0.0069, SCAPE
+     mesh000 -> mesh001 0.0148 -> 0.0094, FAUST tr_reg_000 -> tr_reg_007 0.0176 -> 0.0162,
+     the SCAPE crop -> mesh010 0.0001 -> 0.0011;
+   - scape (first 8) 0.0203 -> 0.0166, tosca-hires-horse 0.0057 -> 0.0052; the 17 full ->
+     crop pairs 0.0319 -> 0.0313 (false matches 0.273 -> 0.294, coverage 0.908 -> 0.907);
+     24 generated crops (--limit 4 --crop 1) 0.0935 -> 0.0927 (false matches 0.283 ->
+     0.296, coverage 0.891 -> 0.882);
+   - other settings (r0 the new radius, no RAVAC__FIT_SETTLED), on the functional-maps
+     pairs (horse, SCAPE, FAUST): 0.82 with 3.5 radii 0.0066 / 0.0086 / 0.0154 (the dense
+     and full-map stages then took about 5% longer than the voting on SCAPE), with 2.8 /
+     3.0 radii 0.0086 / 0.0094 / 0.0162 and 0.0086 / 0.0096 / 0.0159; 0.82 and 2.5 radii
+     along the chords 0.0094 / 0.0103 / 0.0167; 0.9 with 2.8 / 3.2 radii along the chords
+     0.0111 / 0.0095 / 0.0165 and 0.0113 / 0.0096 / 0.0170; the former radius with 3.5
+     radii along the chords 0.0088 / 0.0117 / 0.0173.
+   Time: see the README ("Denser landmarks", "Limits and complexity"). */
+#ifndef RAVAC__DENSE_MAP_RADIUS
+#define RAVAC__DENSE_MAP_RADIUS 0.82
+#endif
 #ifndef RAVAC__LOCAL_RADIUS
-#define RAVAC__LOCAL_RADIUS 2.5   /* dense landmark fields reach this many sampling radii */
+#define RAVAC__LOCAL_RADIUS 3.2   /* dense landmark fields reach this many sampling radii */
+#endif
+#ifndef RAVAC__LOCAL_EDGES
+#define RAVAC__LOCAL_EDGES 1      /* the landmark fields run along the mesh edges only */
 #endif
 #ifndef RAVAC__FIT_TOLERANCE
 #define RAVAC__FIT_TOLERANCE 0.2 /* a vertex whose fit residual is larger gets no match */
 #endif
 /* Passes of the full map at most: the first, then passes that move the dense landmarks to
-   the images of their samples until none moves (a fixed point). Measured (full map D_grd,
+   the images of their samples until at most 1 / RAVAC__FIT_SETTLED of them moves (about a
+   fixed point: on SCAPE mesh000 -> mesh001, 3.5 radii along the chords, the passes moved
+   230, 202, 106, 44, 19, 12, 11 and 2 of its 259 landmarks; stopping at 2% saved 8% of the
+   full map's time and moved horse0 -> horse5 0.0066 -> 0.0069, SCAPE 0.0086 -> 0.0087,
+   FAUST 0.0154 -> 0.0154). Measured (full map D_grd,
    ravac-bench --threads 1; 2 passes, the former rule -> 8): tosca-lowres horse0 -> horse5
    0.0104 -> 0.0091, scape (first 8) 0.0216 -> 0.0207, tosca-hires-horse 0.0060 -> 0.0057,
    37 pairs of 13 suites 0.0340 -> 0.0337 (coverage 0.935 -> 0.942), the 17 full -> crop
    pairs 0.0330 -> 0.0320; 4 passes: horse0 -> horse5 0.0093. */
 #ifndef RAVAC__FIT_ROUNDS
 #define RAVAC__FIT_ROUNDS 8u
+#endif
+#ifndef RAVAC__FIT_SETTLED
+#define RAVAC__FIT_SETTLED 50u /* the passes stop when at most 1 / this of the landmarks moved */
 #endif
 #define RAVAC__DESCENT_STEPS 256u /* moves of one descent, at most */
 typedef struct ravac__dense_triplet {
@@ -5257,8 +5295,8 @@ static ravac_status ravac__local_fields_build(const ravac_shape *shape, const ui
         begin[k] = fresh;
         length[k] = 0;
         if (landmarks[k] == RAVAC_NO_MATCH) continue;
-        ravac__dijkstra_run(&m->graph, &w, dist, &landmarks[k], 1, radius, shape->edges_only,
-                            RAVAC_NO_MATCH);
+        ravac__dijkstra_run(&m->graph, &w, dist, &landmarks[k], 1, radius,
+                            shape->edges_only || RAVAC__LOCAL_EDGES, RAVAC_NO_MATCH);
         if (fresh + w.touched_count > capacity) { /* room for the rest at the rate so far */
             size_t needed = fresh + w.touched_count, grown = needed / (k + 1) * count;
             ravac__reach *bigger;
@@ -5574,10 +5612,11 @@ static ravac_status ravac__beyond_rim(const ravac__mesh *ms, const ravac__mesh *
 /* The full map over the covered source vertices (welded), breadth first from the dense
    samples; image[v] = target welded vertex or RAVAC_NO_MATCH. Then passes over the samples
    alone (their images are the next pass's landmarks, and nothing else feeds back), each
-   with the dense landmarks moved to the previous pass's images of the samples, until none
-   moves or RAVAC__FIT_ROUNDS passes have run. A pass reruns only the fields of the
-   landmarks that moved, and descends again only from the samples whose fields contain one
-   of them: the energy of the others is the one their image already minimises. Then the
+   with the dense landmarks moved to the previous pass's images of the samples, until at
+   most 1 / RAVAC__FIT_SETTLED of them moves (those few images do not become landmarks) or
+   RAVAC__FIT_ROUNDS passes have run. A pass reruns only the fields of the landmarks that
+   moved, and descends again only from the samples whose fields contain one of them: the
+   energy of the others is the one their image already minimises. Then the
    other vertices descend once more where a landmark of theirs moved. Then a vertex keeps no
    match when it lies beyond the rim of a cut (ravac__beyond_rim), when its distances disagree
    (residual above RAVAC__FIT_TOLERANCE), or when it lands on the target's boundary (a hole
@@ -5607,7 +5646,7 @@ static ravac_status ravac__full_map(const ravac__dense *D, const ravac__sample_s
     F.lt = &lt;
     F.target_radius = RAVAC__LOCAL_RADIUS * radius / D->kappa;
     F.local = 1;
-    F.r0 = radius;
+    F.r0 = radius / RAVAC__DENSE_MAP_RADIUS; /* the voting's sampling radius */
     for (i = 0, longest = 1; i < n; ++i)
         if (ls->offsets[i + 1] - ls->offsets[i] > longest) longest = ls->offsets[i + 1] - ls->offsets[i];
     F.weights = RAVAC__ALLOC(pool, double, longest);
@@ -5655,7 +5694,7 @@ static ravac_status ravac__full_map(const ravac__dense *D, const ravac__sample_s
             move[i] = w != RAVAC_NO_MATCH && w != targets[i];
             moved += move[i];
         }
-        if (last || !moved) break;
+        if (last || !moved || (RAVAC__FIT_SETTLED && moved * RAVAC__FIT_SETTLED <= ss->count)) break;
         ravac__local_fields_keep_runs(pool, &lt); /* the next pass reruns only the moved */
         previous = lt;
         for (i = 0; i < ss->count; ++i)
@@ -5827,7 +5866,8 @@ static ravac_status ravac__dense_run(const ravac__side *S, const ravac__side *T,
     if (status != RAVAC_OK || !covered) return RAVAC_ERROR_OUT_OF_MEMORY;
     memset(covered, 0, ms->vertex_count);
     if (count >= 3) {
-        status = ravac__dense_regions(&D, &ss, &ts, covered, cfg->dense_radius_factor, &radius,
+        status = ravac__dense_regions(&D, &ss, &ts, covered,
+                                      cfg->dense_radius_factor * RAVAC__DENSE_MAP_RADIUS, &radius,
                                       hooks, scratch);
         if (status != RAVAC_OK) return status;
         D.tasks = D.triplet_count < RAVAC__MU_TASKS ? D.triplet_count : RAVAC__MU_TASKS;
@@ -6204,6 +6244,10 @@ RAVAC_API size_t ravac_estimate_match_memory(const ravac_shape *source, const ra
     }
     bytes = (1.0 + 2.8 * slots) * 1048576.0 + 64.0 * v * slots +
             (150.0 + 60.0 * (double)n) * v + 24.0 * keys;
+    /* the full map's landmark fields: about 25-45 landmarks per vertex at 3.2 radii (more
+       on a fine mesh), 8 bytes each on the source and up to 32 on the target (its lists,
+       its runs, and the previous pass's runs while they are rebuilt) */
+    bytes += 70.0 * RAVAC__LOCAL_RADIUS * RAVAC__LOCAL_RADIUS * v;
     if (n >= 5) /* the ranking's consistency tables of the 5-subsets, one per shape */
         bytes += 16.0 * (double)n * (double)(n - 1) * (double)(n - 2) * (double)(n - 3) * (double)(n - 4) / 120.0;
     if (options && (options->flags & RAVAC_HANDEDNESS)) { /* the normals, and per source triplet

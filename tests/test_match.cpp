@@ -941,13 +941,14 @@ static bool corpus_map_figures(const char *source, const char *target, const cha
    map 0.0364 with 10% of its vertices more than 0.17 m from their truth. The orientation
    filter drops the reversed dense pairs: with it, dense 0.023, full map 0.0206, coverage
    0.999; with the handedness of the dense matching too (next test), 0.023, 0.016, 0.999.
-   The truth is the identity (one template). */
+   With the denser landmarks of RAVAC__DENSE_MAP_RADIUS and RAVAC__LOCAL_RADIUS: 0.020,
+   0.0094, 0.9999. The truth is the identity (one template). */
 TEST_CASE("dense: reflected patches of the dense map are dropped on a real SCAPE pair")
 {
     CorpusMapFigures f;
     if (!corpus_map_figures("meshes/scape/mesh000.obj", "meshes/scape/mesh001.obj", nullptr, f)) return;
     CHECK(f.dense_error < 0.032);
-    CHECK(f.error < 0.028);
+    CHECK(f.error < 0.012);
     CHECK(f.coverage > 0.97);
 }
 
@@ -974,8 +975,10 @@ TEST_CASE("dense: the dense matching keeps a torso's front on its front on a rea
    near (0.29). A pair without a rival now joins the landmarks (ravac__extend_matches):
    D_grd 0.0103. Then the vertex map's passes went on until its landmarks stopped moving
    (RAVAC__FIT_ROUNDS; two passes had left the torso about three edges toward the tail).
-   Measured: coverage 1.000, D_grd 0.0090. The truth is the corpus's per-vertex map
-   (approximate on tosca-lowres, see the data README). */
+   Measured: coverage 1.000, D_grd 0.0090. With the denser landmarks of
+   RAVAC__DENSE_MAP_RADIUS and RAVAC__LOCAL_RADIUS: coverage 0.9985, D_grd 0.0071, below
+   the 0.0085 of an automatic functional-maps pipeline on this pair (issue 5). The truth is
+   the corpus's per-vertex map (approximate on tosca-lowres, see the data README). */
 TEST_CASE("dense: the vertex map of a horse follows its tail, and its landmarks settle")
 {
     CorpusMapFigures f;
@@ -983,7 +986,7 @@ TEST_CASE("dense: the vertex map of a horse follows its tail, and its landmarks 
                             "truth/tosca-lowres/horse0--horse5.map", f))
         return;
     CHECK(f.coverage > 0.95);
-    CHECK(f.error < 0.0099);
+    CHECK(f.error < 0.0085);
 }
 
 /* A full body to its crop: false matches below 0.2, coverage above 0.8, D_grd below
