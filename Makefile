@@ -135,8 +135,13 @@ $(B)/check-threads: tests/check_threads.cpp tests/test_util.cpp $(TEST_HDR) rava
 tsan: $(B)/check-threads
 	TSAN_OPTIONS=halt_on_error=1 $(B)/check-threads
 
+# The sanitized run leaves out the test suite "heavy": accuracy checks on large corpus pairs
+# (hi-res TOSCA, renumbered SCAPE) that run the same code as the other corpus cases and took
+# 4-6 minutes under ASan. The plain doctest suite runs them. SANITIZE_ALL=1 runs them here too.
+SANITIZE_EXCLUDE = $(if $(SANITIZE_ALL),,--test-suite-exclude=heavy)
 sanitize: $(B)/ravac-tests-asan
-	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 $(B)/ravac-tests-asan
+	@$(if $(SANITIZE_ALL),,echo 'sanitized run: the test suite "heavy" (large corpus pairs) runs in the plain suite only')
+	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 $(B)/ravac-tests-asan $(SANITIZE_EXCLUDE)
 
 # Every check; the last line is "N passed, N failed" for CI.
 test: all $(B)/ravac-tests-asan

@@ -664,7 +664,8 @@ static TemplateMatch match_template_pair(const TestMesh &a, const TestMesh &b,
    extremum_radius 0.04 (fewer, larger parts) and 8 maps per source triplet. Measured:
    extremity D_grd 0.074 without the flag, 0.003 with it. The same holds with every triangle
    wound the other way (the normals are turned outward per component). */
-TEST_CASE("match: RAVAC_HANDEDNESS tells left from right on a real pair")
+TEST_CASE("match: RAVAC_HANDEDNESS tells left from right on a real pair" *
+          doctest::test_suite("heavy"))
 {
     TestMesh a, b;
     if (!load_corpus_pair("meshes/faust/tr_reg_000.obj", "meshes/faust/tr_reg_007.obj", a, b,
@@ -749,7 +750,8 @@ TEST_CASE("match: the flip resolution swaps two feet back at once on a real SCAP
    alone, fits worse: only both at once reach the right map. Measured with
    RAVAC__FLIP_JOINT 0: seeds 2 and 3 took the swapped hands (extremity D_grd 0.215), seed 1
    did not; with it, all three 0.012. */
-TEST_CASE("match: the flip resolution moves a source and the targets at once on renumbered SCAPE pairs")
+TEST_CASE("match: the flip resolution moves a source and the targets at once on renumbered SCAPE pairs" *
+          doctest::test_suite("heavy"))
 {
     ravac_match_options o;
     std::memset(&o, 0, sizeof o);
@@ -814,7 +816,8 @@ static ravac_match_options two_thread_extremity_options()
    vertices, 16 matches; one template, so the truth is the identity). Measured: extremity
    D_grd 0.506 (the whole mirror image) from the combining choice alone, 0.015 now. Threads
    give the same bits and halve the time. */
-TEST_CASE("match: the flip resolution reaches the right map from a mirror image on a real pair")
+TEST_CASE("match: the flip resolution reaches the right map from a mirror image on a real pair" *
+          doctest::test_suite("heavy"))
 {
     TestMesh a, b;
     if (!load_corpus_pair("meshes/tosca-hires/michael0.obj", "meshes/tosca-hires/michael1.obj", a, b,
@@ -852,7 +855,8 @@ static std::vector<uint32_t> landmark_truth(const ravac_shape *source, const cha
 /* The ranking's jump test ignores gaps below RAVAC__QUALIFY_FLOOR: tosca-hires gorilla1 ->
    michael0 (25K and 52K vertices, landmark truth). Measured: extremity D_grd 0.548 (the
    gorilla's limbs on the man's mirror twins) when any gap could count, 0.044 now. */
-TEST_CASE("match: the ranking's jump test is not cut by noise on a real gorilla -> man pair")
+TEST_CASE("match: the ranking's jump test is not cut by noise on a real gorilla -> man pair" *
+          doctest::test_suite("heavy"))
 {
     TestMesh a, b;
     ShapeHolder s, t;
