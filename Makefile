@@ -136,8 +136,9 @@ tsan: $(B)/check-threads
 	TSAN_OPTIONS=halt_on_error=1 $(B)/check-threads
 
 # The sanitized run leaves out the test suite "heavy": accuracy checks on large corpus pairs
-# (hi-res TOSCA, renumbered SCAPE) that run the same code as the other corpus cases and took
-# 4-6 minutes under ASan. The plain doctest suite runs them. SANITIZE_ALL=1 runs them here too.
+# (hi-res TOSCA, renumbered SCAPE) that run the same code as the other corpus cases, and took
+# about 6 of the run's 11 minutes under ASan on a busy 2-core machine. The plain doctest suite
+# runs them. SANITIZE_ALL=1 runs them here too.
 SANITIZE_EXCLUDE = $(if $(SANITIZE_ALL),,--test-suite-exclude=heavy)
 sanitize: $(B)/ravac-tests-asan
 	@$(if $(SANITIZE_ALL),,echo 'sanitized run: the test suite "heavy" (large corpus pairs) runs in the plain suite only')
