@@ -5488,12 +5488,12 @@ static double ravac__fit_energy(const ravac__fit *F, const ravac__fit_source *sr
     }
     if (F->local)
         for (i = ib, j = F->lt->offsets[w]; i < ie; ++i) { /* both ascending */
-        uint32_t k = F->ls->id[i];
-        double a = F->ls->dist[i];
-        while (j < je && F->lt->id[j] < k) ++j;
-        if (j < je && F->lt->id[j] == k) e += fabs(a - kappa * F->lt->dist[j]) * F->weights[i - ib];
-        else e += (kappa * F->target_radius - a) * F->weights[i - ib]; /* farther than the field: at least this */
-    }
+            uint32_t k = F->ls->id[i];
+            double a = F->ls->dist[i];
+            while (j < je && F->lt->id[j] < k) ++j;
+            if (j < je && F->lt->id[j] == k) e += fabs(a - kappa * F->lt->dist[j]) * F->weights[i - ib];
+            else e += (kappa * F->target_radius - a) * F->weights[i - ib]; /* beyond the field: at least this */
+        }
     return e;
 }
 
@@ -5522,11 +5522,12 @@ static uint32_t ravac__fit_descend(const ravac__fit *F, uint32_t v, uint32_t w)
     memo_vertex[0] = w, memo_energy[0] = e, memo_count = 1;
     for (step = 0; step < RAVAC__DESCENT_STEPS; ++step) {
         uint32_t j, k, best = w;
+        uint32_t filled = memo_count < RAVAC__DESCENT_MEMO ? memo_count : RAVAC__DESCENT_MEMO;
         for (j = g->offsets[w]; j < g->edge_end[w]; ++j) {
             uint32_t u = g->targets[j];
             double x;
-            for (k = 0; k < memo_count && k < RAVAC__DESCENT_MEMO && memo_vertex[k] != u; ++k) {}
-            if (k < memo_count && k < RAVAC__DESCENT_MEMO) x = memo_energy[k];
+            for (k = 0; k < filled && memo_vertex[k] != u; ++k) {}
+            if (k < filled) x = memo_energy[k];
             else {
                 x = ravac__fit_energy(F, &src, u);
                 memo_vertex[memo_count % RAVAC__DESCENT_MEMO] = u;
