@@ -4054,6 +4054,7 @@ typedef struct ravac__flip_search {
     double chirality;       /* the weight of the chirality term (0 with RAVAC_HANDEDNESS) */
     const ravac__sides *sides_s, *sides_t; /* NULL without normals */
     double sides;           /* the weight of the sides term */
+    uint32_t part[RAVAC__MAX_MATCH]; /* per target extremity: its part (ravac__flip_parts) */
 } ravac__flip_search;
 
 static void ravac__extremity_position(const ravac__side *side, uint32_t e, double *p)
@@ -4096,6 +4097,7 @@ static double ravac__flip_distortion(const ravac__flip_search *f)
 {
     ravac__match_pair m[RAVAC__MAX_MATCH];
     uint32_t i;
+    memset(m, 0, sizeof m); /* only n are read, which GCC 12 cannot tell (maybe-uninitialized) */
     for (i = 0; i < f->n; ++i) m[i].source = f->source[i], m[i].target = f->target[i];
     return ravac__match_distortion(f->S, f->T, m, f->n);
 }
@@ -4385,11 +4387,111 @@ static void ravac__flip_sources(ravac__flip_search *f, double tolerance, double 
     }
 }
 
-/* The local search: steps while one lowers the fit (at most 4 RAVAC__MAX_MATCH). */
+/* Part swaps: a mirror twin can be a whole part, a hand of five fingertips swapped for the
+   other hand while the feet and the head are right. Single moves, swaps and double swaps
+   reach the other hand only through worse choices, and there are too many choices for the
+   exhaustive search. So the target's extremities are grouped into parts (single linkage:
+   geodesic distance below RAVAC__FLIP_PART_RADIUS times the target's diameter, the
+   fingertips of a hand, the heel and toes of a foot), and a move exchanges two parts whole:
+   every match whose target lies in one of them takes a free target of the other, the best
+   votes first (a greedy assignment). The objective decides, as for every other move.
+   Measured (extremity D_grd, ravac-bench --threads 1 --flags 3 --limit 8):
+   - the 32 hi-res pairs of set (3): 0.0843 -> 0.0659 (gorilla1 -> victoria0 0.266 ->
+     0.045, centaur0 -> michael0 0.415 -> 0.039, gorilla1 -> michael1 0.031 -> 0.038);
+     tosca-hires-gorilla-human 0.166 -> 0.140, tosca-hires-centaur-human 0.108 -> 0.061;
+   - the 88 pairs of sets (1) and (2): unchanged, 0.0480 / 0.0498 / 0.0432 in file order
+     and with --renumber 1 / 2; the 17 full -> crop pairs and the 24 generated crops
+     (--crop 1), dense stages included: unchanged;
+   - radius 0.1 or 0.13: the same hi-res gains, but tosca-lowres centaur0 -> michael0 0.024
+     -> 0.244 (its hands, one part each at that radius, swapped: the objective, not the
+     search, was wrong there); 0.06: no gain. */
+#ifndef RAVAC__FLIP_PART_RADIUS
+#define RAVAC__FLIP_PART_RADIUS 0.08
+#endif
+
+/* The parts of the target's extremities: part[t] is the lowest extremity of t's part. */
+static void ravac__flip_part_init(ravac__flip_search *f)
+{
+    uint32_t i, j, n = f->T->n, changed = 1;
+    double radius = RAVAC__FLIP_PART_RADIUS * f->T->shape->diameter;
+    for (i = 0; i < n; ++i) f->part[i] = i;
+    while (changed) {
+        changed = 0;
+        for (i = 0; i < n; ++i)
+            for (j = 0; j < n; ++j)
+                if (f->part[j] < f->part[i] && ravac__g(f->T, i, j) < radius) {
+                    f->part[i] = f->part[j];
+                    changed = 1;
+                }
+    }
+}
+
+/* The best exchange of two parts (see above), made when it lowers the fit; 0 when none
+   does. */
+static int ravac__flip_parts(ravac__flip_search *f, double *fit)
+{
+    uint32_t keep[RAVAC__MAX_MATCH], best_target[RAVAC__MAX_MATCH];
+    uint32_t i, j, k, P, Q, nt = f->T->n;
+    double best = *fit - 1e-9, x;
+    int found = 0;
+    if (!(RAVAC__FLIP_PART_RADIUS > 0.0)) return 0;
+    memcpy(keep, f->target, f->n * sizeof *keep);
+    for (P = 0; P < nt; ++P)
+        for (Q = P + 1; Q < nt; ++Q) {
+            unsigned char used[RAVAC__MAX_MATCH], moving[RAVAC__MAX_MATCH];
+            uint32_t count = 0, ok = 1;
+            if (f->part[P] != P || f->part[Q] != Q) continue;
+            memset(used, 0, sizeof used);
+            for (i = 0; i < f->n; ++i) {
+                uint32_t p = f->part[keep[i]];
+                moving[i] = p == P || p == Q;
+                count += moving[i];
+                if (!moving[i]) used[keep[i]] = 1;
+            }
+            if (count < 2) continue; /* one match: a single move */
+            for (k = 0; k < count && ok; ++k) { /* the best vote of all, each round */
+                double g = -1.0;
+                uint32_t bi = RAVAC_NO_MATCH, bt = RAVAC_NO_MATCH;
+                for (i = 0; i < f->n; ++i) {
+                    uint32_t other;
+                    const double *row = f->gamma + (size_t)f->source[i] * RAVAC__MAX_MATCH;
+                    if (moving[i] != 1) continue;
+                    other = f->part[keep[i]] == P ? Q : P;
+                    for (j = 0; j < nt; ++j)
+                        if (f->part[j] == other && !used[j] && row[j] > g) {
+                            g = row[j];
+                            bi = i;
+                            bt = j;
+                        }
+                }
+                if (bi == RAVAC_NO_MATCH) ok = 0; /* the other part has too few targets */
+                else {
+                    f->target[bi] = bt;
+                    used[bt] = 1;
+                    moving[bi] = 2;
+                }
+            }
+            if (ok && (x = ravac__flip_fit(f, best)) < best) {
+                best = x;
+                found = 1;
+                memcpy(best_target, f->target, f->n * sizeof *best_target);
+            }
+            memcpy(f->target, keep, f->n * sizeof *keep);
+        }
+    if (found) {
+        memcpy(f->target, best_target, f->n * sizeof *best_target);
+        *fit = best;
+    }
+    return found;
+}
+
+/* The local search: steps, or part swaps when no step helps, while one lowers the fit (at
+   most 4 RAVAC__MAX_MATCH). */
 static void ravac__flip_local(ravac__flip_search *f, double *fit)
 {
     uint32_t steps;
-    for (steps = 0; steps < 4 * RAVAC__MAX_MATCH && ravac__flip_step(f, fit); ++steps) {}
+    for (steps = 0; steps < 4 * RAVAC__MAX_MATCH; ++steps)
+        if (!ravac__flip_step(f, fit) && !ravac__flip_parts(f, fit)) break;
 }
 
 /* The second start of the local search (RAVAC__FLIP_SECOND_START): every match takes its
@@ -4435,6 +4537,7 @@ static double ravac__flip_targets(ravac__flip_search *f, int *exhaustive)
         memcpy(best, f->target, n * sizeof *best);
         ravac__flip_exhaustive(f, 0, used, &fit, best);
         memcpy(f->target, best, n * sizeof *best);
+        if (ravac__flip_parts(f, &fit)) ravac__flip_local(f, &fit); /* beyond the options */
     } else {
         ravac__flip_local(f, &fit);
         if (RAVAC__FLIP_SECOND_START) { /* the second start, and the better end */
@@ -4578,6 +4681,7 @@ static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side
     f->gamma = gamma;
     f->n = n;
     f->chirality = handedness ? 0.0 : RAVAC__FLIP_CHIRALITY_WEIGHT;
+    ravac__flip_part_init(f);
     if (handedness) rank = NULL;
     for (i = 0; i < n; ++i) {
         ravac__extremity_position(S, m[i].source, f->x + 3 * i);

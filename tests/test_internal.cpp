@@ -583,3 +583,61 @@ TEST_CASE("near tips with crossed partners swap back; far ones are left alone")
     ravac_shape_destroy(shape);
     ravac__pool_release(&pool);
 }
+
+/* ravac__flip_parts: a layout of nine points (a head, two feet, two hands of three
+   fingertips each, the hands mirror images of each other) matched onto itself with the two
+   hands swapped, and nothing else. Every single move or swap of a fingertip leaves a worse
+   mix, but the exchange of the two hands as parts gives back the identity (fit 0); from the
+   identity no exchange helps. */
+TEST_CASE("the mirror-twin search exchanges two parts whole")
+{
+    const double p[9][3] = {{0, 1.6, 0},   {-0.3, -1.5, 0},     {0.3, -1.5, 0},
+                            {-1, 0, 0},    {-1.05, 0.1, 0},     {-1.1, 0.05, 0.1},
+                            {1, 0, 0},     {1.05, 0.1, 0},      {1.1, 0.05, 0.1}};
+    std::vector<float> positions;
+    ravac_shape shape;
+    std::memset(&shape, 0, sizeof shape);
+    ravac__side side;
+    std::memset(&side, 0, sizeof side);
+    side.shape = &shape;
+    side.n = 9;
+    for (uint32_t i = 0; i < 9; ++i) {
+        side.vertex[i] = i;
+        side.is_max[i] = 1;
+        for (int k = 0; k < 3; ++k) positions.push_back((float)p[i][k]);
+        for (uint32_t j = 0; j < 9; ++j) {
+            double d = 0.0;
+            for (int k = 0; k < 3; ++k) d += (p[i][k] - p[j][k]) * (p[i][k] - p[j][k]);
+            side.g[i * RAVAC__MAX_MATCH + j] = std::sqrt(d);
+            if (side.g[i * RAVAC__MAX_MATCH + j] > shape.diameter) shape.diameter = (float)side.g[i * RAVAC__MAX_MATCH + j];
+        }
+    }
+    shape.mesh.positions = positions.data();
+    std::vector<double> gamma(RAVAC__MAX_MATCH * RAVAC__MAX_MATCH, 0.5);
+    ravac__flip_search f;
+    std::memset(&f, 0, sizeof f);
+    f.S = f.T = &side;
+    f.gamma = gamma.data();
+    f.n = 9;
+    for (uint32_t i = 0; i < 9; ++i) {
+        f.source[i] = i;
+        f.target[i] = i < 3 ? i : i < 6 ? i + 3 : i - 3; /* the hands swapped */
+        f.top[i] = 0.5;
+        ravac__extremity_position(&side, i, f.x + 3 * i);
+        f.options[i][0] = f.target[i];
+        f.option_count[i] = 1;
+    }
+    ravac__flip_part_init(&f);
+    CHECK(f.part[4] == 3); /* fingertips 0.11-0.15 apart: one part per hand */
+    CHECK(f.part[5] == 3);
+    CHECK(f.part[8] == 6);
+    CHECK(f.part[1] == 1); /* feet 0.6 apart: two parts */
+    CHECK(f.part[2] == 2);
+    double fit = ravac__flip_fit(&f, INFINITY);
+    CHECK(fit > 0.05);
+    CHECK(!ravac__flip_step(&f, &fit)); /* the options hold nothing else */
+    REQUIRE(ravac__flip_parts(&f, &fit));
+    for (uint32_t i = 0; i < 9; ++i) CHECK(f.target[i] == i);
+    CHECK(fit == doctest::Approx(0.0).epsilon(1e-9));
+    CHECK(!ravac__flip_parts(&f, &fit));
+}

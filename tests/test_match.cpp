@@ -852,29 +852,59 @@ static std::vector<uint32_t> landmark_truth(const ravac_shape *source, const cha
     return truth;
 }
 
+/* Extremity D_grd of a two-thread RAVAC_NO_DENSE match of a corpus pair with landmark truth
+   (landmark_truth), with the number of pairs and of pairs evaluated. False (the skip
+   reported) without the corpus. */
+struct LandmarkFigures {
+    double error = 1.0;
+    size_t pairs = 0, evaluated = 0;
+};
+
+static bool landmark_extremity_figures(const char *source, const char *target, const char *truth_file,
+                                       LandmarkFigures &out)
+{
+    TestMesh a, b;
+    ShapeHolder s, t;
+    if (!corpus_shapes(source, target, truth_file, a, b, s, t)) return false;
+    ravac_match_options o = two_thread_extremity_options();
+    std::vector<uint32_t> truth = landmark_truth(s.shape, truth_file);
+    CorrespondenceHolder c;
+    REQUIRE(ravac_match(s.shape, t.shape, &o, &c.c) == RAVAC_OK);
+    out.pairs = ravac_correspondence_extremity_count(c.c);
+    REQUIRE(ravac_geodesic_error(t.shape, ravac_correspondence_extremities(c.c), out.pairs, truth.data(),
+                                 &out.error, &out.evaluated) == RAVAC_OK);
+    return true;
+}
+
 /* The ranking's jump test ignores gaps below RAVAC__QUALIFY_FLOOR: tosca-hires gorilla1 ->
    michael0 (25K and 52K vertices, landmark truth). Measured: extremity D_grd 0.548 (the
    gorilla's limbs on the man's mirror twins) when any gap could count, 0.044 now. */
 TEST_CASE("match: the ranking's jump test is not cut by noise on a real gorilla -> man pair" *
           doctest::test_suite("heavy"))
 {
-    TestMesh a, b;
-    ShapeHolder s, t;
-    const char *truth_file = "truth/tosca-hires/gorilla1--michael0.pairs";
-    if (!corpus_shapes("meshes/tosca-hires/gorilla1.obj", "meshes/tosca-hires/michael0.obj",
-                       truth_file, a, b, s, t))
+    LandmarkFigures f;
+    if (!landmark_extremity_figures("meshes/tosca-hires/gorilla1.obj", "meshes/tosca-hires/michael0.obj",
+                                    "truth/tosca-hires/gorilla1--michael0.pairs", f))
         return;
-    ravac_match_options o = two_thread_extremity_options();
-    std::vector<uint32_t> truth = landmark_truth(s.shape, truth_file);
-    CorrespondenceHolder c;
-    REQUIRE(ravac_match(s.shape, t.shape, &o, &c.c) == RAVAC_OK);
-    size_t n = ravac_correspondence_extremity_count(c.c), evaluated = 0;
-    double error = 1.0;
-    REQUIRE(ravac_geodesic_error(t.shape, ravac_correspondence_extremities(c.c), n, truth.data(), &error,
-                                 &evaluated) == RAVAC_OK);
-    CHECK(n >= 8);
-    CHECK(evaluated >= 5);
-    CHECK(error < 0.1);
+    CHECK(f.pairs >= 8);
+    CHECK(f.evaluated >= 5);
+    CHECK(f.error < 0.1);
+}
+
+/* The mirror-twin search exchanges parts whole (ravac__flip_parts): on tosca-hires gorilla1
+   -> victoria0 (25K and 45K vertices, landmark truth) the gorilla's two hands, ten
+   fingertips, went to the woman's other hands, while its feet were right. Measured:
+   extremity D_grd 0.266 without part swaps, 0.045 with them. */
+TEST_CASE("match: a hand matched to its mirror twin as a whole is swapped back on a real pair" *
+          doctest::test_suite("heavy"))
+{
+    LandmarkFigures f;
+    if (!landmark_extremity_figures("meshes/tosca-hires/gorilla1.obj", "meshes/tosca-hires/victoria0.obj",
+                                    "truth/tosca-hires/gorilla1--victoria0.pairs", f))
+        return;
+    CHECK(f.pairs >= 10);
+    CHECK(f.evaluated >= 5);
+    CHECK(f.error < 0.1);
 }
 
 /* The vertex map of a corpus pair against its per-vertex truth file (-1: no counterpart):
