@@ -4652,13 +4652,52 @@ static void ravac__flip_joint(ravac__flip_search *f, const ravac__ranking *rank,
     }
 }
 
+/* Between near-isometric shapes, the sides term (ravac__sides_agreement) with its gate: when
+   the geodesic distortion of f's choice is below RAVAC__FLIP_SIDES_GATE, builds the two
+   sides tables into *sides (and the outward normals when still NULL) and sets f->sides;
+   else leaves f as it is. */
+static ravac_status ravac__flip_sides_on(ravac__flip_search *f, float **normal_s, float **normal_t,
+                                         ravac__sides **sides, ravac__pool *pool)
+{
+    double gate = 1.0 - ravac__flip_distortion(f) / RAVAC__FLIP_SIDES_GATE;
+    if (!(RAVAC__FLIP_SIDES_WEIGHT > 0.0) || !(gate > 0.0)) return RAVAC_OK;
+    if (!*normal_s) *normal_s = ravac__outward_normals(&f->S->shape->mesh, pool);
+    if (!*normal_t) *normal_t = ravac__outward_normals(&f->T->shape->mesh, pool);
+    *sides = RAVAC__ALLOC(pool, ravac__sides, 2);
+    if (!*normal_s || !*normal_t || !*sides) return RAVAC_ERROR_OUT_OF_MEMORY;
+    ravac__sides_build(f->S, *normal_s, &(*sides)[0]);
+    ravac__sides_build(f->T, *normal_t, &(*sides)[1]);
+    f->sides_s = &(*sides)[0];
+    f->sides_t = &(*sides)[1];
+    f->sides = RAVAC__FLIP_SIDES_WEIGHT * gate;
+    return RAVAC_OK;
+}
+
+/* The sides term can also come late: the gate is read on the first search's choice, and the
+   moves of the sources (ravac__flip_sources, ravac__flip_joint) can bring the distortion
+   below it after all (SCAPE mesh070 -> mesh000: 0.30 after the first search, 0.048 at the
+   end). The targets are then searched once more with the term. Alone it did little
+   (measured in an earlier session: the 88 pairs 0.0480 -> 0.0482, the 17 full -> crop pairs
+   unchanged); with the part swaps (ravac__flip_parts) it keeps that SCAPE pair right, which
+   their wider search had turned into its mirror image (0.009 -> 0.223: the layout terms
+   alone prefer the hands swapped, objective 0.510 against 0.647). Measured with the part
+   swaps (extremity D_grd, --threads 1 --flags 3): all 20 SCAPE pairs 0.0768 -> 0.0661 (as
+   before the part swaps); the 88 pairs of sets (1) and (2) 0.0480 -> 0.0480 (tosca-lowres
+   gorilla5 -> michael1 0.023 -> 0.013, tosca-hires holes-of-cat2 -> cat0 0.013 -> 0.021);
+   the 32 hi-res pairs, the 17 full -> crop pairs, 36 faust-scaled pairs and 72 pairs of 20
+   other suites unchanged. */
+#ifndef RAVAC__FLIP_LATE_SIDES
+#define RAVAC__FLIP_LATE_SIDES 1
+#endif
+
 /* Replaces the targets of the matches by a near-equal choice (near-equal votes, or near-equal
    estimates when rank is given: RAVAC__FLIP_ESTIMATE_SLACK) that fits the layout better
    (ravac__flip_targets). Between near-isometric shapes the search runs again with the
    sides term, weighted by the distortion of the first search's choice
    (RAVAC__FLIP_SIDES_WEIGHT), from that choice and from the combining choice; the better
    end is kept. Then the sources move (ravac__flip_sources), then sources and targets
-   together (ravac__flip_joint). Its outward normals are *normal_s and *normal_t, computed
+   together (ravac__flip_joint); when the sides term's gate opens only then, the targets are
+   searched once more with it (RAVAC__FLIP_LATE_SIDES). Its outward normals are *normal_s and *normal_t, computed
    here when still NULL and left there. With handedness (RAVAC_HANDEDNESS) its votes tell
    the twins apart: no estimates, no chirality, no moves of the sources. */
 static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side *T,
@@ -4672,6 +4711,7 @@ static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side
     uint32_t i, start[RAVAC__MAX_MATCH], end[RAVAC__MAX_MATCH];
     double fit, second;
     int exhaustive;
+    ravac_status status;
     if (n < 4) return RAVAC_OK; /* three points always fit a proper rotation */
     f = RAVAC__ALLOC(pool, ravac__flip_search, 1);
     if (!f) return RAVAC_ERROR_OUT_OF_MEMORY;
@@ -4692,30 +4732,25 @@ static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side
     }
     memcpy(start, f->target, n * sizeof *start);
     fit = ravac__flip_targets(f, &exhaustive);
-    if (RAVAC__FLIP_SIDES_WEIGHT > 0.0) {
-        double gate = 1.0 - ravac__flip_distortion(f) / RAVAC__FLIP_SIDES_GATE;
-        if (gate > 0.0) {
-            if (!*normal_s) *normal_s = ravac__outward_normals(&S->shape->mesh, pool);
-            if (!*normal_t) *normal_t = ravac__outward_normals(&T->shape->mesh, pool);
-            sides = RAVAC__ALLOC(pool, ravac__sides, 2);
-            if (!*normal_s || !*normal_t || !sides) return RAVAC_ERROR_OUT_OF_MEMORY;
-            ravac__sides_build(S, *normal_s, &sides[0]);
-            ravac__sides_build(T, *normal_t, &sides[1]);
-            f->sides_s = &sides[0];
-            f->sides_t = &sides[1];
-            f->sides = RAVAC__FLIP_SIDES_WEIGHT * gate;
-            fit = ravac__flip_targets(f, &exhaustive); /* from the first search's choice */
-            if (!exhaustive) { /* and from the combining choice (every choice: the same end) */
-                memcpy(end, f->target, n * sizeof *end);
-                memcpy(f->target, start, n * sizeof *start);
-                second = ravac__flip_targets(f, &exhaustive);
-                if (second < fit) fit = second;
-                else memcpy(f->target, end, n * sizeof *end);
-            }
+    status = ravac__flip_sides_on(f, normal_s, normal_t, &sides, pool);
+    if (status != RAVAC_OK) return status;
+    if (f->sides > 0.0) {
+        fit = ravac__flip_targets(f, &exhaustive); /* from the first search's choice */
+        if (!exhaustive) { /* and from the combining choice (every choice: the same end) */
+            memcpy(end, f->target, n * sizeof *end);
+            memcpy(f->target, start, n * sizeof *start);
+            second = ravac__flip_targets(f, &exhaustive);
+            if (second < fit) fit = second;
+            else memcpy(f->target, end, n * sizeof *end);
         }
     }
     if (!handedness) ravac__flip_sources(f, tolerance, &fit);
     if (!handedness && RAVAC__FLIP_JOINT) ravac__flip_joint(f, rank, tolerance, &fit);
+    if (RAVAC__FLIP_LATE_SIDES && !sides) { /* the gate opened after the moves of the sources */
+        status = ravac__flip_sides_on(f, normal_s, normal_t, &sides, pool);
+        if (status != RAVAC_OK) return status;
+        if (f->sides > 0.0) ravac__flip_targets(f, &exhaustive);
+    }
     for (i = 0; i < n; ++i) {
         m[i].source = f->source[i];
         m[i].target = f->target[i];

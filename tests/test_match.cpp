@@ -734,6 +734,16 @@ TEST_CASE("match: the flip resolution does not swap two hands alone on a real SC
     check_template_pair("meshes/scape/mesh010.obj", "meshes/scape/mesh012.obj", 7);
 }
 
+/* The sides term comes late when the moves of the sources open its gate
+   (RAVAC__FLIP_LATE_SIDES): on SCAPE mesh070 -> mesh000 the first search's choice distorts
+   0.30 and the final one 0.048, and without the term the part swaps' wider search ends in
+   the hands swapped (the layout terms prefer it: objective 0.510 against 0.647). Measured:
+   extremity D_grd 0.223 without the late term, 0.009 with it. */
+TEST_CASE("match: the late sides term keeps the hands of a real SCAPE pair on their sides")
+{
+    check_template_pair("meshes/scape/mesh070.obj", "meshes/scape/mesh000.obj", 6);
+}
+
 /* The flip resolution's local search also tries two swaps at once when no single move or
    swap helps: on SCAPE mesh012 -> mesh020 both feet were swapped left for right (heels and
    toes, extremity D_grd 0.430), and undoing either swap alone distorts more than both.
