@@ -862,28 +862,26 @@ static std::vector<uint32_t> landmark_truth(const ravac_shape *source, const cha
     return truth;
 }
 
-/* Extremity D_grd of a two-thread RAVAC_NO_DENSE match of a corpus pair with landmark truth
-   (landmark_truth), with the number of pairs and of pairs evaluated. False (the skip
-   reported) without the corpus. */
-struct LandmarkFigures {
-    double error = 1.0;
-    size_t pairs = 0, evaluated = 0;
-};
-
-static bool landmark_extremity_figures(const char *source, const char *target, const char *truth_file,
-                                       LandmarkFigures &out)
+/* A two-thread RAVAC_NO_DENSE match of a corpus pair with landmark truth (landmark_truth):
+   at least min_pairs extremity pairs, at least 5 of them evaluated, extremity D_grd below
+   0.1. Reports the skip without the corpus. */
+static void check_landmark_pair(const char *source, const char *target, const char *truth_file,
+                                size_t min_pairs)
 {
     TestMesh a, b;
     ShapeHolder s, t;
-    if (!corpus_shapes(source, target, truth_file, a, b, s, t)) return false;
+    if (!corpus_shapes(source, target, truth_file, a, b, s, t)) return;
     ravac_match_options o = two_thread_extremity_options();
     std::vector<uint32_t> truth = landmark_truth(s.shape, truth_file);
     CorrespondenceHolder c;
     REQUIRE(ravac_match(s.shape, t.shape, &o, &c.c) == RAVAC_OK);
-    out.pairs = ravac_correspondence_extremity_count(c.c);
-    REQUIRE(ravac_geodesic_error(t.shape, ravac_correspondence_extremities(c.c), out.pairs, truth.data(),
-                                 &out.error, &out.evaluated) == RAVAC_OK);
-    return true;
+    size_t n = ravac_correspondence_extremity_count(c.c), evaluated = 0;
+    double error = 1.0;
+    REQUIRE(ravac_geodesic_error(t.shape, ravac_correspondence_extremities(c.c), n, truth.data(), &error,
+                                 &evaluated) == RAVAC_OK);
+    CHECK(n >= min_pairs);
+    CHECK(evaluated >= 5);
+    CHECK(error < 0.1);
 }
 
 /* The ranking's jump test ignores gaps below RAVAC__QUALIFY_FLOOR: tosca-hires gorilla1 ->
@@ -892,13 +890,8 @@ static bool landmark_extremity_figures(const char *source, const char *target, c
 TEST_CASE("match: the ranking's jump test is not cut by noise on a real gorilla -> man pair" *
           doctest::test_suite("heavy"))
 {
-    LandmarkFigures f;
-    if (!landmark_extremity_figures("meshes/tosca-hires/gorilla1.obj", "meshes/tosca-hires/michael0.obj",
-                                    "truth/tosca-hires/gorilla1--michael0.pairs", f))
-        return;
-    CHECK(f.pairs >= 8);
-    CHECK(f.evaluated >= 5);
-    CHECK(f.error < 0.1);
+    check_landmark_pair("meshes/tosca-hires/gorilla1.obj", "meshes/tosca-hires/michael0.obj",
+                        "truth/tosca-hires/gorilla1--michael0.pairs", 8);
 }
 
 /* The mirror-twin search exchanges parts whole (ravac__flip_parts): on tosca-hires gorilla1
@@ -908,13 +901,8 @@ TEST_CASE("match: the ranking's jump test is not cut by noise on a real gorilla 
 TEST_CASE("match: a hand matched to its mirror twin as a whole is swapped back on a real pair" *
           doctest::test_suite("heavy"))
 {
-    LandmarkFigures f;
-    if (!landmark_extremity_figures("meshes/tosca-hires/gorilla1.obj", "meshes/tosca-hires/victoria0.obj",
-                                    "truth/tosca-hires/gorilla1--victoria0.pairs", f))
-        return;
-    CHECK(f.pairs >= 10);
-    CHECK(f.evaluated >= 5);
-    CHECK(f.error < 0.1);
+    check_landmark_pair("meshes/tosca-hires/gorilla1.obj", "meshes/tosca-hires/victoria0.obj",
+                        "truth/tosca-hires/gorilla1--victoria0.pairs", 10);
 }
 
 /* The vertex map of a corpus pair against its per-vertex truth file (-1: no counterpart):
