@@ -4697,9 +4697,10 @@ static ravac_status ravac__flip_sides_on(ravac__flip_search *f, float **normal_s
    (RAVAC__FLIP_SIDES_WEIGHT), from that choice and from the combining choice; the better
    end is kept. Then the sources move (ravac__flip_sources), then sources and targets
    together (ravac__flip_joint); when the sides term's gate opens only then, the targets are
-   searched once more with it (RAVAC__FLIP_LATE_SIDES). Its outward normals are *normal_s and *normal_t, computed
-   here when still NULL and left there. With handedness (RAVAC_HANDEDNESS) its votes tell
-   the twins apart: no estimates, no chirality, no moves of the sources. */
+   searched once more with it (RAVAC__FLIP_LATE_SIDES). Its outward normals are *normal_s and
+   *normal_t, computed here when still NULL and left there. With handedness
+   (RAVAC_HANDEDNESS) its votes tell the twins apart: no estimates, no chirality, no moves of
+   the sources. */
 static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side *T,
                                          const double *gamma, const ravac__ranking *rank,
                                          double tolerance, int handedness,
