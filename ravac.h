@@ -4409,21 +4409,20 @@ static void ravac__flip_sources(ravac__flip_search *f, double tolerance, double 
 #define RAVAC__FLIP_PART_RADIUS 0.08
 #endif
 
-/* The parts of the target's extremities: part[t] is the lowest extremity of t's part. */
+/* The parts of the target's extremities: part[t] is the lowest extremity of t's part (the
+   union-find of the mesh's components, each root the lowest of its set). */
 static void ravac__flip_part_init(ravac__flip_search *f)
 {
-    uint32_t i, j, n = f->T->n, changed = 1;
+    uint32_t i, j, n = f->T->n;
     double radius = RAVAC__FLIP_PART_RADIUS * f->T->shape->diameter;
     for (i = 0; i < n; ++i) f->part[i] = i;
-    while (changed) {
-        changed = 0;
-        for (i = 0; i < n; ++i)
-            for (j = 0; j < n; ++j)
-                if (f->part[j] < f->part[i] && ravac__g(f->T, i, j) < radius) {
-                    f->part[i] = f->part[j];
-                    changed = 1;
-                }
-    }
+    for (i = 0; i < n; ++i)
+        for (j = i + 1; j < n; ++j)
+            if (ravac__g(f->T, i, j) < radius || ravac__g(f->T, j, i) < radius) {
+                uint32_t a = ravac__find(f->part, i), b = ravac__find(f->part, j);
+                if (a != b) f->part[a > b ? a : b] = a < b ? a : b;
+            }
+    for (i = 0; i < n; ++i) f->part[i] = ravac__find(f->part, i);
 }
 
 /* The best exchange of two parts (see above), made when it lowers the fit; 0 when none
