@@ -7,20 +7,19 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <memory>
 #include <random>
 #include <vector>
 
-/* A side whose extremity geodesics are the distances between random points. */
-static void random_side(ravac__side &side, uint32_t n, std::mt19937 &rng)
+/* A side whose extremity geodesics are the distances between points p (3 per point). */
+static void points_side(ravac__side &side, const std::vector<double> &p)
 {
-    std::uniform_real_distribution<double> u(0.0, 1.0);
-    std::vector<double> p(3 * n);
+    const uint32_t n = (uint32_t)(p.size() / 3);
     std::memset(&side, 0, sizeof side);
     side.n = n;
-    for (double &x : p) x = u(rng);
     for (uint32_t i = 0; i < n; ++i) {
         side.is_max[i] = 1;
         for (uint32_t j = 0; j < n; ++j) {
@@ -29,6 +28,15 @@ static void random_side(ravac__side &side, uint32_t n, std::mt19937 &rng)
             side.g[i * RAVAC__MAX_MATCH + j] = std::sqrt(d);
         }
     }
+}
+
+/* A side whose extremity geodesics are the distances between random points. */
+static void random_side(ravac__side &side, uint32_t n, std::mt19937 &rng)
+{
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    std::vector<double> p(3 * n);
+    for (double &x : p) x = u(rng);
+    points_side(side, p);
 }
 
 /* The levels as a build from scratch makes them: every rebuild starts with an empty set
@@ -591,28 +599,21 @@ TEST_CASE("near tips with crossed partners swap back; far ones are left alone")
    identity no exchange helps. */
 TEST_CASE("the mirror-twin search exchanges two parts whole")
 {
-    const double p[9][3] = {{0, 1.6, 0},   {-0.3, -1.5, 0},     {0.3, -1.5, 0},
-                            {-1, 0, 0},    {-1.05, 0.1, 0},     {-1.1, 0.05, 0.1},
-                            {1, 0, 0},     {1.05, 0.1, 0},      {1.1, 0.05, 0.1}};
-    std::vector<float> positions;
+    const std::vector<double> p = {0, 1.6, 0,  -0.3, -1.5, 0,   0.3, -1.5, 0,
+                                   -1, 0, 0,   -1.05, 0.1, 0,  -1.1, 0.05, 0.1,
+                                   1, 0, 0,    1.05, 0.1, 0,   1.1, 0.05, 0.1};
+    std::vector<float> positions(p.begin(), p.end());
     ravac_shape shape;
     std::memset(&shape, 0, sizeof shape);
+    shape.mesh.positions = positions.data();
     ravac__side side;
-    std::memset(&side, 0, sizeof side);
+    points_side(side, p);
     side.shape = &shape;
-    side.n = 9;
     for (uint32_t i = 0; i < 9; ++i) {
         side.vertex[i] = i;
-        side.is_max[i] = 1;
-        for (int k = 0; k < 3; ++k) positions.push_back((float)p[i][k]);
-        for (uint32_t j = 0; j < 9; ++j) {
-            double d = 0.0;
-            for (int k = 0; k < 3; ++k) d += (p[i][k] - p[j][k]) * (p[i][k] - p[j][k]);
-            side.g[i * RAVAC__MAX_MATCH + j] = std::sqrt(d);
-            if (side.g[i * RAVAC__MAX_MATCH + j] > shape.diameter) shape.diameter = (float)side.g[i * RAVAC__MAX_MATCH + j];
-        }
+        for (uint32_t j = 0; j < 9; ++j)
+            shape.diameter = std::max(shape.diameter, (float)side.g[i * RAVAC__MAX_MATCH + j]);
     }
-    shape.mesh.positions = positions.data();
     std::vector<double> gamma(RAVAC__MAX_MATCH * RAVAC__MAX_MATCH, 0.5);
     ravac__flip_search f;
     std::memset(&f, 0, sizeof f);
