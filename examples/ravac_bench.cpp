@@ -6,6 +6,7 @@
 //   make build/ravac.o build/ravac-bench
 //   build/ravac-bench [--data DIR] [--suite NAME]... [--all] [--limit N] [--report FILE.md]
 //                     [--tsv FILE] [--threads N] [--scale H] [--tolerance T] [--renumber SEED] [--crop SEED]
+//                     [--crop-radius R] [--crop-scale S]
 //                     [--quiet]   (and the match options of --help)
 //
 // Per pair (source -> target, truth[source vertex] = target vertex or RAVAC_NO_MATCH):
@@ -72,7 +73,8 @@ const char *const kDefaultSuites[] = {
 const char *const kUsage =
     "usage: build/ravac-bench [--data DIR] [--suite NAME]... [--all] [--limit N]\n"
     "                         [--report FILE.md] [--tsv FILE] [--threads N] [--scale H]\n"
-    "                         [--tolerance T] [--renumber SEED] [--crop SEED] [--quiet]\n"
+    "                         [--tolerance T] [--renumber SEED] [--crop SEED]\n"
+    "                         [--crop-radius R] [--crop-scale S] [--quiet]\n"
     "  --data DIR       evaluation corpus (default ../shared/data; suites in DIR/pairs)\n"
     "  --suite NAME     run this suite (repeatable; default: a fixed list of 14 suites)\n"
     "  --all            run every suite file\n"
@@ -99,6 +101,9 @@ const char *const kUsage =
     "                   samples, the largest piece left, scaled by 0.3, 1, 2.5 or 10; the\n"
     "                   truth carried over (cut vertices: no counterpart); the cut comes\n"
     "                   from SEED and the mesh path (0 = no cut)\n"
+    "  --crop-radius R  with --crop: every cut has radius R (fraction of the diameter)\n"
+    "  --crop-scale S   with --crop: every cut target is scaled by S (the rest of the\n"
+    "                   cut is drawn as without these two)\n"
     "  --tolerance T    repeatability and landmark-truth radius, fraction of the diameter\n"
     "                   (default 0.05)\n"
     "  --quiet          no progress line\n";
@@ -295,6 +300,8 @@ struct Options {
     int base_vertices = 0;     // ravac_shape_options.base_vertex_count
     unsigned long renumber = 0; // --renumber: the seed of the shuffles (0 = none)
     unsigned long crop = 0;     // --crop: the seed of the targets' cuts (0 = none)
+    double crop_radius = 0;     // --crop-radius: every cut's radius (0 = drawn from 0.08-0.22)
+    float crop_scale = 0;       // --crop-scale: every cut's scale (0 = drawn from 0.3, 1, 2.5, 10)
     double tolerance = 0.05;
     std::string command_line;
 };
@@ -378,6 +385,12 @@ bool parse_value(const std::string &flag, const char *value, Options &o, std::st
     } else if (flag == "--crop") {
         ok = parse_real(value, 0, 4294967295.0, x) && x == std::floor(x);
         o.crop = (unsigned long)x;
+    } else if (flag == "--crop-radius") {
+        ok = parse_real(value, 0, 1, x);
+        o.crop_radius = x;
+    } else if (flag == "--crop-scale") {
+        ok = parse_real(value, 0, 1e6, x);
+        o.crop_scale = (float)x;
     } else if (flag == "--tolerance") {
         ok = parse_real(value, 1e-6, 1, x);
         o.tolerance = x;
@@ -392,7 +405,7 @@ bool parse_value(const std::string &flag, const char *value, Options &o, std::st
 bool is_value_flag(const std::string &a)
 {
     for (const char *f : {"--data", "--suite", "--report", "--tsv", "--limit", "--threads",
-                          "--scale", "--ablate", "--flags", "--vote-scale", "--flip-tolerance", "--minima", "--extremum-radius", "--base-vertices", "--max-maps", "--renumber", "--crop", "--tolerance"})
+                          "--scale", "--ablate", "--flags", "--vote-scale", "--flip-tolerance", "--minima", "--extremum-radius", "--base-vertices", "--max-maps", "--renumber", "--crop", "--crop-radius", "--crop-scale", "--tolerance"})
         if (a == f) return true;
     return false;
 }
@@ -598,12 +611,19 @@ std::vector<double> edge_geodesics(const std::vector<std::vector<std::pair<uint3
     return d;
 }
 
+// --crop, --crop-radius, --crop-scale: the cut of a target (seed 0: none).
+struct CropSpec {
+    unsigned long seed = 0;
+    double radius = 0; // fraction of the diameter; 0: drawn
+    float scale = 0;   // 0: drawn
+};
+
 // --crop: cuts the mesh in place (see the usage text); returns the new index of each file
 // vertex, RAVAC_NO_MATCH for the vertices cut away or left in smaller pieces. The generator is
 // seeded by seed and the mesh path.
-std::vector<uint32_t> crop_mesh(mesh_io_mesh &mesh, unsigned long seed, const std::string &rel)
+std::vector<uint32_t> crop_mesh(mesh_io_mesh &mesh, const CropSpec &spec, const std::string &rel)
 {
-    std::mt19937 rng((uint32_t)seed ^ path_hash(rel) ^ 0x9e3779b9u);
+    std::mt19937 rng((uint32_t)spec.seed ^ path_hash(rel) ^ 0x9e3779b9u);
     uint32_t n = (uint32_t)mesh.vertex_count, m = (uint32_t)mesh.triangle_count;
     std::vector<std::vector<std::pair<uint32_t, double>>> graph(n);
     for (uint32_t t = 0; t < m; ++t)
@@ -631,9 +651,11 @@ std::vector<uint32_t> crop_mesh(mesh_io_mesh &mesh, unsigned long seed, const st
         for (uint32_t v = 0; v < n; ++v) nearest[v] = std::min(nearest[v], fields.back()[v]);
     }
     const std::vector<double> &d = fields[below(rng, 8)]; // from the tip of the cut
-    double radius = (0.08 + 0.14 * below(rng, 1001) / 1000.0) * diameter;
+    double radius = (0.08 + 0.14 * below(rng, 1001) / 1000.0) * diameter; // drawn even when fixed
+    if (spec.radius > 0) radius = spec.radius * diameter;
     static const float scales[4] = {0.3f, 1.0f, 2.5f, 10.0f};
     float scale = scales[below(rng, 4)];
+    if (spec.scale > 0) scale = spec.scale;
     std::vector<uint32_t> kept, order(n, RAVAC_NO_MATCH);
     std::vector<char> in_piece(n, 0);
     std::vector<std::vector<uint32_t>> around(n);
@@ -684,7 +706,7 @@ std::vector<uint32_t> crop_mesh(mesh_io_mesh &mesh, unsigned long seed, const st
 
 ShapeEntry make_shape(const std::string &full, const std::string &rel,
                       const ravac_shape_options &options, unsigned long renumber,
-                      unsigned long crop)
+                      const CropSpec &crop)
 {
     ShapeEntry e;
     e.path = rel;
@@ -695,14 +717,14 @@ ShapeEntry make_shape(const std::string &full, const std::string &rel,
         return e;
     }
     std::vector<uint32_t> cut;
-    if (crop) cut = crop_mesh(mesh, crop, rel);
-    if (crop && mesh.triangle_count == 0) {
+    if (crop.seed) cut = crop_mesh(mesh, crop, rel);
+    if (crop.seed && mesh.triangle_count == 0) {
         e.error = full + ": --crop left nothing";
         mesh_io_free(&mesh);
         return e;
     }
     if (renumber) e.renumbered = renumber_mesh(mesh, renumber, rel);
-    if (crop) { // the file index -> the cut index -> the shuffled one
+    if (crop.seed) { // the file index -> the cut index -> the shuffled one
         for (uint32_t &x : cut)
             if (x != RAVAC_NO_MATCH && !e.renumbered.empty()) x = e.renumbered[x];
         e.renumbered = cut;
@@ -730,8 +752,11 @@ ShapeEntry make_shape(const std::string &full, const std::string &rel,
 class ShapeCache {
 public:
     ShapeCache(const Options &o, HookContext *hooks)
-        : data_(o.data), renumber_(o.renumber), crop_(o.crop)
+        : data_(o.data), renumber_(o.renumber)
     {
+        crop_.seed = o.crop;
+        crop_.radius = o.crop_radius;
+        crop_.scale = o.crop_scale;
         options_ = ravac_shape_options{};
         options_.sampling_scale = o.scale;
         options_.minima = o.minima;
@@ -744,12 +769,12 @@ public:
     // as_target: with --crop, the cut copy
     const ShapeEntry &get(const std::string &rel, bool as_target = false)
     {
-        bool cut = as_target && crop_;
+        bool cut = as_target && crop_.seed;
         std::string key = cut ? rel + " (cut)" : rel;
         auto it = map_.find(key);
         if (it != map_.end()) return it->second;
         std::string full = (fs::path(data_) / rel).string();
-        it = map_.emplace(key, make_shape(full, rel, options_, renumber_, cut ? crop_ : 0)).first;
+        it = map_.emplace(key, make_shape(full, rel, options_, renumber_, cut ? crop_ : CropSpec())).first;
         if (cut) it->second.path = key;
         order_.push_back(&it->second);
         return it->second;
@@ -763,7 +788,8 @@ public:
 
 private:
     std::string data_;
-    unsigned long renumber_, crop_;
+    unsigned long renumber_;
+    CropSpec crop_;
     ravac_shape_options options_;
     std::map<std::string, ShapeEntry> map_;
     std::vector<const ShapeEntry *> order_;

@@ -6,7 +6,8 @@
 # Writes the demo pair (build/ravac-make-pair) into a temporary data directory with a suite of
 # one pair (the creature onto itself, identity truth), and runs ravac-bench on it plain, with
 # --crop and with --crop and --renumber: the cut target has fewer vertices, its cut vertices
-# count as without counterpart, and a crop of a shape onto itself keeps most of the rest.
+# count as without counterpart, and a crop of a shape onto itself keeps most of the rest;
+# --crop-radius and --crop-scale set the cut's radius and scale.
 # Prints one line per check and a last line "harness checks: N passed, N failed"; exits 1 if
 # any check failed.
 
@@ -71,6 +72,27 @@ done
 set -- $cut
 [ "$#" -eq 2 ] && [ "$1" = "$2" ] && pass "crop-renumber: the same cut as without --renumber" ||
     fail crop-renumber "cut vertex counts '$cut'"
+
+# --crop-radius and --crop-scale fix what --crop draws: a larger radius keeps fewer vertices,
+# and the cut target's diameter follows the scale (a ratio of 4 between two scales).
+bench crop-r10 --crop 3 --crop-radius 0.1 --crop-scale 1
+bench crop-r30 --crop 3 --crop-radius 0.3 --crop-scale 4
+shape_column() { # shape_column NAME TAG: of the cut target in $tmp/TAG.tsv.shapes.tsv
+    awk -F '\t' -v name="$1" 'NR == 1 { for (i = 1; i <= NF; ++i) if ($i == name) c = i }
+        NR > 1 && $2 == "meshes/creature.obj (cut)" { print $c }' "$tmp/$2.tsv.shapes.tsv"
+}
+v10=$(shape_column vertices crop-r10) v30=$(shape_column vertices crop-r30)
+d10=$(shape_column diameter crop-r10) d30=$(shape_column diameter crop-r30)
+if [ -n "$v10" ] && [ -n "$v30" ] && [ "$v30" -lt "$v10" ]; then
+    pass "crop-radius: 0.3 keeps fewer vertices than 0.1 ($v30 against $v10)"
+else
+    fail crop-radius "vertices '$v30' (0.3) against '$v10' (0.1)"
+fi
+if awk -v a="$d10" -v b="$d30" 'BEGIN { exit !(a > 0 && b > 2.5 * a) }'; then
+    pass "crop-scale: the target scaled by 4 has diameter $d30 against $d10 at scale 1"
+else
+    fail crop-scale "diameters '$d30' (scale 4) against '$d10' (scale 1)"
+fi
 
 echo "harness checks: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]
