@@ -101,9 +101,10 @@ const char *const kUsage =
     "                   samples, the largest piece left, scaled by 0.3, 1, 2.5 or 10; the\n"
     "                   truth carried over (cut vertices: no counterpart); the cut comes\n"
     "                   from SEED and the mesh path (0 = no cut)\n"
-    "  --crop-radius R  with --crop: every cut has radius R (fraction of the diameter)\n"
-    "  --crop-scale S   with --crop: every cut target is scaled by S (the rest of the\n"
-    "                   cut is drawn as without these two)\n"
+    "  --crop-radius R  with --crop: every cut has radius R (fraction of the diameter;\n"
+    "                   0 = drawn, the default)\n"
+    "  --crop-scale S   with --crop: every cut target is scaled by S (0 = drawn, the\n"
+    "                   default); the rest of the cut is drawn as without these two\n"
     "  --tolerance T    repeatability and landmark-truth radius, fraction of the diameter\n"
     "                   (default 0.05)\n"
     "  --quiet          no progress line\n";
@@ -620,7 +621,8 @@ struct CropSpec {
 
 // --crop: cuts the mesh in place (see the usage text); returns the new index of each file
 // vertex, RAVAC_NO_MATCH for the vertices cut away or left in smaller pieces. The generator is
-// seeded by seed and the mesh path.
+// seeded by spec.seed and the mesh path; spec.radius and spec.scale, when set, replace the
+// radius and the scale drawn (which are drawn all the same, so that the sample stays).
 std::vector<uint32_t> crop_mesh(mesh_io_mesh &mesh, const CropSpec &spec, const std::string &rel)
 {
     std::mt19937 rng((uint32_t)spec.seed ^ path_hash(rel) ^ 0x9e3779b9u);
