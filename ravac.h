@@ -3980,6 +3980,40 @@ static int ravac__has_outlier(const ravac__match_pair *m, uint32_t n, double jum
 #ifndef RAVAC__FLIP_SIDES_WEIGHT
 #define RAVAC__FLIP_SIDES_WEIGHT 1.5
 #endif
+
+/* The central-order term (ravac__central_agreement): a second intrinsic orientation test.
+   From a shape's centre (the vertex of least summed geodesic to all its extremities) the
+   geodesics to the extremities leave in directions whose cyclic order about the outward
+   normal no bending changes, and a reflection reverses. A mirror twin swapped alone (a
+   crop's removed fist taking the other fist) breaks that order against the rest, which
+   the sides term cannot see: all its triangles join tips, and no tip lies between two
+   twins. A whole mirror image keeps the order (reversed), so the term reads |agreement|
+   and leaves whole mirrors to the other terms. Triples whose directions are within
+   RAVAC__FLIP_CENTRAL_GAP radians of one another on either shape are left out (their
+   order is noise). The two centres correspond only when the shapes show the same parts,
+   so the term is on only when at least RAVAC__FLIP_CENTRAL_SHARE of the extremities of
+   each shape are matched (a centaur's centre lies on its horse body, a man's on his
+   belly). Measured (extremity D_grd, ravac-bench --threads 1 --flags 3):
+   - the 88 pairs of sets (1) and (2): 0.0480 -> 0.0427 in file order, 0.0496 -> 0.0428
+     and 0.0429 -> 0.0406 with --renumber 1 and 2 (scape-part 0.084 -> 0.040, 0.082 ->
+     0.021, 0.078 -> 0.059; tosca-hires-part 0.020 -> 0.011); the 17 full -> crop pairs
+     0.033 -> 0.021 (vertex map 0.031 -> 0.021); the 32 hi-res pairs unchanged;
+   - but 72 pairs of 20 other suites (--limit 4) 0.105 -> 0.110: tosca-hires cat-horse
+     0.127 -> 0.181, cat-wolf 0.088 -> 0.106, cat 0.019 -> 0.032;
+   - weight 1 without the share rule: the 88 pairs 0.0457, all 20 SCAPE pairs 0.066 ->
+     0.047 (mesh070 -> mesh002 0.405 -> 0.015: 6 of its 11 extremities are matched), but
+     tosca-lowres centaur-horse 0.091 -> 0.122 and, with --renumber 1, centaur1 -> michael0
+     0.056 -> 0.301; without the gap rule 0.0487, with centres that agree in geodesics to
+     the matches (instead of the share rule) 0.0548. */
+#ifndef RAVAC__FLIP_CENTRAL_WEIGHT
+#define RAVAC__FLIP_CENTRAL_WEIGHT 1.0
+#endif
+#ifndef RAVAC__FLIP_CENTRAL_GAP
+#define RAVAC__FLIP_CENTRAL_GAP 0.3
+#endif
+#ifndef RAVAC__FLIP_CENTRAL_SHARE
+#define RAVAC__FLIP_CENTRAL_SHARE 0.7
+#endif
 #ifndef RAVAC__FLIP_SIDES_GATE
 #define RAVAC__FLIP_SIDES_GATE 0.1
 #endif
@@ -4055,6 +4089,9 @@ typedef struct ravac__flip_search {
     const ravac__sides *sides_s, *sides_t; /* NULL without normals */
     double sides;           /* the weight of the sides term */
     uint32_t part[RAVAC__MAX_MATCH]; /* per target extremity: its part (ravac__flip_parts) */
+    double central;         /* the weight of the central-order term (0: off) */
+    double theta_s[RAVAC__MAX_MATCH], theta_t[RAVAC__MAX_MATCH]; /* directions at the centres */
+    unsigned char theta_ok_s[RAVAC__MAX_MATCH], theta_ok_t[RAVAC__MAX_MATCH];
 } ravac__flip_search;
 
 static void ravac__extremity_position(const ravac__side *side, uint32_t e, double *p)
@@ -4176,12 +4213,132 @@ static double ravac__sides_agreement(const ravac__flip_search *f)
     return total > 0.0 ? agree / total : 0.0;
 }
 
+/* The centre of side X: the vertex of least summed geodesic to all its extremities (lowest
+   index on ties); RAVAC_NO_MATCH when none is reached by all. */
+static uint32_t ravac__centre(const ravac__side *X)
+{
+    uint32_t v, e, c = RAVAC_NO_MATCH;
+    double best = INFINITY;
+    for (v = 0; v < X->shape->mesh.vertex_count; ++v) {
+        double sum = 0.0;
+        for (e = 0; e < X->n && sum < best; ++e) sum += X->field[e][v];
+        if (sum < best) best = sum, c = v;
+    }
+    return c;
+}
+
+/* The directions at vertex c (the angle in c's tangent plane, about the outward normal)
+   in which the geodesics to X's extremities leave: minus the gradient of each extremity's
+   field, a least-squares fit over c's graph row (its edges and chords). ok[e] is 0 where
+   undefined. */
+static void ravac__central_directions(const ravac__side *X, const float *normal, uint32_t c,
+                                      double *theta, unsigned char *ok)
+{
+    const ravac__mesh *m = &X->shape->mesh;
+    const ravac__graph *g = &m->graph;
+    double u[3], w[3], xx = 0.0, xy = 0.0, yy = 0.0, det, len;
+    const float *n, *p;
+    uint32_t e, j;
+    for (e = 0; e < X->n; ++e) ok[e] = 0;
+    if (c == RAVAC_NO_MATCH) return;
+    n = normal + 3 * (size_t)c;
+    p = m->positions + 3 * (size_t)c;
+    if (fabs(n[0]) < 0.9f) { /* a tangent basis (u, w) with u x w = n */
+        u[0] = 0.0, u[1] = -n[2], u[2] = n[1];
+    } else {
+        u[0] = n[2], u[1] = 0.0, u[2] = -n[0];
+    }
+    len = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+    if (!(len > 0.0)) return;
+    for (j = 0; j < 3; ++j) u[j] /= len;
+    w[0] = n[1] * u[2] - n[2] * u[1];
+    w[1] = n[2] * u[0] - n[0] * u[2];
+    w[2] = n[0] * u[1] - n[1] * u[0];
+    for (j = g->offsets[c]; j < g->offsets[c + 1]; ++j) {
+        const float *q = m->positions + 3 * (size_t)g->targets[j];
+        double d0 = (double)q[0] - p[0], d1 = (double)q[1] - p[1], d2 = (double)q[2] - p[2];
+        double x = d0 * u[0] + d1 * u[1] + d2 * u[2], y = d0 * w[0] + d1 * w[1] + d2 * w[2];
+        xx += x * x, xy += x * y, yy += y * y;
+    }
+    det = xx * yy - xy * xy;
+    if (!(fabs(det) > 0.0)) return;
+    for (e = 0; e < X->n; ++e) {
+        const float *f = X->field[e];
+        double r0 = 0.0, r1 = 0.0, g0, g1;
+        int defined = f[c] != INFINITY;
+        for (j = g->offsets[c]; j < g->offsets[c + 1] && defined; ++j) {
+            const float *q = m->positions + 3 * (size_t)g->targets[j];
+            double d0 = (double)q[0] - p[0], d1 = (double)q[1] - p[1], d2 = (double)q[2] - p[2];
+            double x = d0 * u[0] + d1 * u[1] + d2 * u[2], y = d0 * w[0] + d1 * w[1] + d2 * w[2];
+            double dv = (double)f[g->targets[j]] - f[c];
+            if (f[g->targets[j]] == INFINITY) defined = 0;
+            r0 += x * dv, r1 += y * dv;
+        }
+        if (!defined) continue;
+        g0 = (yy * r0 - xy * r1) / det;
+        g1 = (xx * r1 - xy * r0) / det;
+        if (!(g0 * g0 + g1 * g1 > 0.0)) continue;
+        theta[e] = atan2(-g1, -g0);
+        ok[e] = 1;
+    }
+}
+
+/* An angle difference in [0, 2 pi). */
+static double ravac__turn_angle(double a)
+{
+    const double two_pi = 6.28318530717958647692;
+    a = fmod(a, two_pi);
+    return a < 0.0 ? a + two_pi : a;
+}
+
+/* The cyclic order of three directions (+1: b before c, turning counterclockwise from a;
+   else -1), and in *gap the least of the three angles between neighbours. */
+static int ravac__cyclic_order(double a, double b, double c, double *gap)
+{
+    const double two_pi = 6.28318530717958647692;
+    double x = ravac__turn_angle(b - a), y = ravac__turn_angle(c - a);
+    double lo = x < y ? x : y, hi = x < y ? y : x, least = lo;
+    if (hi - lo < least) least = hi - lo;
+    if (two_pi - hi < least) least = two_pi - hi;
+    *gap = least;
+    return x < y ? 1 : -1;
+}
+
+/* The central-order agreement of a choice, in [0, 1]: over every three matches whose
+   directions are defined and more than RAVAC__FLIP_CENTRAL_GAP apart on both shapes, +1
+   when their cyclic orders about the two centres agree, -1 when not, weighted by the
+   smaller least gap; the absolute value of the weighted mean (1 without such triples). */
+static double ravac__central_agreement(const ravac__flip_search *f)
+{
+    double agree = 0.0, total = 0.0;
+    uint32_t i, j, k;
+    for (i = 0; i < f->n; ++i)
+        for (j = i + 1; j < f->n; ++j)
+            for (k = j + 1; k < f->n; ++k) {
+                uint32_t a = f->source[i], b = f->source[j], c = f->source[k];
+                uint32_t x = f->target[i], y = f->target[j], z = f->target[k];
+                double gs, gt, w;
+                int os, ot;
+                if (!f->theta_ok_s[a] || !f->theta_ok_s[b] || !f->theta_ok_s[c] ||
+                    !f->theta_ok_t[x] || !f->theta_ok_t[y] || !f->theta_ok_t[z])
+                    continue;
+                os = ravac__cyclic_order(f->theta_s[a], f->theta_s[b], f->theta_s[c], &gs);
+                ot = ravac__cyclic_order(f->theta_t[x], f->theta_t[y], f->theta_t[z], &gt);
+                w = gs < gt ? gs : gt;
+                if (w < RAVAC__FLIP_CENTRAL_GAP) continue;
+                agree += os == ot ? w : -w;
+                total += w;
+            }
+    return total > 0.0 ? fabs(agree) / total : 1.0;
+}
+
 /* The objective of a choice: the relative residual of the proper fit, plus the mean
    relative vote given up against the combining choice (so that votes still count), plus
    the weighted geodesic distortion, plus the weighted excess of the proper residual over
    the mirrored one, plus the weighted sides disagreement (1 - sides) / 2, plus the
-   weighted chirality disagreement (1 - chirality) / 2. These two are not negative and cost
-   O(n^3) and O(n^4): each is added only when the rest is below bound (the caller's best so
+   weighted chirality disagreement (1 - chirality) / 2, plus the weighted central-order
+   disagreement 1 - agreement, halved. These three are not negative and cost O(n^3),
+   O(n^4) and O(n^3): each is added only when the rest is below bound (the caller's best so
    far), else the rest is returned, which the caller rejects all the same. */
 static double ravac__flip_fit(const ravac__flip_search *f, double bound)
 {
@@ -4198,6 +4355,8 @@ static double ravac__flip_fit(const ravac__flip_search *f, double bound)
     if (f->sides > 0.0 && fit < bound) fit += f->sides * 0.5 * (1.0 - ravac__sides_agreement(f));
     if (f->chirality > 0.0 && fit < bound)
         fit += f->chirality * 0.5 * (1.0 - ravac__chirality(f->x, y, f->n));
+    if (f->central > 0.0 && fit < bound)
+        fit += f->central * 0.5 * (1.0 - ravac__central_agreement(f));
     return fit;
 }
 
@@ -4696,10 +4855,11 @@ static ravac_status ravac__flip_sides_on(ravac__flip_search *f, float **normal_s
    (RAVAC__FLIP_SIDES_WEIGHT), from that choice and from the combining choice; the better
    end is kept. Then the sources move (ravac__flip_sources), then sources and targets
    together (ravac__flip_joint); when the sides term's gate opens only then, the targets are
-   searched once more with it (RAVAC__FLIP_LATE_SIDES). Its outward normals are *normal_s and
-   *normal_t, computed here when still NULL and left there. With handedness
-   (RAVAC_HANDEDNESS) its votes tell the twins apart: no estimates, no chirality, no moves of
-   the sources. */
+   searched once more with it (RAVAC__FLIP_LATE_SIDES). The central-order term is on from the
+   start when enough of both shapes' extremities are matched (RAVAC__FLIP_CENTRAL_SHARE). Its
+   outward normals are *normal_s and *normal_t, computed here when still NULL and left there.
+   With handedness (RAVAC_HANDEDNESS) its votes tell the twins apart: no estimates, no
+   chirality, no central order, no moves of the sources. */
 static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side *T,
                                          const double *gamma, const ravac__ranking *rank,
                                          double tolerance, int handedness,
@@ -4722,6 +4882,16 @@ static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side
     f->n = n;
     f->chirality = handedness ? 0.0 : RAVAC__FLIP_CHIRALITY_WEIGHT;
     ravac__flip_part_init(f);
+    if (!handedness && RAVAC__FLIP_CENTRAL_WEIGHT > 0.0 &&
+        (double)n >= RAVAC__FLIP_CENTRAL_SHARE * S->n &&
+        (double)n >= RAVAC__FLIP_CENTRAL_SHARE * T->n) { /* see RAVAC__FLIP_CENTRAL_WEIGHT */
+        if (!*normal_s) *normal_s = ravac__outward_normals(&S->shape->mesh, pool);
+        if (!*normal_t) *normal_t = ravac__outward_normals(&T->shape->mesh, pool);
+        if (!*normal_s || !*normal_t) return RAVAC_ERROR_OUT_OF_MEMORY;
+        ravac__central_directions(S, *normal_s, ravac__centre(S), f->theta_s, f->theta_ok_s);
+        ravac__central_directions(T, *normal_t, ravac__centre(T), f->theta_t, f->theta_ok_t);
+        f->central = RAVAC__FLIP_CENTRAL_WEIGHT;
+    }
     if (handedness) rank = NULL;
     for (i = 0; i < n; ++i) {
         ravac__extremity_position(S, m[i].source, f->x + 3 * i);

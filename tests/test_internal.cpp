@@ -506,6 +506,75 @@ TEST_CASE("the sides agreement tells a map from its mirror image")
     CHECK(mixed > -0.9);
 }
 
+/* The central-order term (ravac__central_agreement): the cyclic order of the directions to
+   the matched extremities about the two centres. A proper map and a whole mirror image keep
+   it (the term leaves whole mirrors to the other terms); two twins swapped alone break it;
+   triples of near directions are left out. On a real mesh and its mirror image the
+   directions at the centres come out in reverse cyclic order. */
+TEST_CASE("the central order tells twins swapped alone from a proper map and a whole mirror")
+{
+    const double pi = 3.14159265358979323846;
+    /* a body seen from its belly: head, right hand, right foot, left foot, left hand, tail */
+    const double angles[6] = {0.5 * pi, 0.1 * pi, -0.35 * pi, -0.65 * pi, 0.9 * pi, -0.5 * pi};
+    ravac__flip_search f;
+    std::memset(&f, 0, sizeof f);
+    f.n = 6;
+    for (uint32_t i = 0; i < 6; ++i) {
+        f.source[i] = f.target[i] = i;
+        f.theta_s[i] = angles[i];
+        f.theta_t[i] = angles[i] + 0.7; /* turned: the order is the same */
+        f.theta_ok_s[i] = f.theta_ok_t[i] = 1;
+    }
+    CHECK(ravac__central_agreement(&f) == doctest::Approx(1.0));
+    for (uint32_t i = 0; i < 6; ++i) f.theta_t[i] = -angles[i]; /* a whole mirror image */
+    CHECK(ravac__central_agreement(&f) == doctest::Approx(1.0));
+    for (uint32_t i = 0; i < 6; ++i) f.theta_t[i] = angles[i];
+    std::swap(f.target[1], f.target[4]); /* the hands swapped alone */
+    const double swapped = ravac__central_agreement(&f);
+    CHECK(swapped < 0.8);
+    std::swap(f.target[1], f.target[4]);
+    f.theta_t[1] = angles[0] - 0.1; /* the right hand's direction next to the head's: its */
+    f.theta_t[0] = angles[0];       /* order against the head is noise, and left out */
+    f.theta_s[1] = angles[0] + 0.1;
+    CHECK(ravac__central_agreement(&f) == doctest::Approx(1.0));
+    f.theta_ok_t[2] = 0; /* undefined directions are left out too */
+    CHECK(ravac__central_agreement(&f) == doctest::Approx(1.0));
+
+    MirrorPair mp;
+    ravac_shape *const *shapes = mp.shapes;
+    ravac__pool &pool = mp.pool;
+    const int around = MirrorPair::around;
+    const std::vector<uint32_t> points = {2 * around, 2 * around + 12, 6 * around + 6,
+                                          10 * around + 3, 10 * around + 15, 6 * around + 18};
+    ravac__side side[2];
+    std::vector<float> storage[2];
+    double theta[2][RAVAC__MAX_MATCH];
+    unsigned char ok[2][RAVAC__MAX_MATCH];
+    for (int q = 0; q < 2; ++q) {
+        side_of(side[q], shapes[q], points, storage[q], &pool);
+        float *normal = ravac__outward_normals(&shapes[q]->mesh, &pool);
+        REQUIRE(normal != nullptr);
+        const uint32_t centre = ravac__centre(&side[q]);
+        REQUIRE(centre != RAVAC_NO_MATCH);
+        ravac__central_directions(&side[q], normal, centre, theta[q], ok[q]);
+        ravac__free(&pool, normal);
+    }
+    size_t defined = 0, reversed = 0;
+    for (uint32_t a = 0; a < 6; ++a)
+        for (uint32_t b = a + 1; b < 6; ++b)
+            for (uint32_t c = b + 1; c < 6; ++c) {
+                double g0, g1;
+                if (!ok[0][a] || !ok[0][b] || !ok[0][c] || !ok[1][a] || !ok[1][b] || !ok[1][c]) continue;
+                const int o0 = ravac__cyclic_order(theta[0][a], theta[0][b], theta[0][c], &g0);
+                const int o1 = ravac__cyclic_order(theta[1][a], theta[1][b], theta[1][c], &g1);
+                if (g0 < RAVAC__FLIP_CENTRAL_GAP || g1 < RAVAC__FLIP_CENTRAL_GAP) continue;
+                ++defined;
+                reversed += o0 != o1;
+            }
+    CHECK(defined >= 5);
+    CHECK(reversed == defined);
+}
+
 /* The dense stage's cover cache (ravac__disks): regions sampled with every sample's disk
    computed once give the samples that the incremental runs give, also when a later region
    asks for a larger radius than a disk holds (it is then computed again), and they leave

@@ -1056,6 +1056,17 @@ TEST_CASE("match: a full body to a crop without its left foot leaves the foot un
                        "truth/scape--scape-part/mesh012--crop-of-mesh012-left-foot.map", 0.03);
 }
 
+/* The central-order term of the flip resolution (RAVAC__FLIP_CENTRAL_WEIGHT): SCAPE mesh040
+   -> the crop of mesh012 without its left foot. The two hands were swapped, a swap of twins
+   alone that no triangle of the sides term can see, and the vertex map followed them.
+   Measured without the term: extremity D_grd 0.285, full map D_grd 0.201, coverage 0.903;
+   with it 0.074, 0.031 and 0.819; no false match either way. */
+TEST_CASE("match: a full body to a crop without its left foot keeps the hands on their sides")
+{
+    check_full_to_crop("meshes/scape/mesh040.obj", "meshes/scape-part/crop-of-mesh012-left-foot.obj",
+                       "truth/scape--scape-part/mesh040--crop-of-mesh012-left-foot.map", 0.05);
+}
+
 /* m without the vertices within radius (geodesic, on shape) of vertex tip and their
    triangles; index[v] gets v's index in the result, or RAVAC_NO_MATCH. */
 static TestMesh without_ball(const TestMesh &m, const ravac_shape *shape, uint32_t tip, float radius,
