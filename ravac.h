@@ -4184,32 +4184,56 @@ static double ravac__chirality(const double *x, const double *y, uint32_t n)
     return total > 0.0 ? agree / total : 0.0;
 }
 
+/* A vote of three matches s[0..3) -> t[0..3): +1 when they agree, -1 when not, 0 when
+   undefined (left out); *weight gets its weight. */
+typedef int (*ravac__triple_vote)(const ravac__flip_search *f, const uint32_t *s, const uint32_t *t,
+                                  double *weight);
+
+/* The weighted sum of the votes of every three matches (in index order) into *agree, and
+   of their weights into *total. */
+static void ravac__triple_votes(const ravac__flip_search *f, ravac__triple_vote vote, double *agree,
+                                double *total)
+{
+    uint32_t i, j, k, s[3], t[3];
+    double w;
+    int v;
+    *agree = *total = 0.0;
+    for (i = 0; i < f->n; ++i)
+        for (j = i + 1; j < f->n; ++j)
+            for (k = j + 1; k < f->n; ++k) {
+                s[0] = f->source[i], s[1] = f->source[j], s[2] = f->source[k];
+                t[0] = f->target[i], t[1] = f->target[j], t[2] = f->target[k];
+                if ((v = vote(f, s, t, &w)) == 0) continue;
+                *agree += v > 0 ? w : -w;
+                *total += w;
+            }
+}
+
 /* The sides agreement of a choice, in [-1, 1]: over every three matches a, b, c -> x, y, z
    whose three witness tests agree on each shape (h[a][b][c], h[b][c][a], h[c][a][b] of one
    sign: a well-defined geodesic triangle), +1 when the two triangles turn the same way
    (the signs of the sums agree), -1 when not, weighted by the smaller |sum|. A proper map
    gives 1 whatever the pose, a mirror image -1. */
-static double ravac__sides_agreement(const ravac__flip_search *f)
+static int ravac__sides_vote(const ravac__flip_search *f, const uint32_t *s, const uint32_t *t,
+                             double *weight)
 {
     const ravac__sides *A = f->sides_s, *B = f->sides_t;
-    double agree = 0.0, total = 0.0;
-    uint32_t i, j, k;
-    for (i = 0; i < f->n; ++i)
-        for (j = i + 1; j < f->n; ++j)
-            for (k = j + 1; k < f->n; ++k) {
-                uint32_t a = f->source[i], b = f->source[j], c = f->source[k];
-                uint32_t x = f->target[i], y = f->target[j], z = f->target[k];
-                double s1 = A->h[a][b][c], s2 = A->h[b][c][a], s3 = A->h[c][a][b];
-                double t1 = B->h[x][y][z], t2 = B->h[y][z][x], t3 = B->h[z][x][y], hs, ht, w;
-                int ps = (s1 > 0.0) + (s2 > 0.0) + (s3 > 0.0), ms = (s1 < 0.0) + (s2 < 0.0) + (s3 < 0.0);
-                int pt = (t1 > 0.0) + (t2 > 0.0) + (t3 > 0.0), mt = (t1 < 0.0) + (t2 < 0.0) + (t3 < 0.0);
-                if ((ps != 3 && ms != 3) || (pt != 3 && mt != 3)) continue; /* a 0 is undefined */
-                hs = s1 + s2 + s3;
-                ht = t1 + t2 + t3;
-                w = fabs(hs) < fabs(ht) ? fabs(hs) : fabs(ht);
-                agree += hs * ht > 0.0 ? w : -w;
-                total += w;
-            }
+    uint32_t a = s[0], b = s[1], c = s[2], x = t[0], y = t[1], z = t[2];
+    double s1 = A->h[a][b][c], s2 = A->h[b][c][a], s3 = A->h[c][a][b];
+    double t1 = B->h[x][y][z], t2 = B->h[y][z][x], t3 = B->h[z][x][y], hs, ht;
+    int ps = (s1 > 0.0) + (s2 > 0.0) + (s3 > 0.0), ms = (s1 < 0.0) + (s2 < 0.0) + (s3 < 0.0);
+    int pt = (t1 > 0.0) + (t2 > 0.0) + (t3 > 0.0), mt = (t1 < 0.0) + (t2 < 0.0) + (t3 < 0.0);
+    if ((ps != 3 && ms != 3) || (pt != 3 && mt != 3)) return 0; /* a 0 is undefined */
+    hs = s1 + s2 + s3;
+    ht = t1 + t2 + t3;
+    *weight = fabs(hs) < fabs(ht) ? fabs(hs) : fabs(ht);
+    return hs * ht > 0.0 ? 1 : -1;
+}
+
+static double ravac__sides_agreement(const ravac__flip_search *f)
+{
+    double agree, total;
+    ravac__triple_votes(f, ravac__sides_vote, &agree, &total);
     return total > 0.0 ? agree / total : 0.0;
 }
 
@@ -4308,27 +4332,25 @@ static int ravac__cyclic_order(double a, double b, double c, double *gap)
    directions are defined and more than RAVAC__FLIP_CENTRAL_GAP apart on both shapes, +1
    when their cyclic orders about the two centres agree, -1 when not, weighted by the
    smaller least gap; the absolute value of the weighted mean (1 without such triples). */
+static int ravac__central_vote(const ravac__flip_search *f, const uint32_t *s, const uint32_t *t,
+                               double *weight)
+{
+    double gs, gt;
+    int os, ot;
+    if (!f->theta_ok_s[s[0]] || !f->theta_ok_s[s[1]] || !f->theta_ok_s[s[2]] ||
+        !f->theta_ok_t[t[0]] || !f->theta_ok_t[t[1]] || !f->theta_ok_t[t[2]])
+        return 0;
+    os = ravac__cyclic_order(f->theta_s[s[0]], f->theta_s[s[1]], f->theta_s[s[2]], &gs);
+    ot = ravac__cyclic_order(f->theta_t[t[0]], f->theta_t[t[1]], f->theta_t[t[2]], &gt);
+    *weight = gs < gt ? gs : gt;
+    if (*weight < RAVAC__FLIP_CENTRAL_GAP) return 0;
+    return os == ot ? 1 : -1;
+}
+
 static double ravac__central_agreement(const ravac__flip_search *f)
 {
-    double agree = 0.0, total = 0.0;
-    uint32_t i, j, k;
-    for (i = 0; i < f->n; ++i)
-        for (j = i + 1; j < f->n; ++j)
-            for (k = j + 1; k < f->n; ++k) {
-                uint32_t a = f->source[i], b = f->source[j], c = f->source[k];
-                uint32_t x = f->target[i], y = f->target[j], z = f->target[k];
-                double gs, gt, w;
-                int os, ot;
-                if (!f->theta_ok_s[a] || !f->theta_ok_s[b] || !f->theta_ok_s[c] ||
-                    !f->theta_ok_t[x] || !f->theta_ok_t[y] || !f->theta_ok_t[z])
-                    continue;
-                os = ravac__cyclic_order(f->theta_s[a], f->theta_s[b], f->theta_s[c], &gs);
-                ot = ravac__cyclic_order(f->theta_t[x], f->theta_t[y], f->theta_t[z], &gt);
-                w = gs < gt ? gs : gt;
-                if (w < RAVAC__FLIP_CENTRAL_GAP) continue;
-                agree += os == ot ? w : -w;
-                total += w;
-            }
+    double agree, total;
+    ravac__triple_votes(f, ravac__central_vote, &agree, &total);
     return total > 0.0 ? fabs(agree) / total : 1.0;
 }
 

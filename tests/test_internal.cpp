@@ -335,6 +335,12 @@ struct MirrorPair {
         shapes[0] = lumpy_ellipsoid(false, rings, around);
         shapes[1] = lumpy_ellipsoid(true, rings, around);
     }
+    /* six vertices spread over the ellipsoid (rings 2, 6 and 10), the same on both shapes */
+    static std::vector<uint32_t> six_points()
+    {
+        return {2 * around, 2 * around + 12, 6 * around + 6, 10 * around + 3, 10 * around + 15,
+                6 * around + 18};
+    }
     ~MirrorPair()
     {
         ravac__pool_release(&pool);
@@ -460,9 +466,7 @@ TEST_CASE("the sides agreement tells a map from its mirror image")
     MirrorPair mp;
     ravac_shape *const *shapes = mp.shapes;
     ravac__pool &pool = mp.pool;
-    const int around = MirrorPair::around;
-    const std::vector<uint32_t> points = {2 * around, 2 * around + 12, 6 * around + 6,
-                                          10 * around + 3, 10 * around + 15, 6 * around + 18};
+    const std::vector<uint32_t> points = MirrorPair::six_points();
     ravac__side side[2];
     std::vector<float> storage[2];
     std::unique_ptr<ravac__sides[]> table(new ravac__sides[3]);
@@ -540,24 +544,19 @@ TEST_CASE("the central order tells twins swapped alone from a proper map and a w
     f.theta_ok_t[2] = 0; /* undefined directions are left out too */
     CHECK(ravac__central_agreement(&f) == doctest::Approx(1.0));
 
-    MirrorPair mp;
-    ravac_shape *const *shapes = mp.shapes;
-    ravac__pool &pool = mp.pool;
-    const int around = MirrorPair::around;
-    const std::vector<uint32_t> points = {2 * around, 2 * around + 12, 6 * around + 6,
-                                          10 * around + 3, 10 * around + 15, 6 * around + 18};
-    ravac__side side[2];
-    std::vector<float> storage[2];
+    MirrorPair mp; /* the directions at the centres of a real mesh and of its mirror image */
     double theta[2][RAVAC__MAX_MATCH];
     unsigned char ok[2][RAVAC__MAX_MATCH];
     for (int q = 0; q < 2; ++q) {
-        side_of(side[q], shapes[q], points, storage[q], &pool);
-        float *normal = ravac__outward_normals(&shapes[q]->mesh, &pool);
+        ravac__side side;
+        std::vector<float> storage;
+        side_of(side, mp.shapes[q], MirrorPair::six_points(), storage, &mp.pool);
+        float *normal = ravac__outward_normals(&mp.shapes[q]->mesh, &mp.pool);
         REQUIRE(normal != nullptr);
-        const uint32_t centre = ravac__centre(&side[q]);
+        const uint32_t centre = ravac__centre(&side);
         REQUIRE(centre != RAVAC_NO_MATCH);
-        ravac__central_directions(&side[q], normal, centre, theta[q], ok[q]);
-        ravac__free(&pool, normal);
+        ravac__central_directions(&side, normal, centre, theta[q], ok[q]);
+        ravac__free(&mp.pool, normal);
     }
     size_t defined = 0, reversed = 0;
     for (uint32_t a = 0; a < 6; ++a)
