@@ -4004,7 +4004,7 @@ static int ravac__has_outlier(const ravac__match_pair *m, uint32_t n, double jum
      0.047 (mesh070 -> mesh002 0.405 -> 0.015: 6 of its 11 extremities are matched), but
      tosca-lowres centaur-horse 0.091 -> 0.122 and, with --renumber 1, centaur1 -> michael0
      0.056 -> 0.301; without the gap rule 0.0487, with centres that agree in geodesics to
-     the matches (instead of the share rule) 0.0548. */
+     the matches (instead of both rules) 0.0548. */
 #ifndef RAVAC__FLIP_CENTRAL_WEIGHT
 #define RAVAC__FLIP_CENTRAL_WEIGHT 1.0
 #endif
