@@ -3293,13 +3293,15 @@ static uint32_t ravac__dense_samples(const ravac_shape *shape, ravac__sampling_w
 
 typedef struct ravac__tangent_fit {
     double u[3], w[3];     /* tangent basis at the vertex, u x w = the normal */
-    double xx, xy, yy, det; /* normal equations of the edge offsets in that basis */
+    double xx, xy, yy, det; /* normal equations of the neighbour offsets in that basis */
+    uint32_t end;          /* the neighbours: the vertex's graph row up to end */
 } ravac__tangent_fit;
 
-/* The least-squares frame of vertex v (its mesh edges in the tangent plane of normal); 0
-   where it is undefined (no normal, or edges that span no plane). */
+/* The least-squares frame of vertex v (its mesh edges, or with chords its whole graph row:
+   edges and chords to the 2-ring, in the tangent plane of normal); 0 where it is undefined
+   (no normal, or neighbours that span no plane). */
 static int ravac__tangent_fit_init(const ravac__mesh *m, const float *normal, uint32_t v,
-                                   ravac__tangent_fit *t)
+                                   int chords, ravac__tangent_fit *t)
 {
     const ravac__graph *g = &m->graph;
     const float *n = normal + 3 * (size_t)v, *p = m->positions + 3 * (size_t)v;
@@ -3318,7 +3320,8 @@ static int ravac__tangent_fit_init(const ravac__mesh *m, const float *normal, ui
     t->w[1] = n[2] * t->u[0] - n[0] * t->u[2];
     t->w[2] = n[0] * t->u[1] - n[1] * t->u[0];
     t->xx = t->xy = t->yy = 0.0;
-    for (j = g->offsets[v]; j < g->edge_end[v]; ++j) {
+    t->end = chords ? g->offsets[v + 1] : g->edge_end[v];
+    for (j = g->offsets[v]; j < t->end; ++j) {
         const float *q = m->positions + 3 * (size_t)g->targets[j];
         double d[3], x, y;
         for (l = 0; l < 3; ++l) d[l] = (double)q[l] - p[l];
@@ -3330,8 +3333,8 @@ static int ravac__tangent_fit_init(const ravac__mesh *m, const float *normal, ui
     return fabs(t->det) > 0.0;
 }
 
-/* The tangent gradient of field f at v in t's basis (a least-squares fit over v's mesh
-   edges); 0 where f is INFINITY at v or at a neighbour. */
+/* The tangent gradient of field f at v in t's basis (a least-squares fit over t's
+   neighbours of v); 0 where f is INFINITY at v or at a neighbour. */
 static int ravac__tangent_gradient(const ravac__mesh *m, const ravac__tangent_fit *t, uint32_t v,
                                    const float *f, double *grad)
 {
@@ -3341,7 +3344,7 @@ static int ravac__tangent_gradient(const ravac__mesh *m, const ravac__tangent_fi
     uint32_t j;
     int l;
     if (f[v] == INFINITY) return 0;
-    for (j = g->offsets[v]; j < g->edge_end[v]; ++j) {
+    for (j = g->offsets[v]; j < t->end; ++j) {
         const float *q = m->positions + 3 * (size_t)g->targets[j];
         double d[3], x, y, dv = (double)f[g->targets[j]] - f[v];
         if (f[g->targets[j]] == INFINITY) return 0;
@@ -3380,7 +3383,7 @@ static double ravac__handedness(const ravac__mesh *m, const float *normal, uint3
     ravac__tangent_fit t;
     double grad[3][2];
     int l;
-    if (!ravac__tangent_fit_init(m, normal, v, &t)) return 0.0;
+    if (!ravac__tangent_fit_init(m, normal, v, 0, &t)) return 0.0;
     for (l = 0; l < 3; ++l)
         if (!ravac__tangent_gradient(m, &t, v, f[l], grad[l])) return 0.0;
     return ravac__turns(grad);
@@ -4061,7 +4064,7 @@ static void ravac__sides_build(const ravac__side *X, const float *normal, ravac_
                                   (double)fa[v] + fb[v] - gab <= delta))
                     continue;
                 ++count;
-                if (!ravac__tangent_fit_init(m, normal, v, &tf) ||
+                if (!ravac__tangent_fit_init(m, normal, v, 0, &tf) ||
                     !ravac__tangent_gradient(m, &tf, v, fa, grad[0]) ||
                     !ravac__tangent_gradient(m, &tf, v, fb, grad[1]))
                     continue;
@@ -4258,53 +4261,17 @@ static uint32_t ravac__centre(const ravac__side *X)
 static void ravac__central_directions(const ravac__side *X, const float *normal, uint32_t c,
                                       double *theta, unsigned char *ok)
 {
-    const ravac__mesh *m = &X->shape->mesh;
-    const ravac__graph *g = &m->graph;
-    double u[3], w[3], xx = 0.0, xy = 0.0, yy = 0.0, det, len;
-    const float *n, *p;
-    uint32_t e, j;
+    ravac__tangent_fit t;
+    double grad[2];
+    uint32_t e;
     for (e = 0; e < X->n; ++e) ok[e] = 0;
-    if (c == RAVAC_NO_MATCH) return;
-    n = normal + 3 * (size_t)c;
-    p = m->positions + 3 * (size_t)c;
-    if (fabs(n[0]) < 0.9f) { /* a tangent basis (u, w) with u x w = n */
-        u[0] = 0.0, u[1] = -n[2], u[2] = n[1];
-    } else {
-        u[0] = n[2], u[1] = 0.0, u[2] = -n[0];
-    }
-    len = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
-    if (!(len > 0.0)) return;
-    for (j = 0; j < 3; ++j) u[j] /= len;
-    w[0] = n[1] * u[2] - n[2] * u[1];
-    w[1] = n[2] * u[0] - n[0] * u[2];
-    w[2] = n[0] * u[1] - n[1] * u[0];
-    for (j = g->offsets[c]; j < g->offsets[c + 1]; ++j) {
-        const float *q = m->positions + 3 * (size_t)g->targets[j];
-        double d0 = (double)q[0] - p[0], d1 = (double)q[1] - p[1], d2 = (double)q[2] - p[2];
-        double x = d0 * u[0] + d1 * u[1] + d2 * u[2], y = d0 * w[0] + d1 * w[1] + d2 * w[2];
-        xx += x * x, xy += x * y, yy += y * y;
-    }
-    det = xx * yy - xy * xy;
-    if (!(fabs(det) > 0.0)) return;
-    for (e = 0; e < X->n; ++e) {
-        const float *f = X->field[e];
-        double r0 = 0.0, r1 = 0.0, g0, g1;
-        int defined = f[c] != INFINITY;
-        for (j = g->offsets[c]; j < g->offsets[c + 1] && defined; ++j) {
-            const float *q = m->positions + 3 * (size_t)g->targets[j];
-            double d0 = (double)q[0] - p[0], d1 = (double)q[1] - p[1], d2 = (double)q[2] - p[2];
-            double x = d0 * u[0] + d1 * u[1] + d2 * u[2], y = d0 * w[0] + d1 * w[1] + d2 * w[2];
-            double dv = (double)f[g->targets[j]] - f[c];
-            if (f[g->targets[j]] == INFINITY) defined = 0;
-            r0 += x * dv, r1 += y * dv;
+    if (c == RAVAC_NO_MATCH || !ravac__tangent_fit_init(&X->shape->mesh, normal, c, 1, &t)) return;
+    for (e = 0; e < X->n; ++e)
+        if (ravac__tangent_gradient(&X->shape->mesh, &t, c, X->field[e], grad) &&
+            grad[0] * grad[0] + grad[1] * grad[1] > 0.0) {
+            theta[e] = atan2(-grad[1], -grad[0]);
+            ok[e] = 1;
         }
-        if (!defined) continue;
-        g0 = (yy * r0 - xy * r1) / det;
-        g1 = (xx * r1 - xy * r0) / det;
-        if (!(g0 * g0 + g1 * g1 > 0.0)) continue;
-        theta[e] = atan2(-g1, -g0);
-        ok[e] = 1;
-    }
 }
 
 /* An angle difference in [0, 2 pi). */
