@@ -691,6 +691,7 @@ typedef struct ravac__graph {
     uint32_t *edge_end; /* vertex_count */
     uint32_t *targets;
     float *weights;
+    double bucket_width; /* of the bucket queue (ravac__graph_buckets); 0: heap only */
 } ravac__graph;
 
 typedef struct ravac__mesh {
@@ -1098,6 +1099,31 @@ static ravac_status ravac__edges(ravac__mesh *m, uint32_t **out_offsets, uint32_
 }
 
 /* Edges plus (unless edges_only) chords to the 2-ring, weighted by Euclidean length. */
+/* Slots of the bucket queue's circular window (see ravac__bucket_run); a power of two. */
+#define RAVAC__BUCKETS 1024u
+
+/* The bucket width of g's queue: the shortest positive weight, but at least 1/16 of the mean
+   (a few tiny edges would otherwise make most buckets empty) and at least 1/(RAVAC__BUCKETS -
+   3) of the longest (every tentative distance then lies within the window). 0 (the heap
+   only) for a graph without a positive weight. */
+static void ravac__graph_buckets(ravac__graph *g)
+{
+    size_t j, count = g->offsets[g->vertex_count];
+    double lo = INFINITY, hi = 0.0, sum = 0.0, width;
+    for (j = 0; j < count; ++j) {
+        double x = g->weights[j];
+        sum += x;
+        if (x > hi) hi = x;
+        if (x > 0.0 && x < lo) lo = x;
+    }
+    g->bucket_width = 0.0;
+    if (!(hi > 0.0)) return;
+    width = lo;
+    if (width < sum / (double)count / 16.0) width = sum / (double)count / 16.0;
+    if (width < hi / (double)(RAVAC__BUCKETS - 3)) width = hi / (double)(RAVAC__BUCKETS - 3);
+    g->bucket_width = width;
+}
+
 static ravac_status ravac__build_graph(ravac__mesh *m, int edges_only, ravac__pool *pool,
                                        ravac__pool *scratch)
 {
@@ -1153,6 +1179,7 @@ static ravac_status ravac__build_graph(ravac__mesh *m, int edges_only, ravac__po
             g->weights[j] = ravac__distance3(m->positions + 3 * (size_t)u,
                                              m->positions + 3 * (size_t)g->targets[j]);
     }
+    ravac__graph_buckets(g);
     ravac__free(scratch, stamp);
     ravac__free(scratch, etar);
     ravac__free(scratch, eoff);
@@ -1252,18 +1279,32 @@ static ravac_status ravac__component_seeds(ravac__mesh *m, ravac__pool *pool,
 
 #define RAVAC__UNSEEN 0xFFFFFFFFu
 #define RAVAC__POPPED 0xFFFFFFFEu
+#define RAVAC__QUEUED 0xFFFFFFFDu /* in a bucket (the bucket queue) */
 
 typedef struct ravac__heap_item {
     float key;
     uint32_t vertex;
 } ravac__heap_item;
 
+/* A cell of a workspace's queue: an entry of the heap, or in the bucket queue the links of a
+   vertex (cells 0 .. n) or of a bucket's sentinel (cells n ..). A run uses one kind only,
+   and writes every cell it reads. */
+typedef union ravac__queue_cell {
+    ravac__heap_item item;
+    struct {
+        uint32_t next, prev;
+    } link;
+} ravac__queue_cell;
+
 /* Dijkstra workspace: allocated once, reused for any number of runs. After a run, the
-   vertices it reached are listed in touched[0..touched_count). */
+   vertices it reached are listed in touched[0..touched_count). Between runs every bucket
+   is empty (its sentinel links to itself). */
 typedef struct ravac__dijkstra {
-    ravac__heap_item *heap; /* 4-ary min-heap */
-    uint32_t size;
-    uint32_t *slot;         /* per vertex: heap index, RAVAC__UNSEEN or RAVAC__POPPED */
+    ravac__queue_cell *heap; /* 4-ary min-heap (n cells), or the bucket queue's links */
+    uint32_t size;           /* the heap's */
+    uint32_t vertex_count;
+    uint32_t *slot;          /* per vertex: heap index, RAVAC__UNSEEN, RAVAC__POPPED, or
+                                RAVAC__QUEUED */
     uint32_t *touched;
     uint32_t touched_count;
 } ravac__dijkstra;
@@ -1271,12 +1312,14 @@ typedef struct ravac__dijkstra {
 static ravac_status ravac__dijkstra_init(ravac__dijkstra *w, uint32_t n, ravac__pool *pool)
 {
     uint32_t i;
-    w->heap = RAVAC__ALLOC(pool, ravac__heap_item, n);
+    w->heap = RAVAC__ALLOC(pool, ravac__queue_cell, (size_t)n + RAVAC__BUCKETS);
     w->slot = RAVAC__ALLOC(pool, uint32_t, n);
     w->touched = RAVAC__ALLOC(pool, uint32_t, n);
     if (!w->heap || !w->slot || !w->touched) return RAVAC_ERROR_OUT_OF_MEMORY;
     for (i = 0; i < n; ++i) w->slot[i] = RAVAC__UNSEEN;
+    for (i = 0; i < RAVAC__BUCKETS; ++i) w->heap[n + i].link.next = w->heap[n + i].link.prev = n + i;
     w->size = 0;
+    w->vertex_count = n;
     w->touched_count = 0;
     return RAVAC_OK;
 }
@@ -1285,18 +1328,18 @@ static void ravac__heap_up(ravac__dijkstra *w, uint32_t i, ravac__heap_item item
 {
     while (i > 0) {
         uint32_t parent = (i - 1) >> 2;
-        if (w->heap[parent].key <= item.key) break;
-        w->heap[i] = w->heap[parent];
-        w->slot[w->heap[i].vertex] = i;
+        if (w->heap[parent].item.key <= item.key) break;
+        w->heap[i].item = w->heap[parent].item;
+        w->slot[w->heap[i].item.vertex] = i;
         i = parent;
     }
-    w->heap[i] = item;
+    w->heap[i].item = item;
     w->slot[item.vertex] = i;
 }
 
 static ravac__heap_item ravac__heap_pop(ravac__dijkstra *w)
 {
-    ravac__heap_item top = w->heap[0], last = w->heap[--w->size];
+    ravac__heap_item top = w->heap[0].item, last = w->heap[--w->size].item;
     uint32_t i = 0, n = w->size;
     w->slot[top.vertex] = RAVAC__POPPED;
     if (n == 0) return top;
@@ -1308,21 +1351,21 @@ static ravac__heap_item ravac__heap_pop(ravac__dijkstra *w)
                in integer arithmetic (compilers branch on ?:, and these branches mispredict;
                measured with the prefetch of ravac__dijkstra_run, medians of 7 runs on SCAPE
                mesh000 -> mesh001: sampling 0.66 -> 0.61 s, voting 0.38 -> 0.35 s) */
-            const ravac__heap_item *h = w->heap;
-            uint32_t b01 = c + (uint32_t)(h[c + 1].key < h[c].key);
-            uint32_t b23 = c + 2 + (uint32_t)(h[c + 3].key < h[c + 2].key);
-            best = b01 ^ ((b01 ^ b23) & (0u - (uint32_t)(h[b23].key < h[b01].key)));
+            const ravac__queue_cell *h = w->heap;
+            uint32_t b01 = c + (uint32_t)(h[c + 1].item.key < h[c].item.key);
+            uint32_t b23 = c + 2 + (uint32_t)(h[c + 3].item.key < h[c + 2].item.key);
+            best = b01 ^ ((b01 ^ b23) & (0u - (uint32_t)(h[b23].item.key < h[b01].item.key)));
         } else {
             best = c;
             for (k = c + 1; k < n; ++k)
-                if (w->heap[k].key < w->heap[best].key) best = k;
+                if (w->heap[k].item.key < w->heap[best].item.key) best = k;
         }
-        if (w->heap[best].key >= last.key) break;
-        w->heap[i] = w->heap[best];
-        w->slot[w->heap[i].vertex] = i;
+        if (w->heap[best].item.key >= last.key) break;
+        w->heap[i].item = w->heap[best].item;
+        w->slot[w->heap[i].item.vertex] = i;
         i = best;
     }
-    w->heap[i] = last;
+    w->heap[i].item = last;
     w->slot[last.vertex] = i;
     return top;
 }
@@ -1342,20 +1385,10 @@ static void ravac__relax(ravac__dijkstra *w, float *dist, uint32_t v, float d)
     ravac__heap_up(w, s, item);
 }
 
-/* Multi-source Dijkstra into dist (which must hold INFINITY at every vertex the run may
-   reach, e.g. after ravac__dijkstra_clear). Vertices farther than radius stay INFINITY and
-   are never queued. Edges only, or edges and chords. The run ends early once vertex stop
-   (RAVAC_NO_MATCH: none) is settled; dist[stop] is then exact, the rest tentative.
-   The row of the next vertex to settle (the heap's new top) is prefetched while this one
-   is scanned: the 2-ring graph of a 12.5K-vertex mesh (about 2 MB) does not fit in L2, and
-   the first load of a row was the hottest instruction of a run (perf). Measured (medians
-   of 7 alternating runs of ravac-match, SCAPE mesh000 -> mesh001, with the machine busy):
-   sampling 1.21 -> 0.69 s, voting 0.59 -> 0.44 s; with the branchless heap
-   (ravac__heap_pop) too, see the README's "Limits and complexity". The same bits: the
-   order of the work does not change. */
-static void ravac__dijkstra_run(const ravac__graph *g, ravac__dijkstra *w, float *dist,
-                                const uint32_t *sources, size_t source_count, float radius,
-                                int edges_only, uint32_t stop)
+/* The heap's run of ravac__dijkstra_run: exact Dijkstra, with an early stop. */
+static void ravac__heap_run(const ravac__graph *g, ravac__dijkstra *w, float *dist,
+                            const uint32_t *sources, size_t source_count, float radius,
+                            int edges_only, uint32_t stop)
 {
     size_t i;
     const uint32_t *offsets = g->offsets, *ends = edges_only ? g->edge_end : g->offsets + 1;
@@ -1366,7 +1399,7 @@ static void ravac__dijkstra_run(const ravac__graph *g, ravac__dijkstra *w, float
         uint32_t j, end = ends[top.vertex];
         if (top.vertex == stop) break;
         if (w->size) {
-            uint32_t first = offsets[w->heap[0].vertex], last = ends[w->heap[0].vertex];
+            uint32_t first = offsets[w->heap[0].item.vertex], last = ends[w->heap[0].item.vertex];
             RAVAC__PREFETCH(g->targets + first);
             RAVAC__PREFETCH(g->weights + first);
             if (last > first + 8) { /* a long row (chords) may span two lines */
@@ -1380,6 +1413,111 @@ static void ravac__dijkstra_run(const ravac__graph *g, ravac__dijkstra *w, float
             if (d < dist[v] && d <= radius) ravac__relax(w, dist, v, d);
         }
     }
+}
+
+/* Puts v (not in a bucket) last in the bucket of distance d. */
+static void ravac__bucket_push(ravac__dijkstra *w, double inverse_width, uint32_t v, float d)
+{
+    ravac__queue_cell *q = w->heap;
+    uint32_t head = w->vertex_count + (uint32_t)((uint64_t)((double)d * inverse_width) &
+                                                 (RAVAC__BUCKETS - 1u));
+    uint32_t tail = q[head].link.prev;
+    q[v].link.next = head;
+    q[v].link.prev = tail;
+    q[tail].link.next = v;
+    q[head].link.prev = v;
+    w->slot[v] = RAVAC__QUEUED;
+}
+
+static void ravac__bucket_remove(ravac__queue_cell *q, uint32_t v)
+{
+    uint32_t before = q[v].link.prev, after = q[v].link.next;
+    q[before].link.next = after;
+    q[after].link.prev = before;
+}
+
+/* The bucket queue's run of ravac__dijkstra_run. Buckets of g->bucket_width, emptied in
+   order of distance, first in first out; a circular window of RAVAC__BUCKETS holds every
+   tentative distance (the width is at least the longest weight / (RAVAC__BUCKETS - 3)). A
+   vertex whose distance falls after it was scanned (only by a weight shorter than a bucket)
+   is queued and scanned again, so every distance ends as the least over the paths of their
+   summed weights, added from the source in float as the heap adds them: the same bits as
+   the heap's run, in another order. */
+static void ravac__bucket_run(const ravac__graph *g, ravac__dijkstra *w, float *dist,
+                              const uint32_t *sources, size_t source_count, float radius,
+                              int edges_only)
+{
+    size_t i, queued = 0;
+    const uint32_t *offsets = g->offsets, *ends = edges_only ? g->edge_end : g->offsets + 1;
+    const uint32_t n = w->vertex_count; /* the sentinels follow the workspace's vertices */
+    const double inverse = 1.0 / g->bucket_width;
+    ravac__queue_cell *q = w->heap;
+    uint64_t bucket = 0; /* the one being emptied, counted from distance 0 */
+    for (i = 0; i < source_count; ++i) {
+        uint32_t v = sources[i];
+        if (!(dist[v] > 0.0f)) continue;
+        if (w->slot[v] == RAVAC__UNSEEN) w->touched[w->touched_count++] = v;
+        dist[v] = 0.0f;
+        ravac__bucket_push(w, inverse, v, 0.0f);
+        ++queued;
+    }
+    while (queued) {
+        uint32_t head = n + (uint32_t)(bucket & (RAVAC__BUCKETS - 1u)), u = q[head].link.next, j,
+                 end, next;
+        float du;
+        if (u == head) {
+            ++bucket;
+            continue;
+        }
+        ravac__bucket_remove(q, u);
+        --queued;
+        w->slot[u] = RAVAC__POPPED;
+        next = q[head].link.next;
+        if (next != head) {
+            uint32_t first = offsets[next], last = ends[next];
+            RAVAC__PREFETCH(g->targets + first);
+            RAVAC__PREFETCH(g->weights + first);
+            if (last > first + 8) {
+                RAVAC__PREFETCH(g->targets + last - 1);
+                RAVAC__PREFETCH(g->weights + last - 1);
+            }
+        }
+        du = dist[u];
+        for (j = offsets[u], end = ends[u]; j < end; ++j) {
+            uint32_t v = g->targets[j], state;
+            float d = du + g->weights[j];
+            if (!(d < dist[v] && d <= radius)) continue;
+            state = w->slot[v];
+            if (state == RAVAC__UNSEEN) w->touched[w->touched_count++] = v;
+            if (state == RAVAC__QUEUED) ravac__bucket_remove(q, v);
+            else ++queued;
+            dist[v] = d;
+            ravac__bucket_push(w, inverse, v, d);
+        }
+    }
+}
+
+/* Multi-source Dijkstra into dist (which must hold INFINITY at every vertex the run may
+   reach, e.g. after ravac__dijkstra_clear). Vertices farther than radius stay INFINITY and
+   are never queued. Edges only, or edges and chords. The run ends early once vertex stop
+   (RAVAC_NO_MATCH: none) is settled; dist[stop] is then exact, the rest tentative.
+   Without a stop, the bucket queue (ravac__bucket_run); with one, or on a graph without a
+   positive weight, the heap. Both give the same distances and reach the same vertices;
+   only the order of touched differs, which no caller reads.
+   The row of the next vertex to settle is prefetched while this one is scanned: the 2-ring
+   graph of a 12.5K-vertex mesh (about 2 MB) does not fit in L2, and the first load of a
+   row was the hottest instruction of a run (perf). Measured with the heap (medians of 7
+   alternating runs of ravac-match, SCAPE mesh000 -> mesh001, with the machine busy):
+   sampling 1.21 -> 0.69 s, voting 0.59 -> 0.44 s; with the branchless heap
+   (ravac__heap_pop) too, see the README's "Limits and complexity". */
+static void ravac__dijkstra_run(const ravac__graph *g, ravac__dijkstra *w, float *dist,
+                                const uint32_t *sources, size_t source_count, float radius,
+                                int edges_only, uint32_t stop)
+{
+    if (stop == RAVAC_NO_MATCH && g->bucket_width > 0.0)
+        ravac__bucket_run(g, w, dist, sources, source_count, radius, edges_only);
+    else
+        ravac__heap_run(g, w, dist, sources, source_count, radius, edges_only, stop);
 }
 
 /* Forgets the last run: resets the slots, and dist to INFINITY where the run wrote (pass
@@ -1963,6 +2101,7 @@ static ravac_status ravac__reweighted_graph(const ravac__graph *g, const float *
         for (j = g->offsets[u]; j < g->offsets[u + 1]; ++j)
             out->weights[j] = ravac__distance3(positions + 3 * (size_t)u,
                                                positions + 3 * (size_t)g->targets[j]);
+    ravac__graph_buckets(out);
     return RAVAC_OK;
 }
 

@@ -161,6 +161,73 @@ static bool same_fields(const ravac__local_fields &a, const ravac__local_fields 
            std::memcmp(a.dist, b.dist, a.offsets[n] * sizeof *a.dist) == 0;
 }
 
+/* The bucket queue (ravac__bucket_run) against the heap (ravac__heap_run): the same distance
+   bits and the same reached vertices, for full and bounded runs, one and two sources, edges
+   and chords, a run that only enters what it lowers (as the farthest-point sampling does),
+   on buckets of the graph's width and on buckets four times its longest weight (where most
+   vertices are scanned again), in a workspace larger than the graph (as ravac__beyond_rim
+   uses one for two meshes). Every bucket is empty after each run. */
+TEST_CASE("the bucket queue reaches the heap's vertices with the heap's distances")
+{
+    ravac_shape *shape = wavy_grid(30);
+    const ravac__graph *g = &shape->mesh.graph;
+    const uint32_t n = g->vertex_count, extra = 9;
+    ravac_allocator none;
+    std::memset(&none, 0, sizeof none);
+    ravac__pool pool;
+    ravac__pool_init(&pool, &none);
+    ravac__dijkstra heap, bucket;
+    REQUIRE(ravac__dijkstra_init(&heap, n, &pool) == RAVAC_OK);
+    REQUIRE(ravac__dijkstra_init(&bucket, n + extra, &pool) == RAVAC_OK);
+    float longest = 0.0f;
+    for (uint32_t j = 0; j < g->offsets[n]; ++j) longest = std::max(longest, g->weights[j]);
+    REQUIRE(g->bucket_width > 0.0);
+    CHECK(g->bucket_width < longest);
+    ravac__graph wide = *g;
+    wide.bucket_width = 4.0 * longest;
+    std::vector<float> a(n), b(n), previous(n);
+    const uint32_t sources[2] = {17, n - 40};
+    ravac__geodesic_field(g, &heap, previous.data(), &sources[1], 1, 0);
+    int runs = 0;
+    for (const ravac__graph *graph : {g, (const ravac__graph *)&wide})
+        for (int edges_only = 0; edges_only < 2; ++edges_only)
+            for (int kind = 0; kind < 5; ++kind) {
+                const float radius = kind == 2 ? 6.5f : kind == 3 ? 0.0f : INFINITY;
+                const size_t count = kind == 1 ? 2 : 1;
+                if (kind == 4) { /* lowers a field of sources[1] from sources[0] */
+                    a = previous;
+                    b = previous;
+                } else {
+                    std::fill(a.begin(), a.end(), INFINITY);
+                    std::fill(b.begin(), b.end(), INFINITY);
+                }
+                ravac__heap_run(graph, &heap, a.data(), sources, count, radius, edges_only, RAVAC_NO_MATCH);
+                ravac__bucket_run(graph, &bucket, b.data(), sources, count, radius, edges_only);
+                CHECK(std::memcmp(a.data(), b.data(), n * sizeof a[0]) == 0);
+                std::vector<uint32_t> ta(heap.touched, heap.touched + heap.touched_count);
+                std::vector<uint32_t> tb(bucket.touched, bucket.touched + bucket.touched_count);
+                std::sort(ta.begin(), ta.end());
+                std::sort(tb.begin(), tb.end());
+                CHECK(ta == tb);
+                const size_t reached = ta.size();
+                if (kind == 0 || kind == 1) CHECK(reached == n);
+                if (kind == 2) CHECK((reached > 50 && reached < n / 2));
+                if (kind == 3) CHECK(reached == 1);
+                if (kind == 4) CHECK((reached > n / 4 && reached < 3 * n / 4));
+                ravac__dijkstra_clear(&heap, nullptr);
+                ravac__dijkstra_clear(&bucket, nullptr);
+                size_t left = 0; /* queued or scanned vertices, non-empty buckets */
+                for (uint32_t v = 0; v < n; ++v) left += bucket.slot[v] != RAVAC__UNSEEN;
+                for (uint32_t i = n + extra; i < n + extra + RAVAC__BUCKETS; ++i)
+                    left += bucket.heap[i].link.next != i || bucket.heap[i].link.prev != i;
+                CHECK(left == 0);
+                ++runs;
+            }
+    CHECK(runs == 20);
+    ravac__pool_release(&pool);
+    ravac_shape_destroy(shape);
+}
+
 TEST_CASE("local fields rebuilt from the runs of unmoved landmarks equal a build from scratch")
 {
     ravac_shape *shape = wavy_grid(40);
