@@ -1415,6 +1415,18 @@ static void ravac__heap_run(const ravac__graph *g, ravac__dijkstra *w, float *di
     }
 }
 
+/* The index of the lowest set bit of x (not 0). */
+static uint32_t ravac__lowest_bit(uint32_t x)
+{
+#if defined(__GNUC__) || defined(__clang__)
+    return (uint32_t)__builtin_ctz(x);
+#else
+    uint32_t i = 0;
+    while (!(x & 1u)) x >>= 1, ++i;
+    return i;
+#endif
+}
+
 /* Puts v (not in a bucket) last in the bucket of distance d. */
 static void ravac__bucket_push(ravac__dijkstra *w, double inverse_width, uint32_t v, float d)
 {
@@ -1483,16 +1495,24 @@ static void ravac__bucket_run(const ravac__graph *g, ravac__dijkstra *w, float *
             }
         }
         du = dist[u];
-        for (j = offsets[u], end = ends[u]; j < end; ++j) {
-            uint32_t v = g->targets[j], state;
-            float d = du + g->weights[j];
-            if (!(d < dist[v] && d <= radius)) continue;
-            state = w->slot[v];
-            if (state == RAVAC__UNSEEN) w->touched[w->touched_count++] = v;
-            if (state == RAVAC__QUEUED) ravac__bucket_remove(q, v);
-            else ++queued;
-            dist[v] = d;
-            ravac__bucket_push(w, inverse, v, d);
+        for (j = offsets[u], end = ends[u]; j < end; j += 32) {
+            /* which of (up to) 32 neighbours get nearer, without a branch per neighbour
+               (they mispredict); a row lists each neighbour once */
+            uint32_t k, chunk = end - j < 32 ? end - j : 32, lower = 0;
+            for (k = 0; k < chunk; ++k) {
+                float d = du + g->weights[j + k];
+                lower |= ((uint32_t)(d < dist[g->targets[j + k]]) & (uint32_t)(d <= radius)) << k;
+            }
+            while (lower) {
+                uint32_t bit = ravac__lowest_bit(lower), v = g->targets[j + bit], state;
+                lower &= lower - 1u;
+                state = w->slot[v];
+                if (state == RAVAC__UNSEEN) w->touched[w->touched_count++] = v;
+                if (state == RAVAC__QUEUED) ravac__bucket_remove(q, v);
+                else ++queued;
+                dist[v] = du + g->weights[j + bit];
+                ravac__bucket_push(w, inverse, v, dist[v]);
+            }
         }
     }
 }
