@@ -6676,6 +6676,8 @@ RAVAC_API size_t ravac_estimate_shape_memory(size_t vertex_count, size_t triangl
     double v = (double)vertex_count, bytes = 420.0 * v + 48.0 * (double)triangle_count +
                                              4.0 * (double)extremity_count * v;
     if (parallel) bytes += 64.0 * v;
+    /* the bucket queues' windows: the workspaces alive at once */
+    bytes += (parallel ? RAVAC__MU_TASKS + 1.0 : 2.0) * sizeof(ravac__queue_cell) * RAVAC__BUCKETS;
     return bytes >= (double)((size_t)-1) ? (size_t)-1 : (size_t)bytes;
 }
 
