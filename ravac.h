@@ -5840,11 +5840,14 @@ static ravac_status ravac__local_fields_build(const ravac_shape *shape, const ui
 #define RAVAC__ORIENTATION_FILTER 1
 #endif
 
-/* det(a - o, b - o, n) */
-static double ravac__turn(const float *o, const float *a, const float *b, const float *n)
+/* det(u, v, n) = n . (u x v) for offsets u, v (formed from floats as ravac__triangle_cross
+   forms them): the turn from u to v about n. */
+static double ravac__turn_of(const double *u, const double *v, const float *n)
 {
     double c[3];
-    ravac__triangle_cross(o, a, b, c);
+    c[0] = u[1] * v[2] - u[2] * v[1];
+    c[1] = u[2] * v[0] - u[0] * v[2];
+    c[2] = u[0] * v[1] - u[1] * v[0];
     return n[0] * c[0] + n[1] * c[1] + n[2] * c[2];
 }
 
@@ -5857,30 +5860,41 @@ static ravac_status ravac__orientation_filter(const ravac__dense *D, const ravac
     const ravac__mesh *ms = &D->S->shape->mesh, *mt = &D->T->shape->mesh;
     const float *ns = D->normal_s, *nt = D->normal_t;
     unsigned char *reversed = RAVAC__ALLOC(pool, unsigned char, ss->count + 1);
-    uint32_t i, reversed_count = 0, judged = 0;
-    if (!reversed) return RAVAC_ERROR_OUT_OF_MEMORY;
+    uint32_t i, v, reversed_count = 0, judged = 0, longest = 1;
+    double *offset; /* per neighbour of a sample: its offsets from the sample on both shapes */
+    for (v = 0; v < ms->vertex_count; ++v)
+        if (ls->offsets[v + 1] - ls->offsets[v] > longest) longest = ls->offsets[v + 1] - ls->offsets[v];
+    offset = RAVAC__ALLOC(pool, double, 6 * (size_t)longest);
+    if (!reversed || !offset) return RAVAC_ERROR_OUT_OF_MEMORY;
     for (i = 0; i < ss->count; ++i) {
-        uint32_t v = ss->list[i], a, b, begin = ls->offsets[v], end = ls->offsets[v + 1];
-        const float *pv = ms->positions + 3 * (size_t)v, *qv;
+        uint32_t a, b, k, used = 0, begin, end;
+        const float *pv, *qv, *nv, *nw;
         double agree = 0.0, total = 0.0;
+        v = ss->list[i];
+        begin = ls->offsets[v], end = ls->offsets[v + 1];
         reversed[i] = 0;
         if (blend[i] == RAVAC_NO_MATCH) continue;
-        qv = mt->positions + 3 * (size_t)blend[i];
-        for (a = begin; a < end; ++a) {
+        pv = ms->positions + 3 * (size_t)v, qv = mt->positions + 3 * (size_t)blend[i];
+        nv = ns + 3 * (size_t)v, nw = nt + 3 * (size_t)blend[i];
+        for (a = begin; a < end; ++a) { /* the neighbours with an image, in list order */
             uint32_t ka = ls->id[a];
+            const float *pa, *qa;
+            double *o = offset + 6 * (size_t)used;
             if (ka == i || blend[ka] == RAVAC_NO_MATCH) continue;
-            for (b = a + 1; b < end; ++b) {
-                uint32_t kb = ls->id[b];
-                double os, ot;
-                if (kb == i || blend[kb] == RAVAC_NO_MATCH) continue;
-                os = ravac__turn(pv, ms->positions + 3 * (size_t)ss->list[ka],
-                                 ms->positions + 3 * (size_t)ss->list[kb], ns + 3 * (size_t)v);
-                ot = ravac__turn(qv, mt->positions + 3 * (size_t)blend[ka],
-                                 mt->positions + 3 * (size_t)blend[kb], nt + 3 * (size_t)blend[i]);
+            pa = ms->positions + 3 * (size_t)ss->list[ka], qa = mt->positions + 3 * (size_t)blend[ka];
+            for (k = 0; k < 3; ++k) {
+                o[k] = (double)pa[k] - pv[k];
+                o[3 + k] = (double)qa[k] - qv[k];
+            }
+            ++used;
+        }
+        for (a = 0; a < used; ++a)
+            for (b = a + 1; b < used; ++b) {
+                double os = ravac__turn_of(offset + 6 * (size_t)a, offset + 6 * (size_t)b, nv);
+                double ot = ravac__turn_of(offset + 6 * (size_t)a + 3, offset + 6 * (size_t)b + 3, nw);
                 total += fabs(os);
                 agree += (os > 0.0) == (ot > 0.0) ? fabs(os) : -fabs(os);
             }
-        }
         if (total > 0.0) {
             ++judged;
             reversed[i] = agree < 0.0;
@@ -5890,6 +5904,7 @@ static ravac_status ravac__orientation_filter(const ravac__dense *D, const ravac
     if (5 * (size_t)reversed_count < 4 * (size_t)judged) /* not a mirror image as a whole */
         for (i = 0; i < ss->count; ++i)
             if (reversed[i]) blend[i] = RAVAC_NO_MATCH;
+    ravac__free(pool, offset);
     ravac__free(pool, reversed);
     return RAVAC_OK;
 }
