@@ -1098,14 +1098,15 @@ static ravac_status ravac__edges(ravac__mesh *m, uint32_t **out_offsets, uint32_
     return RAVAC_OK;
 }
 
-/* Edges plus (unless edges_only) chords to the 2-ring, weighted by Euclidean length. */
 /* Slots of the bucket queue's circular window (see ravac__bucket_run); a power of two. */
 #define RAVAC__BUCKETS 1024u
 
 /* The bucket width of g's queue: the shortest positive weight, but at least 1/16 of the mean
    (a few tiny edges would otherwise make most buckets empty) and at least 1/(RAVAC__BUCKETS -
    3) of the longest (every tentative distance then lies within the window). 0 (the heap
-   only) for a graph without a positive weight. */
+   only) for a graph without a positive weight, or where that width would exceed the mean
+   (a few edges over 1000 times the mean): wide buckets hold many vertices, which may then be
+   scanned many times. */
 static void ravac__graph_buckets(ravac__graph *g)
 {
     size_t j, count = g->offsets[g->vertex_count];
@@ -1121,9 +1122,10 @@ static void ravac__graph_buckets(ravac__graph *g)
     width = lo;
     if (width < sum / (double)count / 16.0) width = sum / (double)count / 16.0;
     if (width < hi / (double)(RAVAC__BUCKETS - 3)) width = hi / (double)(RAVAC__BUCKETS - 3);
-    g->bucket_width = width;
+    if (width <= sum / (double)count) g->bucket_width = width;
 }
 
+/* Edges plus (unless edges_only) chords to the 2-ring, weighted by Euclidean length. */
 static ravac_status ravac__build_graph(ravac__mesh *m, int edges_only, ravac__pool *pool,
                                        ravac__pool *scratch)
 {

@@ -224,6 +224,21 @@ TEST_CASE("the bucket queue reaches the heap's vertices with the heap's distance
                 ++runs;
             }
     CHECK(runs == 20);
+    /* a few edges over 1000 times the mean would make the buckets wider than the mean: the
+       graph then keeps to the heap */
+    std::vector<float> weights(g->weights, g->weights + g->offsets[n]);
+    double mean = 0.0;
+    for (float x : weights) mean += x;
+    mean /= (double)weights.size();
+    ravac__graph odd = *g;
+    odd.weights = weights.data();
+    weights[0] = (float)(500.0 * mean);
+    ravac__graph_buckets(&odd);
+    CHECK(odd.bucket_width > 0.0);
+    CHECK(odd.bucket_width <= mean);
+    weights[0] = (float)(5000.0 * mean);
+    ravac__graph_buckets(&odd);
+    CHECK(odd.bucket_width == 0.0);
     ravac__pool_release(&pool);
     ravac_shape_destroy(shape);
 }
