@@ -718,6 +718,14 @@ static float ravac__distance3(const float *a, const float *b)
     return (float)sqrt(dx * dx + dy * dy + dz * dz);
 }
 
+/* u x v into n. */
+static void ravac__cross(const double *u, const double *v, double *n)
+{
+    n[0] = u[1] * v[2] - u[2] * v[1];
+    n[1] = u[2] * v[0] - u[0] * v[2];
+    n[2] = u[0] * v[1] - u[1] * v[0];
+}
+
 /* (b - a) x (c - a): twice the area, along the normal of the winding a, b, c. */
 static void ravac__triangle_cross(const float *a, const float *b, const float *c, double *n)
 {
@@ -727,9 +735,7 @@ static void ravac__triangle_cross(const float *a, const float *b, const float *c
         u[k] = (double)b[k] - a[k];
         v[k] = (double)c[k] - a[k];
     }
-    n[0] = u[1] * v[2] - u[2] * v[1];
-    n[1] = u[2] * v[0] - u[0] * v[2];
-    n[2] = u[0] * v[1] - u[1] * v[0];
+    ravac__cross(u, v, n);
 }
 
 static double ravac__triangle_area(const float *a, const float *b, const float *c)
@@ -1110,7 +1116,7 @@ static ravac_status ravac__edges(ravac__mesh *m, uint32_t **out_offsets, uint32_
 static void ravac__graph_buckets(ravac__graph *g)
 {
     size_t j, count = g->offsets[g->vertex_count];
-    double lo = INFINITY, hi = 0.0, sum = 0.0, width;
+    double lo = INFINITY, hi = 0.0, sum = 0.0, mean, width;
     for (j = 0; j < count; ++j) {
         double x = g->weights[j];
         sum += x;
@@ -1119,10 +1125,10 @@ static void ravac__graph_buckets(ravac__graph *g)
     }
     g->bucket_width = 0.0;
     if (!(hi > 0.0)) return;
-    width = lo;
-    if (width < sum / (double)count / 16.0) width = sum / (double)count / 16.0;
+    mean = sum / (double)count;
+    width = lo > mean / 16.0 ? lo : mean / 16.0;
     if (width < hi / (double)(RAVAC__BUCKETS - 3)) width = hi / (double)(RAVAC__BUCKETS - 3);
-    if (width <= sum / (double)count) g->bucket_width = width;
+    if (width <= mean) g->bucket_width = width;
 }
 
 /* Edges plus (unless edges_only) chords to the 2-ring, weighted by Euclidean length. */
@@ -1387,6 +1393,19 @@ static void ravac__relax(ravac__dijkstra *w, float *dist, uint32_t v, float d)
     ravac__heap_up(w, s, item);
 }
 
+/* Prefetches vertex v's row (ends: the graph's row ends, edges or chords): the row of the
+   next vertex to settle is fetched while the current one is scanned. */
+static void ravac__prefetch_row(const ravac__graph *g, const uint32_t *ends, uint32_t v)
+{
+    uint32_t first = g->offsets[v], last = ends[v];
+    RAVAC__PREFETCH(g->targets + first);
+    RAVAC__PREFETCH(g->weights + first);
+    if (last > first + 8) { /* a long row (chords) may span two lines */
+        RAVAC__PREFETCH(g->targets + last - 1);
+        RAVAC__PREFETCH(g->weights + last - 1);
+    }
+}
+
 /* The heap's run of ravac__dijkstra_run: exact Dijkstra, with an early stop. */
 static void ravac__heap_run(const ravac__graph *g, ravac__dijkstra *w, float *dist,
                             const uint32_t *sources, size_t source_count, float radius,
@@ -1400,15 +1419,7 @@ static void ravac__heap_run(const ravac__graph *g, ravac__dijkstra *w, float *di
         ravac__heap_item top = ravac__heap_pop(w);
         uint32_t j, end = ends[top.vertex];
         if (top.vertex == stop) break;
-        if (w->size) {
-            uint32_t first = offsets[w->heap[0].item.vertex], last = ends[w->heap[0].item.vertex];
-            RAVAC__PREFETCH(g->targets + first);
-            RAVAC__PREFETCH(g->weights + first);
-            if (last > first + 8) { /* a long row (chords) may span two lines */
-                RAVAC__PREFETCH(g->targets + last - 1);
-                RAVAC__PREFETCH(g->weights + last - 1);
-            }
-        }
+        if (w->size) ravac__prefetch_row(g, ends, w->heap[0].item.vertex);
         for (j = offsets[top.vertex]; j < end; ++j) {
             uint32_t v = g->targets[j];
             float d = top.key + g->weights[j];
@@ -1487,15 +1498,7 @@ static void ravac__bucket_run(const ravac__graph *g, ravac__dijkstra *w, float *
         --queued;
         w->slot[u] = RAVAC__POPPED;
         next = q[head].link.next;
-        if (next != head) {
-            uint32_t first = offsets[next], last = ends[next];
-            RAVAC__PREFETCH(g->targets + first);
-            RAVAC__PREFETCH(g->weights + first);
-            if (last > first + 8) {
-                RAVAC__PREFETCH(g->targets + last - 1);
-                RAVAC__PREFETCH(g->weights + last - 1);
-            }
-        }
+        if (next != head) ravac__prefetch_row(g, ends, next);
         du = dist[u];
         for (j = offsets[u], end = ends[u]; j < end; j += 32) {
             /* which of (up to) 32 neighbours get nearer, without a branch per neighbour
@@ -5847,9 +5850,7 @@ static ravac_status ravac__local_fields_build(const ravac_shape *shape, const ui
 static double ravac__turn_of(const double *u, const double *v, const float *n)
 {
     double c[3];
-    c[0] = u[1] * v[2] - u[2] * v[1];
-    c[1] = u[2] * v[0] - u[0] * v[2];
-    c[2] = u[0] * v[1] - u[1] * v[0];
+    ravac__cross(u, v, c);
     return n[0] * c[0] + n[1] * c[1] + n[2] * c[2];
 }
 
