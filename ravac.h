@@ -3598,6 +3598,10 @@ typedef struct ravac__voting {
     uint32_t *region_list;              /* ranks of the source triplets in use */
     size_t region_count;
     ravac__map_vote *votes;             /* 6 per generator */
+    size_t *order;                      /* the generators by target triplet (stable) */
+    uint32_t *region_target;            /* per task: the target triplet whose region its
+                                           target work holds (0: none) */
+    double *region_area;                /* per task: that region's area */
     size_t tasks;
     int threaded;
     ravac__sampling_work *source_work, *target_work; /* per task */
@@ -3745,7 +3749,7 @@ static void ravac__vote_generator(ravac__voting *V, size_t task, size_t g)
     uint32_t A = RAVAC__SOURCE_MASK(V->generators[g]), B = RAVAC__TARGET_MASK(V->generators[g]);
     uint32_t a[3], b[3];
     const ravac__source_region *R = &V->regions[ravac__triplet_rank(A)];
-    double t_area = -1.0, t_lmax;
+    double t_area = -1.0, t_lmax; /* t_lmax: the region's g_lmax, not used here */
     int p;
     ravac__members(A, a);
     ravac__members(B, b);
@@ -3763,7 +3767,13 @@ static void ravac__vote_generator(ravac__voting *V, size_t task, size_t g)
         }
         kappa /= 3.0;
         if (!(kappa > 0.0) || kappa == INFINITY || !(R->area > 0.0)) continue;
-        if (t_area < 0.0) t_area = ravac__region(V->T, b, NULL, w, &t_lmax);
+        if (t_area < 0.0) { /* the region of B: the last one of this task's work, mostly */
+            if (V->region_target[slot] != B) {
+                V->region_area[slot] = ravac__region(V->T, b, NULL, w, &t_lmax);
+                V->region_target[slot] = B;
+            }
+            t_area = V->region_area[slot];
+        }
         ratio = t_area * kappa * kappa / R->area;
         if (ratio > V->cfg->region_area_ratio || ratio * V->cfg->region_area_ratio < 1.0) {
             out->state = 2;
@@ -3777,11 +3787,17 @@ static void ravac__vote_generator(ravac__voting *V, size_t task, size_t g)
     }
 }
 
+/* A task's share of the round: a contiguous run of the generators in target order, so
+   that consecutive generators mostly share their target triplet, whose region is then
+   computed once (tosca-hires michael0 -> michael1: 602 regions instead of 3324). Each
+   generator's votes go to its own slots, merged later in generator order: the order of
+   the work does not change the result. */
 static void ravac__vote_task(size_t task, void *context)
 {
     ravac__voting *V = (ravac__voting *)context;
-    size_t g;
-    for (g = V->begin + task; g < V->end; g += V->tasks) ravac__vote_generator(V, task, g);
+    size_t k, span = V->end - V->begin;
+    for (k = V->begin + span * task / V->tasks; k < V->begin + span * (task + 1) / V->tasks; ++k)
+        ravac__vote_generator(V, task, V->order[k]);
 }
 
 /* Per-task buffers of the voting loop (one set without threads). */
@@ -3796,9 +3812,12 @@ static ravac_status ravac__voting_buffers(ravac__voting *V, ravac__pool *pool)
     V->sap = RAVAC__ALLOC(pool, ravac__sap, slots);
     V->row_to_col = RAVAC__ALLOC(pool, uint32_t *, slots);
     V->xyz = RAVAC__ALLOC(pool, double *, slots);
+    V->region_target = RAVAC__ALLOC(pool, uint32_t, slots);
+    V->region_area = RAVAC__ALLOC(pool, double, slots);
     if (!V->source_work || !V->target_work || !V->target_samples || !V->costs || !V->sap ||
-        !V->row_to_col || !V->xyz)
+        !V->row_to_col || !V->xyz || !V->region_target || !V->region_area)
         return RAVAC_ERROR_OUT_OF_MEMORY;
+    memset(V->region_target, 0, slots * sizeof *V->region_target);
     for (t = 0; t < slots; ++t) {
         if (ravac__sampling_work_init(&V->source_work[t], ns, pool) != RAVAC_OK ||
             ravac__sampling_work_init(&V->target_work[t], nt, pool) != RAVAC_OK ||
@@ -3923,8 +3942,18 @@ static ravac_status ravac__vote(ravac__voting *V, const ravac__keyset *G3, const
     uint64_t *list = NULL;
     double count[RAVAC__MAX_MATCH * RAVAC__MAX_MATCH];
     size_t g, x, rounds = 16, r;
+    size_t *start, ranks = (size_t)RAVAC__MAX_MATCH * (RAVAC__MAX_MATCH - 1) * (RAVAC__MAX_MATCH - 2) / 6;
     ravac_status status = ravac__voting_plan(V, G3, &list, pool);
     if (status != RAVAC_OK) return status;
+    V->order = RAVAC__ALLOC(pool, size_t, V->generator_count + 1);
+    start = RAVAC__ALLOC(pool, size_t, ranks + 1);
+    if (!V->order || !start) return RAVAC_ERROR_OUT_OF_MEMORY;
+    memset(start, 0, (ranks + 1) * sizeof *start); /* a counting sort by target triplet */
+    for (g = 0; g < V->generator_count; ++g) ++start[ravac__triplet_rank(RAVAC__TARGET_MASK(V->generators[g])) + 1];
+    for (x = 0; x < ranks; ++x) start[x + 1] += start[x];
+    for (g = 0; g < V->generator_count; ++g)
+        V->order[start[ravac__triplet_rank(RAVAC__TARGET_MASK(V->generators[g]))]++] = g;
+    ravac__free(pool, start);
     V->tasks = V->generator_count < RAVAC__MU_TASKS ? V->generator_count : RAVAC__MU_TASKS;
     if (V->tasks == 0) V->tasks = 1;
     V->threaded = hooks->parallel_for != NULL;

@@ -792,3 +792,115 @@ TEST_CASE("the mirror-twin search exchanges two parts whole")
     CHECK(fit == doctest::Approx(0.0).epsilon(1e-9));
     CHECK(!ravac__flip_parts(&f, &fit));
 }
+
+/* A ball with spikes of lengths len[k] along directions dir[k] (3 each): an extremity at
+   every spike's tip. A latitude-longitude mesh, poles included. */
+static ravac_shape *spiky_ball(const std::vector<double> &dir, const std::vector<double> &len)
+{
+    const int rings = 28, sectors = 56;
+    std::vector<float> p;
+    std::vector<uint32_t> t;
+    auto put = [&](double x, double y, double z) {
+        double r = 1.0;
+        for (size_t k = 0; k < len.size(); ++k) {
+            double d[3] = {dir[3 * k], dir[3 * k + 1], dir[3 * k + 2]};
+            double l = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+            double c = (x * d[0] + y * d[1] + z * d[2]) / l;
+            if (c > 0.0) r += len[k] * std::pow(c, 40.0);
+        }
+        p.insert(p.end(), {(float)(r * x), (float)(r * y), (float)(r * z)});
+    };
+    put(0.0, 0.0, 1.0);
+    for (int i = 1; i < rings; ++i)
+        for (int j = 0; j < sectors; ++j) {
+            const double pi = 3.14159265358979323846;
+            double th = pi * i / rings, ph = 2.0 * pi * j / sectors;
+            put(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th));
+        }
+    put(0.0, 0.0, -1.0);
+    const uint32_t south = (uint32_t)(p.size() / 3 - 1);
+    auto at = [&](int i, int j) { return (uint32_t)(1 + (i - 1) * sectors + (j % sectors)); };
+    for (int j = 0; j < sectors; ++j) {
+        t.insert(t.end(), {0u, at(1, j), at(1, j + 1)});
+        for (int i = 1; i + 1 < rings; ++i)
+            t.insert(t.end(), {at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+        t.insert(t.end(), {south, at(rings - 1, j + 1), at(rings - 1, j)});
+    }
+    return shape_of(p, t);
+}
+
+/* ravac__vote works through the generators in the order of their target triplets, and a
+   task reuses the target region of its previous generator when the triplet is the same.
+   Every map's vote must be the one a fresh region gives, generator by generator. */
+TEST_CASE("the voting's target order reuses regions and gives every map the vote of a fresh region")
+{
+    const std::vector<double> dir = {1, 0, 0, -1, 0.2, 0, 0, 1, 0, 0.1, -1, 0.3, 0, 0, 1, 0.3, 0.2, -1, 0.7, 0.7, 0.2};
+    ravac_shape *a = spiky_ball(dir, {1.2, 1.0, 0.8, 1.1, 0.9, 1.3, 0.7});
+    ravac_shape *b = spiky_ball(dir, {1.1, 1.0, 0.9, 1.2, 0.8, 1.2, 0.8});
+    ravac_allocator none;
+    std::memset(&none, 0, sizeof none);
+    ravac__pool pool;
+    ravac__pool_init(&pool, &none);
+    ravac_match_options o;
+    ravac__match_config cfg;
+    REQUIRE(ravac__resolve_match_options(nullptr, &o, &cfg) == RAVAC_OK);
+    ravac__side sides[2];
+    ravac__side_init(&sides[0], a);
+    ravac__side_init(&sides[1], b);
+    REQUIRE(sides[0].n >= 6);
+    REQUIRE(sides[1].n >= 6);
+    ravac__ranking rank;
+    std::memset(&rank, 0, sizeof rank);
+    REQUIRE(ravac__generators(&sides[0], &sides[1], &cfg, &rank, &pool) == RAVAC_OK);
+    REQUIRE(ravac__estimates(&sides[0], &sides[1], &cfg, &rank, &pool) == RAVAC_OK);
+    ravac__qualify(&sides[0], &sides[1], &rank, 0);
+    ravac__voting V;
+    std::memset(&V, 0, sizeof V);
+    V.S = &sides[0];
+    V.T = &sides[1];
+    V.cfg = &cfg;
+    V.ranking = &rank;
+    ravac_hooks hooks;
+    std::memset(&hooks, 0, sizeof hooks);
+    std::vector<double> gamma(RAVAC__MAX_MATCH * RAVAC__MAX_MATCH);
+    ravac_match_stats stats;
+    std::memset(&stats, 0, sizeof stats);
+    REQUIRE(ravac__vote(&V, &rank.generators[3], &hooks, gamma.data(), &stats, &pool) == RAVAC_OK);
+    const size_t count = V.generator_count;
+    /* the order: every generator once, target triplets ascending, generator order within */
+    std::vector<size_t> order(V.order, V.order + count), sorted(order);
+    std::sort(sorted.begin(), sorted.end());
+    for (size_t g = 0; g < count; ++g) CHECK(sorted[g] == g);
+    size_t runs = 0;
+    for (size_t k = 0; k < count; ++k) {
+        uint32_t B = RAVAC__TARGET_MASK(V.generators[order[k]]);
+        if (k == 0 || B != RAVAC__TARGET_MASK(V.generators[order[k - 1]])) ++runs;
+        else CHECK(order[k] > order[k - 1]);
+        if (k > 0) CHECK(ravac__triplet_rank(B) >= ravac__triplet_rank(RAVAC__TARGET_MASK(V.generators[order[k - 1]])));
+    }
+    CHECK(runs < count / 2); /* the regions were shared */
+    CHECK(stats.maps_voted > 20);
+    const std::vector<ravac__map_vote> shared(V.votes, V.votes + 6 * count);
+    size_t voted = 0;
+    for (size_t g = 0; g < count; ++g) { /* again, each with a region of its own */
+        V.region_target[0] = 0;
+        ravac__vote_generator(&V, 0, g);
+        for (int p = 0; p < 6; ++p) {
+            const ravac__map_vote &x = shared[6 * g + (size_t)p], &y = V.votes[6 * g + (size_t)p];
+            REQUIRE(x.state == y.state);
+            if (x.state != 1) continue;
+            ++voted;
+            CHECK(x.source_samples == y.source_samples);
+            CHECK(x.target_samples == y.target_samples);
+            for (int l = 0; l < 3; ++l) {
+                CHECK(x.source[l] == y.source[l]);
+                CHECK(x.target[l] == y.target[l]);
+                CHECK(x.gamma[l] == y.gamma[l]);
+            }
+        }
+    }
+    CHECK(voted == stats.maps_voted);
+    ravac__pool_release(&pool);
+    ravac_shape_destroy(a);
+    ravac_shape_destroy(b);
+}
