@@ -6751,6 +6751,7 @@ RAVAC_API size_t ravac_estimate_match_memory(const ravac_shape *source, const ra
     }
     bytes = (1.0 + 2.8 * slots) * 1048576.0 + 64.0 * v * slots +
             (150.0 + 60.0 * (double)n) * v + 24.0 * keys;
+    bytes += 8.0 * keys / 3.0; /* the voting's order of its generators (of G(3), a third) */
     /* the full map's landmark fields: about 25-45 landmarks per vertex at 3.2 radii (more
        on a fine mesh), 8 bytes each on the source and up to 32 on the target (its lists,
        its runs, and the previous pass's runs while they are rebuilt) */
