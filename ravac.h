@@ -5949,6 +5949,10 @@ typedef struct ravac__fit {
     int local;               /* use the local (dense) terms */
     double r0;               /* source distances are weighted by 1 / (distance + r0) */
     double *weights;         /* room for the weights of the longest local list of ls */
+    uint32_t *stamp;         /* per landmark: the call whose target list held it (see
+                                ravac__fit_energy); stamp[landmark count] the last call */
+    float *reach;            /* per landmark: its distance in that list */
+    uint32_t landmarks;      /* the landmark count */
 } ravac__fit;
 
 /* The source side of v's terms, read once for every w a descent tries: the extremity
@@ -5990,14 +5994,25 @@ static double ravac__fit_energy(const ravac__fit *F, const ravac__fit_source *sr
         float b = D->T->field[src->target[l]][w];
         e += (b == INFINITY ? src->a[l] + far : fabs(src->a[l] - kappa * b)) * src->weight[l];
     }
-    if (F->local)
-        for (i = ib, j = F->lt->offsets[w]; i < ie; ++i) { /* both ascending */
+    if (F->local) { /* w's landmarks marked with this call's stamp, then v's terms in order
+                       (the same sums as a merge of the two ascending lists, for 5/6 of its
+                       time: tosca-hires horse0 -> horse5, 3.5% -> 2.9% of the match) */
+        uint32_t *stamp = F->stamp, call = ++stamp[F->landmarks];
+        if (call == 0) { /* the stamps wrapped: none is current */
+            memset(stamp, 0, F->landmarks * sizeof *stamp);
+            call = stamp[F->landmarks] = 1;
+        }
+        for (j = F->lt->offsets[w]; j < je; ++j) {
+            stamp[F->lt->id[j]] = call;
+            F->reach[F->lt->id[j]] = F->lt->dist[j];
+        }
+        for (i = ib; i < ie; ++i) {
             uint32_t k = F->ls->id[i];
             double a = F->ls->dist[i];
-            while (j < je && F->lt->id[j] < k) ++j;
-            if (j < je && F->lt->id[j] == k) e += fabs(a - kappa * F->lt->dist[j]) * F->weights[i - ib];
+            if (stamp[k] == call) e += fabs(a - kappa * F->reach[k]) * F->weights[i - ib];
             else e += (kappa * F->target_radius - a) * F->weights[i - ib]; /* beyond the field: at least this */
         }
+    }
     return e;
 }
 
@@ -6155,7 +6170,11 @@ static ravac_status ravac__full_map(const ravac__dense *D, const ravac__sample_s
     for (i = 0, longest = 1; i < n; ++i)
         if (ls->offsets[i + 1] - ls->offsets[i] > longest) longest = ls->offsets[i + 1] - ls->offsets[i];
     F.weights = RAVAC__ALLOC(pool, double, longest);
-    if (!F.weights) return RAVAC_ERROR_OUT_OF_MEMORY;
+    F.landmarks = ss->count;
+    F.stamp = RAVAC__ALLOC(pool, uint32_t, (size_t)ss->count + 1);
+    F.reach = RAVAC__ALLOC(pool, float, (size_t)ss->count + 1);
+    if (!F.weights || !F.stamp || !F.reach) return RAVAC_ERROR_OUT_OF_MEMORY;
+    memset(F.stamp, 0, ((size_t)ss->count + 1) * sizeof *F.stamp);
     for (round = 0;; ++round) {
         int last = round + 1 == RAVAC__FIT_ROUNDS;
         status = ravac__local_fields_build(D->T->shape, targets, ss->count, (float)F.target_radius,
@@ -6241,6 +6260,8 @@ static ravac_status ravac__full_map(const ravac__dense *D, const ravac__sample_s
     for (i = 0; i < n; ++i)
         if (from[i] != 0) image[i] = RAVAC_NO_MATCH;
     ravac__local_fields_free(pool, &lt);
+    ravac__free(pool, F.reach);
+    ravac__free(pool, F.stamp);
     ravac__free(pool, F.weights);
     ravac__free(pool, move);
     ravac__free(pool, targets);

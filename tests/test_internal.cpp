@@ -904,3 +904,73 @@ TEST_CASE("the voting's target order reuses regions and gives every map the vote
     ravac_shape_destroy(a);
     ravac_shape_destroy(b);
 }
+
+/* ravac__fit_energy's local terms: w's landmarks marked with a per-call stamp, then v's terms
+   read in v's order. They must equal the sum formed by merging the two ascending lists, bit
+   for bit, also across a wrap of the stamps. Source and target are two wavy grids with
+   landmarks at different places (so that some of v's landmarks do not reach w). */
+TEST_CASE("the vertex map's energy equals the merge of the two landmark lists, across a stamp wrap")
+{
+    ravac_shape *source = wavy_grid(30), *target = wavy_grid(30);
+    const uint32_t n = source->mesh.vertex_count;
+    ravac_allocator none;
+    std::memset(&none, 0, sizeof none);
+    ravac__pool pool;
+    ravac__pool_init(&pool, &none);
+    std::vector<uint32_t> ls_marks, lt_marks;
+    for (uint32_t k = 0; k < 60; ++k) {
+        ls_marks.push_back((k * 149u) % n);
+        lt_marks.push_back((k * 149u + 33u) % n);
+    }
+    ravac__local_fields ls, lt;
+    REQUIRE(ravac__local_fields_build(source, ls_marks.data(), 60, 6.0f, nullptr, 0, &ls, &pool) == RAVAC_OK);
+    REQUIRE(ravac__local_fields_build(target, lt_marks.data(), 60, 6.0f, nullptr, 0, &lt, &pool) == RAVAC_OK);
+    ravac__side T;
+    std::memset(&T, 0, sizeof T);
+    T.shape = target;
+    ravac__dense D;
+    std::memset(&D, 0, sizeof D);
+    D.T = &T;
+    D.kappa = 1.25;
+    ravac__fit F;
+    std::memset(&F, 0, sizeof F);
+    F.D = &D;
+    F.ls = &ls;
+    F.lt = &lt;
+    F.target_radius = 6.0;
+    F.local = 1;
+    F.r0 = 0.7;
+    std::vector<double> weights(n + 1);
+    std::vector<uint32_t> stamp(61, 0);
+    std::vector<float> reach(61, 0.0f);
+    F.weights = weights.data();
+    F.stamp = stamp.data();
+    F.reach = reach.data();
+    F.landmarks = 60;
+    stamp[60] = 0xFFFFFFFFu; /* the first call wraps the counter to 0, every unset stamp's value */
+    size_t both = 0, only_v = 0;
+    for (uint32_t v = 0; v < n; v += 7) {
+        ravac__fit_source src;
+        ravac__fit_source_init(&F, v, &src);
+        for (uint32_t w = (v * 13u) % n, step = 0; step < 6; ++step, w = (w + 97u) % n) {
+            double e = 0.0;
+            uint32_t j = lt.offsets[w], je = lt.offsets[w + 1];
+            for (uint32_t i = ls.offsets[v]; i < ls.offsets[v + 1]; ++i) { /* the merge */
+                uint32_t k = ls.id[i];
+                double a = ls.dist[i], wt = weights[i - ls.offsets[v]];
+                while (j < je && lt.id[j] < k) ++j;
+                if (j < je && lt.id[j] == k) e += std::fabs(a - D.kappa * lt.dist[j]) * wt, ++both;
+                else e += (D.kappa * F.target_radius - a) * wt, ++only_v;
+            }
+            CHECK(ravac__fit_energy(&F, &src, w) == e);
+        }
+    }
+    CHECK(stamp[60] < 1000u); /* it wrapped */
+    CHECK(both > 100);
+    CHECK(only_v > 100);
+    ravac__local_fields_free(&pool, &ls);
+    ravac__local_fields_free(&pool, &lt);
+    ravac__pool_release(&pool);
+    ravac_shape_destroy(source);
+    ravac_shape_destroy(target);
+}
