@@ -5732,6 +5732,15 @@ static void ravac__local_fields_keep_runs(ravac__pool *pool, ravac__local_fields
     f->dist = NULL, f->id = f->offsets = NULL;
 }
 
+/* The length of the longest of f's lists over vertices 0..n, at least 1. */
+static uint32_t ravac__longest_list(const ravac__local_fields *f, uint32_t n)
+{
+    uint32_t v, longest = 1;
+    for (v = 0; v < n; ++v)
+        if (f->offsets[v + 1] - f->offsets[v] > longest) longest = f->offsets[v + 1] - f->offsets[v];
+    return longest;
+}
+
 static void ravac__local_fields_free(ravac__pool *pool, ravac__local_fields *f)
 {
     ravac__local_fields_keep_runs(pool, f);
@@ -5892,11 +5901,9 @@ static ravac_status ravac__orientation_filter(const ravac__dense *D, const ravac
     const ravac__mesh *ms = &D->S->shape->mesh, *mt = &D->T->shape->mesh;
     const float *ns = D->normal_s, *nt = D->normal_t;
     unsigned char *reversed = RAVAC__ALLOC(pool, unsigned char, ss->count + 1);
-    uint32_t i, v, reversed_count = 0, judged = 0, longest = 1;
-    double *offset; /* per neighbour of a sample: its offsets from the sample on both shapes */
-    for (v = 0; v < ms->vertex_count; ++v)
-        if (ls->offsets[v + 1] - ls->offsets[v] > longest) longest = ls->offsets[v + 1] - ls->offsets[v];
-    offset = RAVAC__ALLOC(pool, double, 6 * (size_t)longest);
+    uint32_t i, v, reversed_count = 0, judged = 0;
+    /* per neighbour of a sample: its offsets from the sample on both shapes */
+    double *offset = RAVAC__ALLOC(pool, double, 6 * (size_t)ravac__longest_list(ls, ms->vertex_count));
     if (!reversed || !offset) return RAVAC_ERROR_OUT_OF_MEMORY;
     for (i = 0; i < ss->count; ++i) {
         uint32_t a, b, k, used = 0, begin, end;
@@ -6149,7 +6156,7 @@ static ravac_status ravac__full_map(const ravac__dense *D, const ravac__sample_s
                                     const ravac_hooks *hooks, ravac__pool *pool)
 {
     const ravac__mesh *ms = &D->S->shape->mesh, *mt = &D->T->shape->mesh;
-    uint32_t n = ms->vertex_count, i, head = 0, tail = 0, next_report, round, moved, longest;
+    uint32_t n = ms->vertex_count, i, head = 0, tail = 0, next_report, round, moved;
     uint32_t *queue = RAVAC__ALLOC(pool, uint32_t, n), *from = RAVAC__ALLOC(pool, uint32_t, n);
     uint32_t *targets = RAVAC__ALLOC(pool, uint32_t, ss->count + 1);
     unsigned char *move = RAVAC__ALLOC(pool, unsigned char, 2 * (size_t)ss->count + 1), *ever;
@@ -6167,9 +6174,7 @@ static ravac_status ravac__full_map(const ravac__dense *D, const ravac__sample_s
     F.target_radius = RAVAC__LOCAL_RADIUS * radius / D->kappa;
     F.local = 1;
     F.r0 = radius / RAVAC__DENSE_MAP_RADIUS; /* the voting's sampling radius */
-    for (i = 0, longest = 1; i < n; ++i)
-        if (ls->offsets[i + 1] - ls->offsets[i] > longest) longest = ls->offsets[i + 1] - ls->offsets[i];
-    F.weights = RAVAC__ALLOC(pool, double, longest);
+    F.weights = RAVAC__ALLOC(pool, double, ravac__longest_list(ls, n));
     F.landmarks = ss->count;
     F.stamp = RAVAC__ALLOC(pool, uint32_t, (size_t)ss->count + 1);
     F.reach = RAVAC__ALLOC(pool, float, (size_t)ss->count + 1);
