@@ -77,7 +77,9 @@
        a crop's right foot, its twin: 8 full -> crop pairs, false matches 0.50 -> 0.38),
        also with a new search of all the targets from there, when a wrong twin holds the
        other matches in place (SCAPE mesh010 -> a renumbered mesh012: an elbow and both
-       hands).
+       hands), and with a match dropped, when the twin it replaced came with a match of its
+       own part (a full body's left hand and elbow had won a crop's right ones: false matches
+       0.998 -> 0.167 on that pair, RAVAC__FLIP_DROP).
        Between near-isometric shapes the objective also counts an intrinsic orientation
        test, which poses cannot fool: on which side of the geodesic path between two
        matched extremities a third one lies (the surface's handedness at the path's
@@ -4278,6 +4280,8 @@ typedef struct ravac__flip_search {
     const double *gamma;
     uint32_t n, source[RAVAC__MAX_MATCH];
     double top[RAVAC__MAX_MATCH]; /* the vote of each match's combining choice */
+    uint32_t n0;            /* the number of matches before any was dropped (ravac__flip_drop) */
+    double dropped;         /* the relative votes given up by the matches dropped */
     uint32_t options[RAVAC__MAX_MATCH][RAVAC__MAX_MATCH], option_count[RAVAC__MAX_MATCH];
     uint32_t target[RAVAC__MAX_MATCH];
     double x[3 * RAVAC__MAX_MATCH];
@@ -4515,7 +4519,8 @@ static double ravac__central_agreement(const ravac__flip_search *f)
 }
 
 /* The objective of a choice: the relative residual of the proper fit, plus the mean
-   relative vote given up against the combining choice (so that votes still count), plus
+   relative vote given up against the combining choice (so that votes still count; a match
+   dropped gives up all of its vote, and the mean is over the matches before any drop), plus
    the weighted geodesic distortion, plus the weighted excess of the proper residual over
    the mirrored one, plus the weighted sides disagreement (1 - sides) / 2, plus the
    weighted chirality disagreement (1 - chirality) / 2, plus the weighted central-order
@@ -4532,8 +4537,8 @@ static double ravac__flip_fit(const ravac__flip_search *f, double bound)
             loss += (f->top[k] - f->gamma[f->source[k] * RAVAC__MAX_MATCH + f->target[k]]) / f->top[k];
     }
     proper = ravac__fits(f->x, y, f->n, &mirrored);
-    fit = proper + loss / f->n + RAVAC__FLIP_ISOMETRY_WEIGHT * ravac__flip_distortion(f) +
-          (proper > mirrored ? RAVAC__FLIP_MIRROR_WEIGHT * (proper - mirrored) : 0.0);
+    fit = proper + (loss + f->dropped) / f->n0 +
+          RAVAC__FLIP_ISOMETRY_WEIGHT * ravac__flip_distortion(f) + (proper > mirrored ? RAVAC__FLIP_MIRROR_WEIGHT * (proper - mirrored) : 0.0);
     if (f->sides > 0.0 && fit < bound) fit += f->sides * 0.5 * (1.0 - ravac__sides_agreement(f));
     if (f->chirality > 0.0 && fit < bound)
         fit += f->chirality * 0.5 * (1.0 - ravac__chirality(f->x, y, f->n));
@@ -4992,6 +4997,141 @@ static void ravac__flip_joint(ravac__flip_search *f, const ravac__ranking *rank,
     }
 }
 
+/* Drops: a twin can take a part's place with a match of its own part beside it. On SCAPE
+   mesh012 -> crop-of-mesh010-left-hand (the crop has no left forearm) the full shape's left
+   hand and left elbow won the crop's right hand and right elbow: a mirror image of the arm,
+   consistent in itself, since the full shape's right elbow is no extremity. Its right hand,
+   unmatched, votes for the crop's right hand near the left hand's vote (0.584 against 0.606),
+   but taking the left hand's place alone leaves the left elbow's match against it and
+   distorts more (0.058 against 0.037); the vertex map then sent the whole removed hand onto
+   the crop's right hand (false matches 0.998). So the move: an unmatched source extremity
+   takes the place of match i (as ravac__flip_sources allows), and the match j that disagrees
+   most with the moved one (ravac__flip_worst_with) is dropped, when j's source is nearer to
+   i's old source than to any other matched source (j came with the twin: ravac__flip_nearest).
+   The dropped match's vote counts as given up, over the matches there were before any drop.
+   The best such move is made when it lowers the objective by RAVAC__FLIP_JOINT_GAIN of it
+   without raising the geodesic distortion, again while one does, and only while that
+   distortion is below RAVAC__FLIP_SIDES_GATE (near-isometric shapes: between classes a
+   dropped match mostly lowers a distortion that says little) and more than 4 matches are
+   left. On that pair: objective 0.497 -> 0.402, distortion 0.037 -> 0.020. Measured
+   (ravac-bench --threads 1; extremity D_grd with --flags 3 --limit 8; the 17 full -> crop
+   pairs with the dense stages, --limit 20):
+   - that pair alone changes of the 17: their false matches 0.294 -> 0.245, vertex map D_grd
+     0.0213 -> 0.0183, coverage 0.902 -> 0.909 (that pair: 0.998 -> 0.167, 0.063 -> 0.012,
+     0.895 -> 0.999);
+   - unchanged: the 88 pairs of sets (1) and (2) in file order and with --renumber 1 and 2,
+     the 32 hi-res pairs, 72 pairs of 20 other suites, and 7 x 24 generated crops
+     (--limit 4 --crop 1 to 7);
+   - without the rule on j (any match dropped, the best fit): 13 of the 88 pairs changed,
+     cat0 -> cat1 0.132 -> 0.171 (distortion 0.14); with the gate but j only the nearest to
+     the old source: scape-part crop-of-mesh010-left-hand -> mesh012 with --renumber 2 0.113
+     -> 0.179 (its head dropped); j only the worst: 4 pairs changed, the 88 pairs 0.0421 ->
+     0.0426 over the three orders. */
+#ifndef RAVAC__FLIP_DROP
+#define RAVAC__FLIP_DROP 1
+#endif
+
+/* Exchanges matches i and j of the search (everything kept per match). */
+static void ravac__flip_exchange(ravac__flip_search *f, uint32_t i, uint32_t j)
+{
+    uint32_t k, u;
+    double t, x[3];
+    u = f->source[i], f->source[i] = f->source[j], f->source[j] = u;
+    u = f->target[i], f->target[i] = f->target[j], f->target[j] = u;
+    t = f->top[i], f->top[i] = f->top[j], f->top[j] = t;
+    u = f->option_count[i], f->option_count[i] = f->option_count[j], f->option_count[j] = u;
+    for (k = 0; k < RAVAC__MAX_MATCH; ++k)
+        u = f->options[i][k], f->options[i][k] = f->options[j][k], f->options[j][k] = u;
+    memcpy(x, f->x + 3 * i, sizeof x);
+    memcpy(f->x + 3 * i, f->x + 3 * j, sizeof x);
+    memcpy(f->x + 3 * j, x, sizeof x);
+}
+
+/* The fit with match j dropped (moved last and left out); the search as it was after. */
+static double ravac__flip_fit_without(ravac__flip_search *f, uint32_t j, double bound,
+                                      double *distortion)
+{
+    double fit, dropped = f->dropped;
+    ravac__flip_exchange(f, j, f->n - 1);
+    --f->n;
+    f->dropped += 1.0;
+    fit = ravac__flip_fit(f, bound);
+    *distortion = ravac__flip_distortion(f);
+    f->dropped = dropped;
+    ++f->n;
+    ravac__flip_exchange(f, j, f->n - 1);
+    return fit;
+}
+
+/* The match that disagrees most with match i: the largest |g_S - kappa g_T| between the two,
+   kappa the ratio of the summed geodesics of all the matches' pairs. */
+static uint32_t ravac__flip_worst_with(const ravac__flip_search *f, uint32_t i)
+{
+    double gs = 0.0, gt = 0.0, kappa, a, b, worst = -1.0;
+    uint32_t j, k, w = RAVAC_NO_MATCH;
+    for (j = 0; j < f->n; ++j)
+        for (k = j + 1; k < f->n; ++k) {
+            a = ravac__g(f->S, f->source[j], f->source[k]);
+            b = ravac__g(f->T, f->target[j], f->target[k]);
+            if (a != INFINITY && b != INFINITY) gs += a, gt += b;
+        }
+    kappa = gt > 0.0 ? gs / gt : 1.0;
+    for (j = 0; j < f->n; ++j) {
+        if (j == i) continue;
+        a = ravac__g(f->S, f->source[i], f->source[j]);
+        b = ravac__g(f->T, f->target[i], f->target[j]);
+        if (a == INFINITY || b == INFINITY) continue;
+        if (fabs(a - kappa * b) > worst) worst = fabs(a - kappa * b), w = j;
+    }
+    return w;
+}
+
+/* 1 when, of the sources of the matches other than j, a (a source extremity) is the nearest
+   to match j's source. */
+static int ravac__flip_nearest(const ravac__flip_search *f, uint32_t j, uint32_t a)
+{
+    uint32_t k, sj = f->source[j];
+    double g = ravac__g(f->S, sj, a);
+    for (k = 0; k < f->n; ++k)
+        if (k != j && f->source[k] != a && ravac__g(f->S, sj, f->source[k]) < g) return 0;
+    return 1;
+}
+
+static void ravac__flip_drop(ravac__flip_search *f, double tolerance, double *fit)
+{
+    unsigned char used[RAVAC__MAX_MATCH];
+    uint32_t i, j, s;
+    memset(used, 0, sizeof used);
+    for (i = 0; i < f->n; ++i) used[f->source[i]] = 1;
+    while (f->n > 4) {
+        double best = *fit - RAVAC__FLIP_JOINT_GAIN * fabs(*fit) - 1e-9, x, d;
+        double distortion = ravac__flip_distortion(f);
+        uint32_t bi = RAVAC_NO_MATCH, bj = 0, bs = 0;
+        if (!(distortion < RAVAC__FLIP_SIDES_GATE)) break; /* near-isometric shapes only */
+        for (i = 0; i < f->n; ++i) {
+            uint32_t old = f->source[i];
+            for (s = 0; s < f->S->n; ++s) {
+                if (!ravac__flip_source_ok(f, used, tolerance, i, s)) continue;
+                ravac__flip_set_source(f, i, s);
+                j = ravac__flip_worst_with(f, i);
+                if (j != RAVAC_NO_MATCH && ravac__flip_nearest(f, j, old) &&
+                    (x = ravac__flip_fit_without(f, j, best, &d)) < best && d <= distortion)
+                    best = x, bi = i, bj = j, bs = s;
+                ravac__flip_set_source(f, i, old);
+            }
+        }
+        if (bi == RAVAC_NO_MATCH) break;
+        used[f->source[bi]] = 0;
+        used[f->source[bj]] = 0;
+        used[bs] = 1;
+        ravac__flip_set_source(f, bi, bs);
+        ravac__flip_exchange(f, bj, f->n - 1);
+        --f->n;
+        f->dropped += 1.0;
+        *fit = best;
+    }
+}
+
 /* Between near-isometric shapes, the sides term (ravac__sides_agreement) with its gate: when
    the geodesic distortion of f's choice is below RAVAC__FLIP_SIDES_GATE, builds the two
    sides tables into *sides (and the outward normals when still NULL) and sets f->sides;
@@ -5036,8 +5176,9 @@ static ravac_status ravac__flip_sides_on(ravac__flip_search *f, float **normal_s
    sides term, weighted by the distortion of the first search's choice
    (RAVAC__FLIP_SIDES_WEIGHT), from that choice and from the combining choice; the better
    end is kept. Then the sources move (ravac__flip_sources), then sources and targets
-   together (ravac__flip_joint); when the sides term's gate opens only then, the targets are
-   searched once more with it (RAVAC__FLIP_LATE_SIDES). The central-order term is on from the
+   together (ravac__flip_joint), then a source moves and a match is dropped (ravac__flip_drop:
+   *count can fall); when the sides term's gate opens only then, the targets are searched
+   once more with it (RAVAC__FLIP_LATE_SIDES). The central-order term is on from the
    start when enough of both shapes' extremities are matched (RAVAC__FLIP_CENTRAL_SHARE). Its
    outward normals are *normal_s and *normal_t, computed here when still NULL and left there.
    With handedness (RAVAC_HANDEDNESS) its votes tell the twins apart: no estimates, no
@@ -5046,8 +5187,9 @@ static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side
                                          const double *gamma, const ravac__ranking *rank,
                                          double tolerance, int handedness,
                                          float **normal_s, float **normal_t,
-                                         ravac__match_pair *m, uint32_t n, ravac__pool *pool)
+                                         ravac__match_pair *m, uint32_t *count, ravac__pool *pool)
 {
+    uint32_t n = *count;
     ravac__flip_search *f;
     ravac__sides *sides = NULL;
     uint32_t i, start[RAVAC__MAX_MATCH], end[RAVAC__MAX_MATCH];
@@ -5061,7 +5203,7 @@ static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side
     f->S = S;
     f->T = T;
     f->gamma = gamma;
-    f->n = n;
+    f->n = f->n0 = n;
     f->chirality = handedness ? 0.0 : RAVAC__FLIP_CHIRALITY_WEIGHT;
     ravac__flip_part_init(f);
     if (!handedness && RAVAC__FLIP_CENTRAL_WEIGHT > 0.0 &&
@@ -5098,11 +5240,13 @@ static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side
     }
     if (!handedness) ravac__flip_sources(f, tolerance, &fit);
     if (!handedness && RAVAC__FLIP_JOINT) ravac__flip_joint(f, rank, tolerance, &fit);
+    if (!handedness && RAVAC__FLIP_DROP) ravac__flip_drop(f, tolerance, &fit);
     if (RAVAC__FLIP_LATE_SIDES && !sides) { /* the gate opened after the moves of the sources */
         status = ravac__flip_sides_on(f, normal_s, normal_t, &sides, pool);
         if (status != RAVAC_OK) return status;
         if (f->sides > 0.0) ravac__flip_targets(f, &exhaustive);
     }
+    *count = n = f->n;
     for (i = 0; i < n; ++i) {
         m[i].source = f->source[i];
         m[i].target = f->target[i];
@@ -6660,7 +6804,7 @@ static ravac_status ravac__match_run(const ravac_shape *source, const ravac_shap
            done: S->normal no longer means RAVAC_HANDEDNESS) */
         status = ravac__resolve_flips(S, T, gamma, (cfg->flags & RAVAC_ABLATE_RANKING) ? NULL : rank,
                                       cfg->flip_tolerance, (cfg->flags & RAVAC_HANDEDNESS) != 0,
-                                      &S->normal, &T->normal, matches, count, scratch);
+                                      &S->normal, &T->normal, matches, &count, scratch);
     if (status != RAVAC_OK) return status;
     if (RAVAC__NEAR_SWAPS) ravac__near_swaps(S, T, gamma, matches, count);
     count = ravac__reachability_filter(S, T, matches, count);

@@ -769,7 +769,7 @@ TEST_CASE("the mirror-twin search exchanges two parts whole")
     std::memset(&f, 0, sizeof f);
     f.S = f.T = &side;
     f.gamma = gamma.data();
-    f.n = 9;
+    f.n = f.n0 = 9;
     for (uint32_t i = 0; i < 9; ++i) {
         f.source[i] = i;
         f.target[i] = i < 3 ? i : i < 6 ? i + 3 : i - 3; /* the hands swapped */
@@ -791,6 +791,95 @@ TEST_CASE("the mirror-twin search exchanges two parts whole")
     for (uint32_t i = 0; i < 9; ++i) CHECK(f.target[i] == i);
     CHECK(fit == doctest::Approx(0.0).epsilon(1e-9));
     CHECK(!ravac__flip_parts(&f, &fit));
+}
+
+/* The drops of the mirror-twin search (ravac__flip_drop): a body whose target lost its left
+   arm. The source's left hand and left elbow hold the target's right hand and right elbow
+   (a mirror image of the arm), its own right hand, unmatched, votes nearly as much for the
+   target's right hand. The move puts it in the left hand's place and drops the left elbow's
+   match, the one that disagrees most with it and whose source lies nearest the left hand;
+   the dropped vote counts as given up over the five matches there were. The central order
+   (directions from the body's centre) is what tells the mirrored arm from the right one, as
+   on the real crop. No move is made for a vote beyond the tolerance (0.4 against 0.6, with
+   0.25), or when it would not lower the objective by 5%: without the central order the
+   mirrored arm scores 0.238, and the move with a vote of 0.46 (0.247) would not pay. */
+TEST_CASE("the mirror-twin search drops the match a twin leaves behind")
+{
+    /* left foot, right foot, head, left hand, left elbow, right hand (z = 0.2 for the hands,
+       so that the layout is not flat) */
+    const std::vector<double> ps = {-0.4, -1.5, 0,   0.4, -1.5, 0,   0, 1.6, 0,
+                                    -1.0, 1.2, 0.2,  -0.5, 1.0, 0,   1.0, 1.2, 0.2};
+    /* left foot, right foot, head, right hand, right elbow */
+    const std::vector<double> pt = {-0.4, -1.5, 0,   0.4, -1.5, 0,   0, 1.6, 0,
+                                    1.0, 1.2, 0.2,   0.5, 1.0, 0};
+    std::vector<float> fs(ps.begin(), ps.end()), ft(pt.begin(), pt.end());
+    ravac_shape shape_s, shape_t;
+    std::memset(&shape_s, 0, sizeof shape_s);
+    std::memset(&shape_t, 0, sizeof shape_t);
+    shape_s.mesh.positions = fs.data();
+    shape_t.mesh.positions = ft.data();
+    ravac__side S, T;
+    points_side(S, ps);
+    points_side(T, pt);
+    S.shape = &shape_s;
+    T.shape = &shape_t;
+    for (uint32_t i = 0; i < S.n; ++i) S.vertex[i] = i;
+    for (uint32_t i = 0; i < T.n; ++i) T.vertex[i] = i;
+    for (int variant = 0; variant < 3; ++variant) { /* 0: the move; 1, 2: none */
+        std::vector<double> gamma(RAVAC__MAX_MATCH * RAVAC__MAX_MATCH, 0.0);
+        ravac__flip_search f;
+        std::memset(&f, 0, sizeof f);
+        f.S = &S;
+        f.T = &T;
+        f.gamma = gamma.data();
+        f.n = f.n0 = 5;
+        for (uint32_t i = 0; i < 5; ++i) {
+            f.source[i] = f.target[i] = i;
+            gamma[i * RAVAC__MAX_MATCH + i] = f.top[i] = 0.6;
+            ravac__extremity_position(&S, i, f.x + 3 * i);
+            f.options[i][0] = i;
+            f.option_count[i] = 1;
+        }
+        f.central = variant == 2 ? 0.0 : 1.0; /* the directions from (0, 0): central order */
+        for (uint32_t i = 0; i < S.n; ++i) {
+            f.theta_s[i] = std::atan2(ps[3 * i + 1], ps[3 * i]);
+            f.theta_ok_s[i] = 1;
+        }
+        for (uint32_t i = 0; i < T.n; ++i) {
+            f.theta_t[i] = std::atan2(pt[3 * i + 1], pt[3 * i]);
+            f.theta_ok_t[i] = 1;
+        }
+        gamma[5 * RAVAC__MAX_MATCH + 3] = variant == 1 ? 0.4 : variant == 2 ? 0.46 : 0.55;
+        const double distortion = ravac__flip_distortion(&f);
+        CHECK(distortion > 0.0);
+        CHECK(distortion < RAVAC__FLIP_SIDES_GATE);
+        double fit = ravac__flip_fit(&f, INFINITY), before = fit;
+        CHECK(ravac__flip_worst_with(&f, 2) != 4); /* the head agrees with the elbow */
+        ravac__flip_drop(&f, 0.25, &fit);
+        if (variant) { /* a vote beyond the tolerance; an objective the move does not lower */
+            CHECK(f.n == 5);
+            for (uint32_t i = 0; i < 5; ++i) CHECK(f.source[i] == i);
+            CHECK(fit == before);
+            continue;
+        }
+        REQUIRE(f.n == 4);
+        CHECK(f.n0 == 5);
+        CHECK(f.dropped == 1.0);
+        CHECK(fit < 0.95 * before);
+        CHECK(fit == doctest::Approx(ravac__flip_fit(&f, INFINITY)));
+        CHECK(ravac__flip_distortion(&f) < 1e-6); /* the right map: no distortion at all */
+        bool hand = false;
+        for (uint32_t i = 0; i < f.n; ++i) {
+            CHECK(f.source[i] != 4); /* the left elbow's match is gone */
+            CHECK(f.source[i] != 3);
+            if (f.target[i] == 3) hand = f.source[i] == 5;
+            else CHECK(f.source[i] == f.target[i]);
+            CHECK(f.x[3 * i] == (double)fs[3 * f.source[i]]); /* the positions moved along */
+        }
+        CHECK(hand);
+        /* the fit counts the dropped vote: (0.6 - 0.55) / 0.6 and 1, over the five */
+        CHECK(fit == doctest::Approx((0.05 / 0.6 + 1.0) / 5.0).epsilon(1e-6));
+    }
 }
 
 /* A ball with spikes of lengths len[k] along directions dir[k] (3 each): an extremity at

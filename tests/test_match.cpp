@@ -1067,6 +1067,19 @@ TEST_CASE("match: a full body to a crop without its left foot keeps the hands on
                        "truth/scape--scape-part/mesh040--crop-of-mesh012-left-foot.map", 0.05);
 }
 
+/* The flip resolution's drops (ravac__flip_drop): SCAPE mesh012 -> the crop of mesh010
+   without its left forearm. The full shape's left hand and left elbow had won the crop's
+   right hand and right elbow (a mirror image of the arm; the full shape's right elbow is no
+   extremity), and the vertex map laid the removed hand onto the crop's right hand: false
+   matches 0.998, coverage 0.895, D_grd 0.063. The right hand now takes the left hand's place
+   and the left elbow's match is dropped. Measured: false matches 0.167, coverage 0.999,
+   D_grd 0.012. */
+TEST_CASE("match: a full body to a crop without its left forearm keeps the hand on its side")
+{
+    check_full_to_crop("meshes/scape/mesh012.obj", "meshes/scape-part/crop-of-mesh010-left-hand.obj",
+                       "truth/scape--scape-part/mesh012--crop-of-mesh010-left-hand.map", 0.03);
+}
+
 /* m without the vertices within radius (geodesic, on shape) of vertex tip and their
    triangles; index[v] gets v's index in the result, or RAVAC_NO_MATCH. */
 static TestMesh without_ball(const TestMesh &m, const ravac_shape *shape, uint32_t tip, float radius,
