@@ -5022,11 +5022,13 @@ static void ravac__flip_joint(ravac__flip_search *f, const ravac__ranking *rank,
    - unchanged: the 88 pairs of sets (1) and (2) in file order and with --renumber 1 and 2,
      the 32 hi-res pairs, 72 pairs of 20 other suites, and 7 x 24 generated crops
      (--limit 4 --crop 1 to 7);
-   - without the rule on j (any match dropped, the best fit): 13 of the 88 pairs changed,
-     cat0 -> cat1 0.132 -> 0.171 (distortion 0.14); with the gate but j only the nearest to
-     the old source: scape-part crop-of-mesh010-left-hand -> mesh012 with --renumber 2 0.113
-     -> 0.179 (its head dropped); j only the worst: 4 pairs changed, the 88 pairs 0.0421 ->
-     0.0426 over the three orders. */
+   - without the rule on j and the gate (any match dropped, the best fit): 13 of the 88
+     pairs changed, 0.0421 -> 0.0426 over the three orders (tosca-lowres cat0 -> cat1 0.132
+     -> 0.171, distortion 0.14), the 17 full -> crop pairs' vertex map 0.0213 -> 0.0224;
+     with the gate but j only the nearest to the old source: scape-part
+     crop-of-mesh010-left-hand -> mesh012 with --renumber 2 0.113 -> 0.179 (its head
+     dropped); j only the worst: 4 pairs changed, the 88 pairs 0.0421 -> 0.0426 over the
+     three orders. */
 #ifndef RAVAC__FLIP_DROP
 #define RAVAC__FLIP_DROP 1
 #endif
