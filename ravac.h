@@ -4538,7 +4538,8 @@ static double ravac__flip_fit(const ravac__flip_search *f, double bound)
     }
     proper = ravac__fits(f->x, y, f->n, &mirrored);
     fit = proper + (loss + f->dropped) / f->n0 +
-          RAVAC__FLIP_ISOMETRY_WEIGHT * ravac__flip_distortion(f) + (proper > mirrored ? RAVAC__FLIP_MIRROR_WEIGHT * (proper - mirrored) : 0.0);
+          RAVAC__FLIP_ISOMETRY_WEIGHT * ravac__flip_distortion(f) +
+          (proper > mirrored ? RAVAC__FLIP_MIRROR_WEIGHT * (proper - mirrored) : 0.0);
     if (f->sides > 0.0 && fit < bound) fit += f->sides * 0.5 * (1.0 - ravac__sides_agreement(f));
     if (f->chirality > 0.0 && fit < bound)
         fit += f->chirality * 0.5 * (1.0 - ravac__chirality(f->x, y, f->n));
@@ -5088,8 +5089,8 @@ static uint32_t ravac__flip_worst_with(const ravac__flip_search *f, uint32_t i)
     return w;
 }
 
-/* 1 when, of the sources of the matches other than j, a (a source extremity) is the nearest
-   to match j's source. */
+/* 1 when source extremity a is at least as near to match j's source as the source of every
+   other match is (j's own and a itself left out). */
 static int ravac__flip_nearest(const ravac__flip_search *f, uint32_t j, uint32_t a)
 {
     uint32_t k, sj = f->source[j];
@@ -5099,6 +5100,8 @@ static int ravac__flip_nearest(const ravac__flip_search *f, uint32_t j, uint32_t
     return 1;
 }
 
+/* The drops (see RAVAC__FLIP_DROP) on f's choice, whose objective is *fit (lowered with each
+   move made); f->n falls by one per move. */
 static void ravac__flip_drop(ravac__flip_search *f, double tolerance, double *fit)
 {
     unsigned char used[RAVAC__MAX_MATCH];
