@@ -50,7 +50,9 @@
      mean error of about 1% (measured by tests/test_geodesic.cpp against exact distances on
      a plane, a cylinder and a sphere). A path of chords is never shorter than the straight
      line between its ends, and never longer than the plain edge-graph distance, since every
-     edge is kept. RAVAC_GEODESIC_EDGES selects the plain edge graph.
+     edge is kept. No chords pass through a vertex of more than 64 mesh neighbours (a fan's
+     centre, a cone's apex): its d^2 chords would make the graph quadratic, and they cut
+     across the cone. RAVAC_GEODESIC_EDGES selects the plain edge graph.
 
    MATCHING (ravac_match: sections 4-6 of the paper) AND THE CHOICES MADE WHERE IT IS SILENT
      Each choice was measured with build/ravac-bench on ../shared/data (see README):
@@ -196,7 +198,8 @@ typedef struct ravac_mesh_desc {
 
 /* The graph geodesics are measured on (ravac_shape_options.geodesic_graph). */
 typedef enum ravac_geodesic_graph {
-    RAVAC_GEODESIC_CHORDS = 0, /* edges plus 2-ring chords (default; ~1% error) */
+    RAVAC_GEODESIC_CHORDS = 0, /* edges plus 2-ring chords (default; ~1% error; none
+                                  through a vertex of more than 64 neighbours) */
     RAVAC_GEODESIC_EDGES = 1   /* the plain edge graph (5-10% overestimate) */
 } ravac_geodesic_graph;
 
@@ -686,7 +689,8 @@ static int ravac__finite(float x)
 /* >>mesh =============================================================================== */
 
 /* Neighbours of welded vertex u: targets[offsets[u] .. edge_end[u]) are its mesh edges,
-   targets[edge_end[u] .. offsets[u+1]) its 2-ring chords; weights are Euclidean lengths. */
+   targets[edge_end[u] .. offsets[u+1]) its 2-ring chords (see RAVAC__CHORD_DEGREE); weights
+   are Euclidean lengths. */
 typedef struct ravac__graph {
     uint32_t vertex_count;
     uint32_t *offsets;  /* vertex_count + 1 */
@@ -1055,9 +1059,37 @@ static ravac_status ravac__triangles(ravac__mesh *m, const ravac_mesh_desc *desc
     return RAVAC_OK;
 }
 
+/* Sifts a[i] down the max-heap a[0..n). */
+static void ravac__sift_u32(uint32_t *a, size_t i, size_t n)
+{
+    uint32_t x = a[i];
+    for (;;) {
+        size_t c = 2 * i + 1;
+        if (c >= n) break;
+        if (c + 1 < n && a[c + 1] > a[c]) ++c;
+        if (a[c] <= x) break;
+        a[i] = a[c];
+        i = c;
+    }
+    a[i] = x;
+}
+
+/* Ascending, in place: insertion sort for the short rows of a mesh graph, heapsort for the
+   row of a vertex with many triangles (a fan's centre), which insertion sort would take
+   quadratic time over. */
 static void ravac__sort_u32(uint32_t *a, size_t n)
 {
-    size_t i, j; /* insertion sort: rows of a mesh graph are short */
+    size_t i, j;
+    if (n > 32) {
+        for (i = n / 2; i-- > 0;) ravac__sift_u32(a, i, n);
+        for (i = n - 1; i > 0; --i) {
+            uint32_t x = a[0];
+            a[0] = a[i];
+            a[i] = x;
+            ravac__sift_u32(a, 0, i);
+        }
+        return;
+    }
     for (i = 1; i < n; ++i) {
         uint32_t x = a[i];
         for (j = i; j > 0 && a[j - 1] > x; --j) a[j] = a[j - 1];
@@ -1133,7 +1165,19 @@ static void ravac__graph_buckets(ravac__graph *g)
     if (width <= mean) g->bucket_width = width;
 }
 
-/* Edges plus (unless edges_only) chords to the 2-ring, weighted by Euclidean length. */
+/* The 2-ring chords through a vertex of more mesh neighbours than this are left out: the
+   chords through a vertex of degree d are d^2, and a fan's centre (a cone's apex, a CAD
+   disc) would make the graph and every Dijkstra run quadratic in the mesh. Measured (a
+   double cone of N ring vertices, ravac_shape_create, one thread): N = 2000 / 8000 / 32000
+   took 0.71 / 11.7 / 211 s before, almost all of it Dijkstra. The meshes of the corpus have
+   at most 22 neighbours per vertex, so nothing changes for them. */
+#ifndef RAVAC__CHORD_DEGREE
+#define RAVAC__CHORD_DEGREE 64u
+#endif
+
+/* Edges plus (unless edges_only) chords to the 2-ring, weighted by Euclidean length: u's
+   chords are the neighbours of its neighbours v, through every v of at most
+   RAVAC__CHORD_DEGREE neighbours. */
 static ravac_status ravac__build_graph(ravac__mesh *m, int edges_only, ravac__pool *pool,
                                        ravac__pool *scratch)
 {
@@ -1165,6 +1209,7 @@ static ravac_status ravac__build_graph(ravac__mesh *m, int edges_only, ravac__po
             if (edges_only) continue;
             for (j = eoff[u]; j < eoff[u + 1]; ++j) {
                 uint32_t v = etar[j];
+                if (eoff[v + 1] - eoff[v] > RAVAC__CHORD_DEGREE) continue; /* a hub */
                 for (k = eoff[v]; k < eoff[v + 1]; ++k) {
                     uint32_t w = etar[k];
                     if (stamp[w] == u + 1) continue;

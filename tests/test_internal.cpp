@@ -135,6 +135,45 @@ static ravac_shape *shape_of(const std::vector<float> &p, const std::vector<uint
     return shape;
 }
 
+/* The chords through a hub (RAVAC__CHORD_DEGREE): a double cone of 3000 ring vertices has
+   two centres of degree 3000, whose 2-ring chords alone would be 2 x 3000^2 arcs (and every
+   Dijkstra run as many relaxations). The graph keeps the chords through the ring vertices
+   (degree 4) and leaves out those through the two centres: each ring vertex has its 4 edges
+   (both centres, two ring vertices) and 2 chords (the ring vertices two steps away), each
+   centre its 3000 edges and 1 chord (the other centre). The edge rows are sorted (the
+   centres' long rows too, which the graph builder sorts by heapsort). A ring of 40 keeps
+   every chord. */
+TEST_CASE("the graph leaves out the chords through a vertex of many neighbours")
+{
+    for (uint32_t ring : {3000u, 40u}) {
+        std::vector<float> p = {0, 0, 1};
+        std::vector<uint32_t> t;
+        for (uint32_t i = 0; i < ring; ++i) {
+            const double a = 6.283185307179586 * i / ring;
+            p.insert(p.end(), {(float)std::cos(a), (float)std::sin(a), 0.0f});
+        }
+        p.insert(p.end(), {0.0f, 0.0f, -0.2f});
+        for (uint32_t i = 0; i < ring; ++i) {
+            const uint32_t a = 1 + i, b = 1 + (i + 1) % ring;
+            t.insert(t.end(), {0, a, b, ring + 1, b, a});
+        }
+        ravac_shape *shape = shape_of(p, t);
+        const ravac__graph &g = shape->mesh.graph;
+        const uint32_t n = ring + 2;
+        REQUIRE(g.vertex_count == n);
+        for (uint32_t v = 0; v < n; ++v) {
+            const uint32_t edges = g.edge_end[v] - g.offsets[v], row = g.offsets[v + 1] - g.offsets[v];
+            const bool hub = v == 0 || v == ring + 1;
+            CHECK(edges == (hub ? ring : 4u));
+            /* a centre: the other centre (through a ring vertex); a ring vertex: the ring
+               vertices two steps away, or through a centre the whole ring but its 1-ring */
+            CHECK(row - edges == (hub ? 1u : ring > RAVAC__CHORD_DEGREE ? 2u : ring - 3u));
+            for (uint32_t j = g.offsets[v] + 1; j < g.edge_end[v]; ++j) CHECK(g.targets[j - 1] < g.targets[j]);
+        }
+        ravac_shape_destroy(shape);
+    }
+}
+
 /* A wavy grid of (cells + 1)^2 vertices: uneven edge lengths, so that runs differ. */
 static ravac_shape *wavy_grid(int cells)
 {
