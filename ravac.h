@@ -486,7 +486,7 @@ RAVAC_API size_t ravac_shape_memory(const ravac_shape *shape);
 /* Estimated peak bytes of ravac_shape_create on a mesh of these counts that ends up with
    extremity_count extremities (unknown before: 16 is typical for a body, 32 a lot), with or
    without a parallel_for. An upper estimate calibrated on meshes of 3K to 60K vertices:
-     V = vertex_count, T = triangle_count, N = extremity_count:
+     V = vertex_count, T = triangle_count, N = extremity_count (counted up to 32):
      bytes = 420 V + 48 T + 4 N V (+ 8 x 8 V with parallel_for)                       */
 RAVAC_API size_t ravac_estimate_shape_memory(size_t vertex_count, size_t triangle_count,
                                              size_t extremity_count, int parallel);
@@ -2490,6 +2490,11 @@ static ravac_status ravac__sample(const ravac__mesh *m, const ravac__graph *g, i
 
 /* >>shape ============================================================================== */
 
+/* The first RAVAC__MAX_MATCH extremities of a shape take part in a match (maxima first), and
+   only theirs are the distance fields a shape keeps: a shape of many components (20000
+   separate triangles: 20000 extremities) kept one field per extremity, 4.8 GB and 14 s. */
+#define RAVAC__MAX_MATCH 32u
+
 struct ravac_shape {
     ravac__pool pool;
     ravac__mesh mesh;
@@ -2498,12 +2503,13 @@ struct ravac_shape {
     size_t extremity_count;
     ravac_extremity *extremities;
     uint32_t *extremity_welded; /* extremity_count welded vertices */
-    float *fields;              /* extremity_count x welded vertex_count: g(extremity, v) */
+    float *fields; /* min(extremity_count, RAVAC__MAX_MATCH) x welded vertex_count: g(e, v) */
 };
 
 typedef struct ravac__field_job {
     ravac_shape *shape;
     ravac__dijkstra *work;   /* one per task */
+    size_t fields;           /* the extremities with a field (the first RAVAC__MAX_MATCH) */
     size_t tasks;
     int threaded;
 } ravac__field_job;
@@ -2514,7 +2520,7 @@ static void ravac__field_task(size_t task, void *context)
     ravac_shape *s = job->shape;
     size_t e, n = s->mesh.vertex_count;
     ravac__dijkstra *w = &job->work[job->threaded ? task : 0];
-    for (e = task; e < s->extremity_count; e += job->tasks)
+    for (e = task; e < job->fields; e += job->tasks)
         ravac__geodesic_field(&s->mesh.graph, w, s->fields + e * n, &s->extremity_welded[e], 1,
                               s->edges_only);
 }
@@ -2529,10 +2535,11 @@ static ravac_status ravac__extremity_fields(ravac_shape *s, const ravac_hooks *h
     ravac__pool_init(&scratch, &s->pool.allocator);
     job.shape = s;
     job.threaded = hooks->parallel_for != NULL;
-    job.tasks = s->extremity_count < RAVAC__MU_TASKS ? s->extremity_count : RAVAC__MU_TASKS;
+    job.fields = s->extremity_count < RAVAC__MAX_MATCH ? s->extremity_count : RAVAC__MAX_MATCH;
+    job.tasks = job.fields < RAVAC__MU_TASKS ? job.fields : RAVAC__MU_TASKS;
     if (job.tasks == 0) return RAVAC_OK;
     s->extremity_welded = RAVAC__ALLOC(&s->pool, uint32_t, s->extremity_count);
-    s->fields = ravac__mul(s->extremity_count, n, &cells) ? RAVAC__ALLOC(&s->pool, float, cells) : NULL;
+    s->fields = ravac__mul(job.fields, n, &cells) ? RAVAC__ALLOC(&s->pool, float, cells) : NULL;
     job.work = RAVAC__ALLOC(&scratch, ravac__dijkstra, job.threaded ? job.tasks : 1);
     if (!s->extremity_welded || !s->fields || !job.work) status = RAVAC_ERROR_OUT_OF_MEMORY;
     for (t = 0; status == RAVAC_OK && t < (job.threaded ? job.tasks : 1); ++t)
@@ -2720,7 +2727,6 @@ RAVAC_API ravac_status ravac_shape_geodesics(const ravac_shape *shape, const uin
    take part), a generator a pair of masks (source, target) of k members each, stored as
    one 64-bit key. */
 
-#define RAVAC__MAX_MATCH 32u
 #define RAVAC__MAX_K 5
 
 /* One shape as a match sees it. */
@@ -6940,8 +6946,9 @@ RAVAC_API size_t ravac_shape_memory(const ravac_shape *shape)
 RAVAC_API size_t ravac_estimate_shape_memory(size_t vertex_count, size_t triangle_count,
                                              size_t extremity_count, int parallel)
 {
+    double fields = (double)(extremity_count < RAVAC__MAX_MATCH ? extremity_count : RAVAC__MAX_MATCH);
     double v = (double)vertex_count, bytes = 420.0 * v + 48.0 * (double)triangle_count +
-                                             4.0 * (double)extremity_count * v;
+                                             4.0 * fields * v;
     if (parallel) bytes += 64.0 * v;
     /* the bucket queues' windows: the workspaces alive at once */
     bytes += (parallel ? RAVAC__MU_TASKS + 1.0 : 2.0) * sizeof(ravac__queue_cell) * RAVAC__BUCKETS;

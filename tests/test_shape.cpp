@@ -267,6 +267,27 @@ TEST_CASE("components: distances across components are infinite")
     for (float x : d) CHECK(std::isfinite(x));
 }
 
+/* A shape keeps the distance fields of its first 32 extremities only (the ones a match
+   reads): 2000 separate triangles give 2000 extremities, and one field each over the 6000
+   vertices was 48 MB (20000 triangles: 4.8 GB). Measured now: 1.15 MB. */
+TEST_CASE("components: a shape of many components keeps the fields of 32 extremities")
+{
+    TestMesh m;
+    const uint32_t count = 2000;
+    for (uint32_t i = 0; i < count; ++i) {
+        const float x = (float)(i % 50), y = (float)(i / 50), size = 0.3f + 0.01f * (float)(i % 7);
+        m.positions.insert(m.positions.end(), {x, y, 0, x + size, y, 0, x, y + size, 0.1f});
+        m.indices.insert(m.indices.end(), {3 * i, 3 * i + 1, 3 * i + 2});
+    }
+    ShapeHolder s(create_shape(m));
+    REQUIRE(s.shape);
+    const size_t v = m.vertex_count();
+    CHECK(ravac_shape_extremity_count(s.shape) > 32);
+    CHECK(ravac_shape_memory(s.shape) < 4 * 32 * v + 200 * v);
+    CHECK(ravac_shape_memory(s.shape) <
+          ravac_estimate_shape_memory(v, count, ravac_shape_extremity_count(s.shape), 0));
+}
+
 /* One creation of mesh with the given hooks, the shape destroyed again. */
 static RunResult create_once(const TestMesh &mesh, const ravac_hooks &hooks)
 {
