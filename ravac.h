@@ -5079,8 +5079,8 @@ static void ravac__flip_joint(ravac__flip_search *f, const ravac__ranking *rank,
      -> 0.171, distortion 0.14), the 17 full -> crop pairs' vertex map 0.0213 -> 0.0224;
      with the gate but j only the nearest to the old source: scape-part
      crop-of-mesh010-left-hand -> mesh012 with --renumber 2 0.113 -> 0.179 (its head
-     dropped); j only the worst: 4 pairs changed, the 88 pairs 0.0421 -> 0.0426 over the
-     three orders. */
+     dropped); j only the worst: 3, 2 and 4 of the 88 pairs changed in the three orders,
+     0.0421 -> 0.0426 over them. */
 #ifndef RAVAC__FLIP_DROP
 #define RAVAC__FLIP_DROP 1
 #endif
