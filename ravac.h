@@ -38,6 +38,7 @@
      - Option structs work zero-initialised: a zero field is the documented default
        (RAVAC_DEFAULT_* macros; ravac_shape_options_default() returns them resolved).
      - Every allocation goes through the allocator hook; objects remember their allocator.
+       The library sorts with its own merge sort (libc's qsort may call malloc).
      - Handles are immutable after creation: any number of threads may read one handle.
      - Indices are uint32_t and always refer to the caller's vertices, also where the library
        welded coincident positions internally.
@@ -686,6 +687,59 @@ static int ravac__finite(float x)
     return (bits & 0x7f800000u) != 0x7f800000u;
 }
 
+typedef int (*ravac__compare_fn)(const void *, const void *);
+
+/* Copies one item of size bytes (the sizes sorted here get fixed-size copies). */
+static void ravac__copy_item(void *to, const void *from, size_t size)
+{
+    if (size == 16) memcpy(to, from, 16);
+    else if (size == 24) memcpy(to, from, 24);
+    else memcpy(to, from, size);
+}
+
+/* Sorts n items of size bytes (at most 64) by cmp, stably: insertion sort of runs of 16,
+   then merges of runs through a buffer of n items from pool. Every comparator given is a
+   total order, so the result is the one any sort gives. libc's qsort is not used: glibc's
+   takes its buffer from malloc, past the allocator hook. */
+static ravac_status ravac__sort(void *base, size_t n, size_t size, ravac__compare_fn cmp,
+                                ravac__pool *pool)
+{
+    unsigned char *a = (unsigned char *)base, *b, *from, *to, x[64];
+    size_t i, j, width, run = 16;
+    for (i = 0; i < n; i += run) { /* runs of 16, by insertion */
+        size_t end = i + run < n ? i + run : n;
+        for (j = i + 1; j < end; ++j) {
+            size_t k = j;
+            ravac__copy_item(x, a + j * size, size);
+            for (; k > i && cmp(a + (k - 1) * size, x) > 0; --k)
+                ravac__copy_item(a + k * size, a + (k - 1) * size, size);
+            if (k != j) ravac__copy_item(a + k * size, x, size);
+        }
+    }
+    if (n <= run) return RAVAC_OK;
+    b = (unsigned char *)ravac__alloc(pool, n, size);
+    if (!b) return RAVAC_ERROR_OUT_OF_MEMORY;
+    for (from = a, to = b, width = run; width < n; width *= 2) { /* merges, from -> to */
+        unsigned char *t;
+        for (i = 0; i < n; i += 2 * width) {
+            size_t mid = i + width < n ? i + width : n, end = i + 2 * width < n ? i + 2 * width : n;
+            size_t l = i, r = mid, o = i;
+            while (l < mid && r < end) {
+                if (cmp(from + r * size, from + l * size) < 0)
+                    ravac__copy_item(to + o++ * size, from + r++ * size, size);
+                else
+                    ravac__copy_item(to + o++ * size, from + l++ * size, size);
+            }
+            if (l < mid) memcpy(to + o * size, from + l * size, (mid - l) * size);
+            else if (r < end) memcpy(to + o * size, from + r * size, (end - r) * size);
+        }
+        t = from, from = to, to = t;
+    }
+    if (from != a) memcpy(a, from, n * size);
+    ravac__free(pool, b);
+    return RAVAC_OK;
+}
+
 /* >>mesh =============================================================================== */
 
 /* Neighbours of welded vertex u: targets[offsets[u] .. edge_end[u]) are its mesh edges,
@@ -794,7 +848,8 @@ static ravac_status ravac__consistent_winding(const ravac__mesh *m, unsigned cha
             h->forward = a < b;
             across[3 * (size_t)t + k] = RAVAC_NO_MATCH;
         }
-    qsort(e, count, sizeof *e, ravac__half_edge_compare);
+    if (ravac__sort(e, count, sizeof *e, ravac__half_edge_compare, scratch) != RAVAC_OK)
+        return RAVAC_ERROR_OUT_OF_MEMORY;
     for (i = 0; i < count; i = j) {
         for (j = i + 1; j < count && e[j].lo == e[i].lo && e[j].hi == e[i].hi; ++j) {}
         if (j - i != 2) continue; /* a boundary or a non-manifold edge */
@@ -939,7 +994,8 @@ static ravac_status ravac__weld(ravac__mesh *m, const ravac_mesh_desc *desc, siz
         }
         keys[i].vertex = i;
     }
-    qsort(keys, n, sizeof *keys, ravac__weld_compare);
+    if (ravac__sort(keys, n, sizeof *keys, ravac__weld_compare, scratch) != RAVAC_OK)
+        return RAVAC_ERROR_OUT_OF_MEMORY;
     /* first pass: weld[v] = lowest caller vertex of v's group */
     for (i = 0; i < n; ++i) {
         uint32_t head = i;
@@ -1002,7 +1058,8 @@ static ravac_status ravac__dedupe_triangles(ravac__mesh *m, ravac__pool *scratch
         keys[t].index = t;
         drop[t] = 0;
     }
-    qsort(keys, n, sizeof *keys, ravac__triangle_compare);
+    if (ravac__sort(keys, n, sizeof *keys, ravac__triangle_compare, scratch) != RAVAC_OK)
+        return RAVAC_ERROR_OUT_OF_MEMORY;
     for (t = 1; t < n; ++t)
         if (memcmp(keys[t].v, keys[t - 1].v, sizeof keys[t].v) == 0) drop[keys[t].index] = 1;
     for (t = 0; t < n; ++t)
@@ -2334,13 +2391,15 @@ static int ravac__candidate_compare(const void *pa, const void *pb)
 }
 
 /* Candidates sorted most extreme first, maxima then minima; clustered greedily: a kept
-   candidate removes the later ones of its kind within radius. */
-static void ravac__cluster(ravac__sampler *s, ravac__candidate *c, uint32_t *count,
-                           float radius, float *field)
+   candidate removes the later ones of its kind within radius. OUT_OF_MEMORY when the sort's
+   buffer cannot be had. */
+static ravac_status ravac__cluster(ravac__sampler *s, ravac__candidate *c, uint32_t *count,
+                                   float radius, float *field, ravac__pool *scratch)
 {
     ravac__dijkstra *w = &s->work[0];
     uint32_t i, j, kept = 0;
-    qsort(c, *count, sizeof *c, ravac__candidate_compare);
+    if (ravac__sort(c, *count, sizeof *c, ravac__candidate_compare, scratch) != RAVAC_OK)
+        return RAVAC_ERROR_OUT_OF_MEMORY;
     for (i = 0; i < *count; ++i) {
         if (c[i].sign == 0) continue; /* removed */
         c[kept++] = c[i];
@@ -2351,6 +2410,7 @@ static void ravac__cluster(ravac__sampler *s, ravac__candidate *c, uint32_t *cou
         ravac__dijkstra_clear(w, field);
     }
     *count = kept;
+    return RAVAC_OK;
 }
 
 /* Area-weighted mean of mu per component into mean[component]. */
@@ -2394,7 +2454,8 @@ static ravac_status ravac__select_extremities(ravac__sampler *s, ravac__candidat
             ++count;
         }
     }
-    ravac__cluster(s, c, &count, s->diameter / o->sampling_scale, field);
+    if (ravac__cluster(s, c, &count, s->diameter / o->sampling_scale, field, scratch) != RAVAC_OK)
+        return RAVAC_ERROR_OUT_OF_MEMORY;
     ravac__mu_means(s, mean, area);
     memset(central, 0, m->component_count);
     for (i = 0; i < count; ++i) {
@@ -3931,7 +3992,8 @@ static ravac_status ravac__plan_maps(ravac__voting *V, const ravac__keyset *G3,
         *count = n;
         return RAVAC_OK;
     }
-    qsort(m, n, sizeof *m, ravac__planned_compare);
+    if (ravac__sort(m, n, sizeof *m, ravac__planned_compare, pool) != RAVAC_OK)
+        return RAVAC_ERROR_OUT_OF_MEMORY;
     for (i = 0, run = 0; i < n; ++i) {
         run = (i > 0 && m[i - 1].rank == m[i].rank) ? run + 1 : 0; /* maps before, same triplet */
         if (run < V->cfg->max_maps_per_triplet) m[kept++] = m[i];

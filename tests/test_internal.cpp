@@ -135,6 +135,80 @@ static ravac_shape *shape_of(const std::vector<float> &p, const std::vector<uint
     return shape;
 }
 
+/* The library's sort (ravac__sort, which replaced libc's qsort: glibc's takes its buffer
+   from malloc, past the allocator hook): the order std::stable_sort gives, for items of 16
+   and 24 bytes, counts 0 to 700 (runs of 16 and the merge passes past them), many equal
+   keys (stability: the payload keeps its order); its buffer comes from the pool (its peak
+   grows, nothing is left held) and a pool that cannot allocate gives OUT_OF_MEMORY above
+   16 items, the items then left as a permutation of the input. */
+namespace {
+struct SortItem16 {
+    uint32_t key, payload, pad[2];
+};
+struct SortItem24 {
+    double key;
+    uint32_t payload, pad[3];
+};
+template <class T> int sort_item_compare(const void *a, const void *b)
+{
+    const T *x = (const T *)a, *y = (const T *)b;
+    return x->key < y->key ? -1 : x->key > y->key ? 1 : 0;
+}
+template <class T> void check_sort(std::mt19937 &rng, size_t n, int distinct)
+{
+    std::vector<T> items(n);
+    for (size_t i = 0; i < n; ++i) {
+        std::memset(&items[i], 0, sizeof items[i]);
+        items[i].key = (decltype(items[i].key))(rng() % (unsigned)distinct);
+        items[i].payload = (uint32_t)i;
+    }
+    std::vector<T> expected = items;
+    std::stable_sort(expected.begin(), expected.end(),
+                     [](const T &a, const T &b) { return a.key < b.key; });
+    ravac_allocator none{};
+    ravac__pool pool;
+    ravac__pool_init(&pool, &none);
+    REQUIRE(ravac__sort(items.data(), n, sizeof(T), sort_item_compare<T>, &pool) == RAVAC_OK);
+    for (size_t i = 0; i < n; ++i) {
+        CHECK(items[i].key == expected[i].key);
+        CHECK(items[i].payload == expected[i].payload);
+    }
+    CHECK(pool.bytes == 0);
+    CHECK((pool.peak > 0) == (n > 16));
+    if (n > 16) CHECK(pool.peak >= n * sizeof(T));
+    ravac__pool_release(&pool);
+}
+int refuse_sort_buffer_count = 0;
+void *refuse_allocation(size_t, void *) { ++refuse_sort_buffer_count; return nullptr; }
+void unused_deallocation(void *, void *) {}
+} // namespace
+
+TEST_CASE("the library's sort gives the stable order, with its buffer from the pool")
+{
+    std::mt19937 rng(7);
+    for (size_t n : {0, 1, 2, 15, 16, 17, 31, 32, 33, 100, 257, 700})
+        for (int distinct : {3, 1000000}) {
+            check_sort<SortItem16>(rng, n, distinct);
+            check_sort<SortItem24>(rng, n, distinct);
+        }
+    ravac_allocator refuse{};
+    refuse.allocate = refuse_allocation;
+    refuse.deallocate = unused_deallocation;
+    ravac__pool pool;
+    ravac__pool_init(&pool, &refuse);
+    std::vector<SortItem16> items(40);
+    for (size_t i = 0; i < items.size(); ++i) items[i] = {(uint32_t)(40 - i), (uint32_t)i, {0, 0}};
+    CHECK(ravac__sort(items.data(), items.size(), sizeof items[0], sort_item_compare<SortItem16>,
+                      &pool) == RAVAC_ERROR_OUT_OF_MEMORY);
+    CHECK(refuse_sort_buffer_count == 1);
+    std::vector<bool> seen(items.size(), false);
+    for (const SortItem16 &x : items) seen[x.payload] = true;
+    for (bool b : seen) CHECK(b);
+    CHECK(ravac__sort(items.data(), 16, sizeof items[0], sort_item_compare<SortItem16>, &pool) ==
+          RAVAC_OK); /* one run: no buffer */
+    CHECK(refuse_sort_buffer_count == 1);
+}
+
 /* The chords through a hub (RAVAC__CHORD_DEGREE): a double cone of 3000 ring vertices has
    two centres of degree 3000, whose 2-ring chords alone would be 2 x 3000^2 arcs (and every
    Dijkstra run as many relaxations). The graph keeps the chords through the ring vertices
