@@ -7008,7 +7008,8 @@ RAVAC_API size_t ravac_shape_memory(const ravac_shape *shape)
 RAVAC_API size_t ravac_estimate_shape_memory(size_t vertex_count, size_t triangle_count,
                                              size_t extremity_count, int parallel)
 {
-    double fields = (double)(extremity_count < RAVAC__MAX_MATCH ? extremity_count : RAVAC__MAX_MATCH);
+    double fields =
+        (double)(extremity_count < RAVAC__MAX_MATCH ? extremity_count : RAVAC__MAX_MATCH);
     double v = (double)vertex_count, bytes = 420.0 * v + 48.0 * (double)triangle_count +
                                              4.0 * fields * v;
     if (parallel) bytes += 64.0 * v;
