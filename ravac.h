@@ -1116,42 +1116,25 @@ static ravac_status ravac__triangles(ravac__mesh *m, const ravac_mesh_desc *desc
     return RAVAC_OK;
 }
 
-/* Sifts a[i] down the max-heap a[0..n). */
-static void ravac__sift_u32(uint32_t *a, size_t i, size_t n)
+static int ravac__u32_compare(const void *pa, const void *pb)
 {
-    uint32_t x = a[i];
-    for (;;) {
-        size_t c = 2 * i + 1;
-        if (c >= n) break;
-        if (c + 1 < n && a[c + 1] > a[c]) ++c;
-        if (a[c] <= x) break;
-        a[i] = a[c];
-        i = c;
-    }
-    a[i] = x;
+    uint32_t a = *(const uint32_t *)pa, b = *(const uint32_t *)pb;
+    return a < b ? -1 : (a > b);
 }
 
-/* Ascending, in place: insertion sort for the short rows of a mesh graph, heapsort for the
-   row of a vertex with many triangles (a fan's centre), which insertion sort would take
-   quadratic time over. */
-static void ravac__sort_u32(uint32_t *a, size_t n)
+/* Ascending, in place: insertion sort for the short rows of a mesh graph, ravac__sort for
+   the row of a vertex with many triangles (a fan's centre), which insertion sort would take
+   quadratic time over. OUT_OF_MEMORY only for such a row. */
+static ravac_status ravac__sort_u32(uint32_t *a, size_t n, ravac__pool *scratch)
 {
     size_t i, j;
-    if (n > 32) {
-        for (i = n / 2; i-- > 0;) ravac__sift_u32(a, i, n);
-        for (i = n - 1; i > 0; --i) {
-            uint32_t x = a[0];
-            a[0] = a[i];
-            a[i] = x;
-            ravac__sift_u32(a, 0, i);
-        }
-        return;
-    }
+    if (n > 32) return ravac__sort(a, n, sizeof *a, ravac__u32_compare, scratch);
     for (i = 1; i < n; ++i) {
         uint32_t x = a[i];
         for (j = i; j > 0 && a[j - 1] > x; --j) a[j] = a[j - 1];
         a[j] = x;
     }
+    return RAVAC_OK;
 }
 
 /* The edge rows of the graph: sorted, unique neighbours of every welded vertex. */
@@ -1180,7 +1163,8 @@ static ravac_status ravac__edges(ravac__mesh *m, uint32_t **out_offsets, uint32_
        once shares a single triangle with i: i is on the boundary */
     for (i = 0; i < n; ++i) {
         uint32_t begin = offsets[i], end = offsets[i + 1], j, row = write;
-        ravac__sort_u32(targets + begin, end - begin);
+        if (ravac__sort_u32(targets + begin, end - begin, scratch) != RAVAC_OK)
+            return RAVAC_ERROR_OUT_OF_MEMORY;
         for (j = begin; j < end; ++j) {
             if (j == begin || targets[j] != targets[j - 1]) targets[write++] = targets[j];
             if ((j == begin || targets[j] != targets[j - 1]) && (j + 1 == end || targets[j + 1] != targets[j]))

@@ -215,7 +215,7 @@ TEST_CASE("the library's sort gives the stable order, with its buffer from the p
    (degree 4) and leaves out those through the two centres: each ring vertex has its 4 edges
    (both centres, two ring vertices) and 2 chords (the ring vertices two steps away), each
    centre its 3000 edges and 1 chord (the other centre). The edge rows are sorted (the
-   centres' long rows too, which the graph builder sorts by heapsort). A ring of 40 keeps
+   centres' long rows too, which the graph builder sorts by merge sort). A ring of 40 keeps
    every chord. */
 TEST_CASE("the graph leaves out the chords through a vertex of many neighbours")
 {
