@@ -4399,12 +4399,28 @@ static void ravac__extremity_position(const ravac__side *side, uint32_t e, doubl
     p[2] = q[2];
 }
 
+/* The scale of matches: kappa with kappa * target geodesic ~ source geodesic, the ratio of
+   their summed pairwise geodesics (1 without any). */
+static double ravac__pair_scale(const ravac__side *S, const ravac__side *T,
+                                const ravac__match_pair *m, uint32_t count)
+{
+    double gs = 0.0, gt = 0.0;
+    uint32_t a, b;
+    for (a = 0; a < count; ++a)
+        for (b = a + 1; b < count; ++b) {
+            double x = ravac__g(S, m[a].source, m[b].source), y = ravac__g(T, m[a].target, m[b].target);
+            if (x != INFINITY && y != INFINITY) gs += x, gt += y;
+        }
+    return gs > 0.0 && gt > 0.0 ? gs / gt : 1.0;
+}
+
 /* The geodesic distortion of matches m: sum |g_S - kappa g_T| / sum g_S over their pairs
-   (pairs between components left out), kappa = sum g_S / sum g_T; 0 when either sum is 0. */
+   (pairs between components left out), kappa their scale (ravac__pair_scale); 0 when
+   either sum is 0. */
 static double ravac__match_distortion(const ravac__side *S, const ravac__side *T,
                                       const ravac__match_pair *m, uint32_t count)
 {
-    double gs = 0.0, gt = 0.0, deviation = 0.0, kappa, a, b;
+    double gs = 0.0, gt = 0.0, deviation = 0.0, kappa = ravac__pair_scale(S, T, m, count), a, b;
     uint32_t i, j;
     for (i = 0; i < count; ++i)
         for (j = i + 1; j < count; ++j) {
@@ -4413,16 +4429,17 @@ static double ravac__match_distortion(const ravac__side *S, const ravac__side *T
             if (a == INFINITY || b == INFINITY) continue; /* other components */
             gs += a;
             gt += b;
+            deviation += fabs(a - kappa * b);
         }
-    if (!(gs > 0.0) || !(gt > 0.0)) return 0.0;
-    kappa = gs / gt;
-    for (i = 0; i < count; ++i)
-        for (j = i + 1; j < count; ++j) {
-            a = ravac__g(S, m[i].source, m[j].source);
-            b = ravac__g(T, m[i].target, m[j].target);
-            if (a != INFINITY && b != INFINITY) deviation += fabs(a - kappa * b);
-        }
-    return deviation / gs;
+    return gs > 0.0 && gt > 0.0 ? deviation / gs : 0.0;
+}
+
+/* The choice of f as matches (m: RAVAC__MAX_MATCH of them; the confidences 0). */
+static void ravac__flip_matches(const ravac__flip_search *f, ravac__match_pair *m)
+{
+    uint32_t i;
+    memset(m, 0, RAVAC__MAX_MATCH * sizeof *m); /* only n are read, which GCC 12 cannot tell */
+    for (i = 0; i < f->n; ++i) m[i].source = f->source[i], m[i].target = f->target[i];
 }
 
 /* The geodesic distortion of a choice: the summed |g_S - kappa g_T| over all pairs of its
@@ -4430,9 +4447,7 @@ static double ravac__match_distortion(const ravac__side *S, const ravac__side *T
 static double ravac__flip_distortion(const ravac__flip_search *f)
 {
     ravac__match_pair m[RAVAC__MAX_MATCH];
-    uint32_t i;
-    memset(m, 0, sizeof m); /* only n are read, which GCC 12 cannot tell (maybe-uninitialized) */
-    for (i = 0; i < f->n; ++i) m[i].source = f->source[i], m[i].target = f->target[i];
+    ravac__flip_matches(f, m);
     return ravac__match_distortion(f->S, f->T, m, f->n);
 }
 
@@ -5164,18 +5179,14 @@ static double ravac__flip_fit_without(ravac__flip_search *f, uint32_t j, double 
 }
 
 /* The match that disagrees most with match i: the largest |g_S - kappa g_T| between the two,
-   kappa the ratio of the summed geodesics of all the matches' pairs. */
+   kappa the scale of all the matches (ravac__pair_scale). */
 static uint32_t ravac__flip_worst_with(const ravac__flip_search *f, uint32_t i)
 {
-    double gs = 0.0, gt = 0.0, kappa, a, b, worst = -1.0;
-    uint32_t j, k, w = RAVAC_NO_MATCH;
-    for (j = 0; j < f->n; ++j)
-        for (k = j + 1; k < f->n; ++k) {
-            a = ravac__g(f->S, f->source[j], f->source[k]);
-            b = ravac__g(f->T, f->target[j], f->target[k]);
-            if (a != INFINITY && b != INFINITY) gs += a, gt += b;
-        }
-    kappa = gt > 0.0 ? gs / gt : 1.0;
+    ravac__match_pair m[RAVAC__MAX_MATCH];
+    double kappa, a, b, worst = -1.0;
+    uint32_t j, w = RAVAC_NO_MATCH;
+    ravac__flip_matches(f, m);
+    kappa = ravac__pair_scale(f->S, f->T, m, f->n);
     for (j = 0; j < f->n; ++j) {
         if (j == i) continue;
         a = ravac__g(f->S, f->source[i], f->source[j]);
@@ -5389,20 +5400,6 @@ static ravac_status ravac__combine(const double *gamma, uint32_t ns, uint32_t nt
     return RAVAC_OK;
 }
 
-/* The scale of matches: kappa with kappa * target geodesic ~ source geodesic, the ratio of
-   their summed pairwise geodesics (1 without any). */
-static double ravac__pair_scale(const ravac__side *S, const ravac__side *T,
-                                const ravac__match_pair *m, uint32_t count)
-{
-    double gs = 0.0, gt = 0.0;
-    uint32_t a, b;
-    for (a = 0; a < count; ++a)
-        for (b = a + 1; b < count; ++b) {
-            double x = ravac__g(S, m[a].source, m[b].source), y = ravac__g(T, m[a].target, m[b].target);
-            if (x != INFINITY && y != INFINITY) gs += x, gt += y;
-        }
-    return gs > 0.0 && gt > 0.0 ? gs / gt : 1.0;
-}
 
 #ifndef RAVAC__EXTEND_TOLERANCE
 #define RAVAC__EXTEND_TOLERANCE 0.08 /* relative geodesic disagreement of a counterpart */
