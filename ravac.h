@@ -5956,24 +5956,28 @@ static ravac_status ravac__dense_blend(const ravac__dense *D, const ravac__sampl
 
 /* Bounded fields from landmarks, stored by vertex: the landmarks within radius of vertex
    v are id[offsets[v] .. offsets[v + 1]) (ascending), at distances dist[...]. The runs
-   themselves are kept too (landmark k reached run[start[k] .. start[k + 1])), so that a
-   rebuild for moved landmarks reruns only the landmarks that moved. */
+   themselves can be kept too (landmark k reached run[k][0 .. length[k])), so that a rebuild
+   for moved landmarks reruns only the landmarks that moved. The runs live in chunks, which a
+   rebuild takes over: a run is written once and never copied, and the lists' arrays are
+   reused while they have room. (Runs grown in one array were copied at every growth, and a
+   rebuild copied every run it kept: memcpy and the page faults of the new arrays took 5.5% of
+   tosca-hires horse0 -> horse5.) */
+typedef struct ravac__run_chunk {
+    struct ravac__run_chunk *next;
+    size_t used, capacity;   /* ravac__reach entries, stored after the header */
+} ravac__run_chunk;
+#define RAVAC__CHUNK_ITEMS(c) ((ravac__reach *)((c) + 1))
+
 typedef struct ravac__local_fields {
     uint32_t *offsets, *id;
     float *dist;
-    uint32_t *landmark, count; /* the landmarks of the runs */
-    size_t *start;
-    ravac__reach *run;
+    size_t room;               /* the entries id and dist have room for */
+    uint32_t *landmark, count; /* the landmarks of the kept runs (count 0: none kept) */
+    const ravac__reach **run;
+    uint32_t *length;
+    ravac__run_chunk *chunks;  /* the runs' storage, the newest first */
+    size_t live, stale;        /* the chunks' entries that a run holds, and that none does */
 } ravac__local_fields;
-
-/* The runs only, which a rebuild needs (the lists by vertex go). */
-static void ravac__local_fields_keep_runs(ravac__pool *pool, ravac__local_fields *f)
-{
-    ravac__free(pool, f->dist);
-    ravac__free(pool, f->id);
-    ravac__free(pool, f->offsets);
-    f->dist = NULL, f->id = f->offsets = NULL;
-}
 
 /* The length of the longest of f's lists over vertices 0..n, at least 1. */
 static uint32_t ravac__longest_list(const ravac__local_fields *f, uint32_t n)
@@ -5984,116 +5988,152 @@ static uint32_t ravac__longest_list(const ravac__local_fields *f, uint32_t n)
     return longest;
 }
 
+static void ravac__local_fields_free_runs(ravac__pool *pool, ravac__local_fields *f)
+{
+    while (f->chunks) {
+        ravac__run_chunk *next = f->chunks->next;
+        ravac__free(pool, f->chunks);
+        f->chunks = next;
+    }
+    ravac__free(pool, f->length);
+    ravac__free(pool, (void *)f->run);
+    ravac__free(pool, f->landmark);
+    f->length = NULL, f->run = NULL, f->landmark = NULL;
+    f->count = 0, f->live = f->stale = 0;
+}
+
 static void ravac__local_fields_free(ravac__pool *pool, ravac__local_fields *f)
 {
-    ravac__local_fields_keep_runs(pool, f);
-    ravac__free(pool, f->run);
-    ravac__free(pool, f->start);
-    ravac__free(pool, f->landmark);
+    ravac__local_fields_free_runs(pool, f);
+    ravac__free(pool, f->dist);
+    ravac__free(pool, f->id);
+    ravac__free(pool, f->offsets);
     memset(f, 0, sizeof *f);
 }
 
+/* Room for count more entries of runs: the newest chunk, or a new one of capacity entries
+   (at least count). */
+static ravac__reach *ravac__run_room(ravac__local_fields *f, size_t count, size_t capacity,
+                                     ravac__pool *pool)
+{
+    ravac__run_chunk *c = f->chunks;
+    if (!c || c->capacity - c->used < count) {
+        if (capacity < count) capacity = count;
+        if (capacity > ((size_t)-1 - sizeof *c) / sizeof(ravac__reach)) return NULL;
+        c = (ravac__run_chunk *)ravac__alloc(pool, 1, sizeof *c + capacity * sizeof(ravac__reach));
+        if (!c) return NULL;
+        c->next = f->chunks, c->used = 0, c->capacity = capacity;
+        f->chunks = c;
+    }
+    return RAVAC__CHUNK_ITEMS(c) + c->used;
+}
+
 /* The fields of landmarks[0..count) within radius into out, their runs kept when
-   keep_runs. With prev (the runs of as many landmarks with the same radius, or NULL), a
-   landmark that prev has at the same place reads its run there instead of a new Dijkstra:
-   the same result. */
+   keep_runs. With prev (kept runs of as many landmarks with the same radius, or NULL), out
+   takes over prev's runs and arrays (prev is left empty), and a landmark that prev has at
+   the same place keeps its run instead of a new Dijkstra: the same result. */
 static ravac_status ravac__local_fields_build(const ravac_shape *shape, const uint32_t *landmarks,
                                               uint32_t count, float radius,
-                                              const ravac__local_fields *prev, int keep_runs,
+                                              ravac__local_fields *prev, int keep_runs,
                                               ravac__local_fields *out, ravac__pool *pool)
 {
     const ravac__mesh *m = &shape->mesh;
     uint32_t n = m->vertex_count, k, i;
-    size_t fresh = 0, total = 0, e, capacity = (size_t)n * 4, moved = 0;
+    size_t fresh = 0, total, e, capacity = (size_t)n * 4, ran = 0, pending = 0;
     ravac__dijkstra w;
     float *dist = RAVAC__ALLOC(pool, float, n);
-    ravac__reach *run;      /* the new runs */
-    size_t *begin = RAVAC__ALLOC(pool, size_t, 2 * (size_t)count + 1), *length; /* run k's */
-    unsigned char *reused = RAVAC__ALLOC(pool, unsigned char, (size_t)count + 1);
+    int reuse = prev && prev->count == count && prev->run != NULL;
     memset(out, 0, sizeof *out);
-    if (!dist || !begin || !reused) return RAVAC_ERROR_OUT_OF_MEMORY;
-    length = begin + count;
-    if (prev && prev->count != count) prev = NULL;
-    if (prev) { /* the landmarks that moved reach about as far as before */
+    if (!dist) return RAVAC_ERROR_OUT_OF_MEMORY;
+    if (reuse) { /* the landmarks that moved reach about as far as before */
+        *out = *prev;
+        memset(prev, 0, sizeof *prev);
         for (k = 0; k < count; ++k)
-            if (prev->landmark[k] != landmarks[k]) moved += prev->start[k + 1] - prev->start[k];
-        capacity = moved + moved / 16 + n;
+            if (out->landmark[k] != landmarks[k]) pending += out->length[k] + out->length[k] / 16;
+        capacity = pending + n;
+    } else {
+        out->run = RAVAC__ALLOC(pool, const ravac__reach *, (size_t)count + 1);
+        out->length = RAVAC__ALLOC(pool, uint32_t, (size_t)count + 1);
+        out->landmark = RAVAC__ALLOC(pool, uint32_t, (size_t)count + 1);
+        out->offsets = RAVAC__ALLOC(pool, uint32_t, (size_t)n + 1);
+        if (!out->run || !out->length || !out->landmark || !out->offsets)
+            return RAVAC_ERROR_OUT_OF_MEMORY;
+        for (k = 0; k < count; ++k) out->run[k] = NULL, out->length[k] = 0;
+        out->count = count;
     }
-    run = RAVAC__ALLOC(pool, ravac__reach, capacity);
-    out->offsets = RAVAC__ALLOC(pool, uint32_t, (size_t)n + 1);
-    if (!run || !out->offsets || ravac__dijkstra_init(&w, n, pool) != RAVAC_OK)
-        return RAVAC_ERROR_OUT_OF_MEMORY;
+    if (ravac__dijkstra_init(&w, n, pool) != RAVAC_OK) return RAVAC_ERROR_OUT_OF_MEMORY;
     ravac__fill(dist, n, INFINITY);
-    memset(out->offsets, 0, ((size_t)n + 1) * sizeof *out->offsets);
     for (k = 0; k < count; ++k) { /* the runs, in landmark order */
-        reused[k] = prev && landmarks[k] != RAVAC_NO_MATCH && prev->landmark[k] == landmarks[k];
-        if (reused[k]) {
-            begin[k] = prev->start[k];
-            length[k] = prev->start[k + 1] - prev->start[k];
-            for (e = begin[k]; e < begin[k] + length[k]; ++e)
-                ++out->offsets[prev->run[e].vertex + 1];
-            total += length[k];
-            continue;
-        }
-        begin[k] = fresh;
-        length[k] = 0;
+        ravac__reach *r;
+        if (reuse && landmarks[k] != RAVAC_NO_MATCH && out->landmark[k] == landmarks[k]) continue;
+        pending -= reuse ? out->length[k] + out->length[k] / 16 : 0;
+        out->stale += out->length[k], out->live -= out->length[k];
+        out->landmark[k] = landmarks[k];
+        out->run[k] = NULL, out->length[k] = 0;
         if (landmarks[k] == RAVAC_NO_MATCH) continue;
         ravac__dijkstra_run(&m->graph, &w, dist, &landmarks[k], 1, radius,
                             shape->edges_only || RAVAC__LOCAL_EDGES, RAVAC_NO_MATCH);
-        if (fresh + w.touched_count > capacity) { /* room for the rest at the rate so far */
-            size_t needed = fresh + w.touched_count, grown = needed / (k + 1) * count;
-            ravac__reach *bigger;
-            grown += grown / 16 + n;
-            if (grown < needed + n) grown = needed + n;
-            bigger = RAVAC__ALLOC(pool, ravac__reach, grown);
-            if (!bigger) return RAVAC_ERROR_OUT_OF_MEMORY;
-            memcpy(bigger, run, fresh * sizeof *run);
-            ravac__free(pool, run);
-            run = bigger, capacity = grown;
-        }
+        if (reuse) /* a new chunk holds this run and the rest as long as they were before */
+            capacity = w.touched_count + pending + n;
+        else if (ran) /* this run and the rest at the rate so far */
+            capacity = fresh / ran * (count - k) + fresh / ran * (count - k) / 16 + n;
+        r = ravac__run_room(out, w.touched_count, capacity, pool);
+        if (!r) return RAVAC_ERROR_OUT_OF_MEMORY;
         for (i = 0; i < w.touched_count; ++i) {
-            uint32_t v = w.touched[i];
-            run[fresh].vertex = v;
-            run[fresh++].dist = dist[v];
-            ++out->offsets[v + 1];
+            r[i].vertex = w.touched[i];
+            r[i].dist = dist[w.touched[i]];
         }
-        length[k] = w.touched_count;
-        total += w.touched_count;
+        out->chunks->used += w.touched_count;
+        out->run[k] = r, out->length[k] = w.touched_count;
+        out->live += w.touched_count;
+        fresh += w.touched_count, ++ran;
         ravac__dijkstra_clear(&w, dist);
     }
-    for (i = 0; i < n; ++i) out->offsets[i + 1] += out->offsets[i];
-    out->id = RAVAC__ALLOC(pool, uint32_t, total + 1);
-    out->dist = RAVAC__ALLOC(pool, float, total + 1);
-    if (keep_runs) { /* the new runs are all of them without prev: they are kept as they are */
-        out->start = RAVAC__ALLOC(pool, size_t, (size_t)count + 1);
-        out->landmark = RAVAC__ALLOC(pool, uint32_t, (size_t)count + 1);
-        out->run = prev ? RAVAC__ALLOC(pool, ravac__reach, total + 1) : run;
-        if (!out->start || !out->landmark || !out->run) return RAVAC_ERROR_OUT_OF_MEMORY;
-        if (count) memcpy(out->landmark, landmarks, count * sizeof *landmarks);
-        out->count = count;
-    }
-    if (!out->id || !out->dist) return RAVAC_ERROR_OUT_OF_MEMORY;
-    memcpy(w.touched, out->offsets, (size_t)n * sizeof *w.touched); /* fill cursors */
-    for (k = 0, total = 0; k < count; ++k) { /* stable by vertex: landmark order in each list */
-        const ravac__reach *r = (reused[k] ? prev->run : run) + begin[k];
-        if (keep_runs) {
-            out->start[k] = total;
-            if (prev) memcpy(out->run + total, r, length[k] * sizeof *r);
-            total += length[k];
+    if (out->stale > out->live) { /* more dead runs than live ones: move the live together */
+        ravac__run_chunk *old = out->chunks;
+        ravac__reach *r;
+        out->chunks = NULL;
+        r = ravac__run_room(out, out->live, out->live, pool);
+        if (!r) return RAVAC_ERROR_OUT_OF_MEMORY;
+        for (k = 0; k < count; ++k) {
+            if (out->length[k]) memcpy(r, out->run[k], out->length[k] * sizeof *r);
+            out->run[k] = r;
+            r += out->length[k];
         }
-        for (e = 0; e < length[k]; ++e) {
+        out->chunks->used = out->live, out->stale = 0;
+        while (old) {
+            ravac__run_chunk *next = old->next;
+            ravac__free(pool, old);
+            old = next;
+        }
+    }
+    memset(out->offsets, 0, ((size_t)n + 1) * sizeof *out->offsets);
+    for (k = 0; k < count; ++k)
+        for (e = 0; e < out->length[k]; ++e) ++out->offsets[out->run[k][e].vertex + 1];
+    for (i = 0; i < n; ++i) out->offsets[i + 1] += out->offsets[i];
+    total = out->offsets[n];
+    if (out->room < total + 1) { /* a rebuild reuses them: room for a little more */
+        size_t room = total + 1 + (keep_runs ? total / 32 : 0);
+        ravac__free(pool, out->dist);
+        ravac__free(pool, out->id);
+        out->id = RAVAC__ALLOC(pool, uint32_t, room);
+        out->dist = RAVAC__ALLOC(pool, float, room);
+        if (!out->id || !out->dist) return RAVAC_ERROR_OUT_OF_MEMORY;
+        out->room = room;
+    }
+    memcpy(w.touched, out->offsets, (size_t)n * sizeof *w.touched); /* fill cursors */
+    for (k = 0; k < count; ++k) { /* stable by vertex: landmark order in each list */
+        const ravac__reach *r = out->run[k];
+        for (e = 0; e < out->length[k]; ++e) {
             uint32_t slot = w.touched[r[e].vertex]++;
             out->id[slot] = k;
             out->dist[slot] = r[e].dist;
         }
     }
-    if (keep_runs) out->start[count] = total;
+    if (!keep_runs) ravac__local_fields_free_runs(pool, out);
     ravac__free(pool, w.touched);
     ravac__free(pool, w.slot);
     ravac__free(pool, w.heap);
-    ravac__free(pool, reused);
-    ravac__free(pool, begin);
-    if (out->run != run) ravac__free(pool, run);
     ravac__free(pool, dist);
     return RAVAC_OK;
 }
@@ -6467,8 +6507,7 @@ static ravac_status ravac__full_map(const ravac__dense *D, const ravac__sample_s
             moved += move[i];
         }
         if (last || !moved || (RAVAC__FIT_SETTLED && moved * RAVAC__FIT_SETTLED <= ss->count)) break;
-        ravac__local_fields_keep_runs(pool, &lt); /* the next pass reruns only the moved */
-        previous = lt;
+        previous = lt; /* the next pass reruns only the moved, and takes over the rest */
         for (i = 0; i < ss->count; ++i)
             if (move[i]) targets[i] = image[ss->list[i]], ever[i] = 1;
         if (ravac__progress(hooks, 0.5f + 0.5f * (float)(round + 1) / RAVAC__FIT_ROUNDS, "vertex map"))
