@@ -356,42 +356,87 @@ TEST_CASE("the bucket queue reaches the heap's vertices with the heap's distance
     ravac_shape_destroy(shape);
 }
 
+/* The kept runs of f and g are the same, landmark by landmark. */
+static bool same_runs(const ravac__local_fields &f, const ravac__local_fields &g)
+{
+    if (f.count != g.count || !f.run || !g.run) return false;
+    for (uint32_t k = 0; k < f.count; ++k)
+        if (f.landmark[k] != g.landmark[k] || f.length[k] != g.length[k] ||
+            (f.length[k] && std::memcmp(f.run[k], g.run[k], f.length[k] * sizeof *f.run[k]) != 0))
+            return false;
+    return true;
+}
+
+static size_t chunk_count(const ravac__local_fields &f)
+{
+    size_t count = 0;
+    for (const ravac__run_chunk *c = f.chunks; c; c = c->next) ++count;
+    return count;
+}
+
+/* A rebuild takes over the previous fields' runs (in chunks) and arrays, reruns the moved
+   landmarks only, and gives what a build from scratch gives: over rounds that move a third,
+   nearly all (the dead runs then outnumber the live ones: they are moved together into one
+   chunk) and one landmark, with more runs than the first chunk holds. */
 TEST_CASE("local fields rebuilt from the runs of unmoved landmarks equal a build from scratch")
 {
     ravac_shape *shape = wavy_grid(40);
     const uint32_t n = shape->mesh.vertex_count;
     std::mt19937 rng(11);
     std::uniform_int_distribution<uint32_t> vertex(0, n - 1);
-    std::vector<uint32_t> first(60), moved;
-    for (uint32_t &v : first) v = vertex(rng);
-    first[5] = RAVAC_NO_MATCH; /* an unmatched sample has no field */
-    moved = first;
-    for (size_t k = 0; k < moved.size(); k += 3) moved[k] = vertex(rng); /* a third move */
-    moved[7] = RAVAC_NO_MATCH;
+    std::vector<uint32_t> first(200), moved;
+    for (size_t k = 0; k < first.size(); ++k) /* an unmatched sample has no field */
+        first[k] = k % 5 == 0 ? RAVAC_NO_MATCH : vertex(rng);
     ravac_allocator none;
     std::memset(&none, 0, sizeof none);
     ravac__pool pool;
     ravac__pool_init(&pool, &none);
-    ravac__local_fields before, reused, scratch;
+    ravac__local_fields current, next, scratch;
     const float radius = 6.0f;
     REQUIRE(ravac__local_fields_build(shape, first.data(), (uint32_t)first.size(), radius, nullptr, 1,
-                                      &before, &pool) == RAVAC_OK);
-    REQUIRE(ravac__local_fields_build(shape, moved.data(), (uint32_t)moved.size(), radius, &before, 1,
-                                      &reused, &pool) == RAVAC_OK);
-    REQUIRE(ravac__local_fields_build(shape, moved.data(), (uint32_t)moved.size(), radius, nullptr, 1,
+                                      &current, &pool) == RAVAC_OK);
+    CHECK(current.offsets[n] > 20 * first.size()); /* the runs reach well beyond one ring */
+    CHECK(current.offsets[n] > 4 * (size_t)n);     /* more than the first chunk holds */
+    CHECK(chunk_count(current) > 1);
+    CHECK(current.live == current.offsets[n]);
+    std::vector<uint32_t> first_id(current.id, current.id + current.offsets[n]);
+    int compacted = 0;
+    moved = first;
+    for (int round = 0; round < 3; ++round) {
+        const size_t room = current.room;
+        for (size_t k = 0; k < moved.size(); ++k) /* a third and the unmatched, all but one, one */
+            if (round == 0 ? k % 3 == 0 || k % 5 == 0 : round == 1 ? k != 50 : k == 9)
+                moved[k] = vertex(rng);
+        moved[7] = round == 1 ? 3 : RAVAC_NO_MATCH;
+        REQUIRE(ravac__local_fields_build(shape, moved.data(), (uint32_t)moved.size(), radius,
+                                          &current, 1, &next, &pool) == RAVAC_OK);
+        CHECK(current.run == nullptr); /* taken over */
+        CHECK(current.offsets == nullptr);
+        REQUIRE(ravac__local_fields_build(shape, moved.data(), (uint32_t)moved.size(), radius,
+                                          nullptr, 1, &scratch, &pool) == RAVAC_OK);
+        CHECK(same_fields(next, scratch, n));
+        CHECK(same_runs(next, scratch));
+        CHECK(next.live == scratch.offsets[n]);
+        if (round == 0) CHECK(next.room > room); /* a fifth more runs: the lists grew */
+        compacted += round == 1 && next.stale == 0 && chunk_count(next) == 1;
+        ravac__local_fields_free(&pool, &scratch);
+        current = next;
+    }
+    CHECK(compacted == 1);
+    /* the first build differs from the last (most landmarks moved) */
+    CHECK((first_id.size() != current.offsets[n] ||
+           std::memcmp(first_id.data(), current.id, first_id.size() * sizeof first_id[0]) != 0));
+    ravac__local_fields last;
+    REQUIRE(ravac__local_fields_build(shape, moved.data(), (uint32_t)moved.size(), radius, &current, 0,
+                                      &last, &pool) == RAVAC_OK);
+    REQUIRE(ravac__local_fields_build(shape, moved.data(), (uint32_t)moved.size(), radius, nullptr, 0,
                                       &scratch, &pool) == RAVAC_OK);
-    CHECK(reused.offsets[n] > 20 * first.size()); /* the runs reach well beyond one ring */
-    CHECK(same_fields(reused, scratch, n));
-    /* the runs kept for a further rebuild are the same too */
-    CHECK(std::memcmp(reused.start, scratch.start, (moved.size() + 1) * sizeof *reused.start) == 0);
-    CHECK(std::memcmp(reused.run, scratch.run, reused.start[moved.size()] * sizeof *reused.run) == 0);
-    /* and the first build differs from both (a third of the landmarks moved) */
-    CHECK_FALSE(same_fields(before, scratch, n));
-    ravac__local_fields again;
-    REQUIRE(ravac__local_fields_build(shape, moved.data(), (uint32_t)moved.size(), radius, &reused, 0,
-                                      &again, &pool) == RAVAC_OK);
-    CHECK(same_fields(again, scratch, n));
-    CHECK(again.run == nullptr);
+    CHECK(same_fields(last, scratch, n));
+    CHECK(last.run == nullptr); /* not kept */
+    CHECK(last.chunks == nullptr);
+    ravac__local_fields_free(&pool, &last);
+    ravac__local_fields_free(&pool, &scratch);
+    CHECK(pool.bytes == 0); /* nothing left behind */
     ravac__pool_release(&pool);
     ravac_shape_destroy(shape);
 }
