@@ -5958,10 +5958,14 @@ static ravac_status ravac__dense_blend(const ravac__dense *D, const ravac__sampl
    v are id[offsets[v] .. offsets[v + 1]) (ascending), at distances dist[...]. The runs
    themselves can be kept too (landmark k reached run[k][0 .. length[k])), so that a rebuild
    for moved landmarks reruns only the landmarks that moved. The runs live in chunks, which a
-   rebuild takes over: a run is written once and never copied, and the lists' arrays are
+   rebuild takes over. A kept run has a place of an eighth more entries than it needs, and a
+   moved landmark's new run is written over its old one when it fits (nearly always: a
+   landmark moves by a vertex or two), so a run is not copied, and the lists' arrays are
    reused while they have room. (Runs grown in one array were copied at every growth, and a
    rebuild copied every run it kept: memcpy and the page faults of the new arrays took 5.5% of
-   tosca-hires horse0 -> horse5.) */
+   tosca-hires horse0 -> horse5; new places for every moved run, and the copy that gathered
+   them when the dead places outgrew the live runs, took 7 ms of 76 in the vertex map of SCAPE
+   mesh000 -> mesh001.) */
 typedef struct ravac__run_chunk {
     struct ravac__run_chunk *next;
     size_t used, capacity;   /* ravac__reach entries, stored after the header */
@@ -5973,10 +5977,10 @@ typedef struct ravac__local_fields {
     float *dist;
     size_t room;               /* the entries id and dist have room for */
     uint32_t *landmark, count; /* the landmarks of the kept runs (count 0: none kept) */
-    const ravac__reach **run;
-    uint32_t *length;
+    ravac__reach **run;
+    uint32_t *length, *place;  /* run k's entries, and the entries its place has room for */
     ravac__run_chunk *chunks;  /* the runs' storage, the newest first */
-    size_t live, stale;        /* the chunks' entries that a run holds, and that none does */
+    size_t live, stale;        /* the chunks' entries that a run holds, and dead places' */
 } ravac__local_fields;
 
 /* The length of the longest of f's lists over vertices 0..n, at least 1. */
@@ -5995,10 +5999,11 @@ static void ravac__local_fields_free_runs(ravac__pool *pool, ravac__local_fields
         ravac__free(pool, f->chunks);
         f->chunks = next;
     }
+    ravac__free(pool, f->place);
     ravac__free(pool, f->length);
-    ravac__free(pool, (void *)f->run);
+    ravac__free(pool, f->run);
     ravac__free(pool, f->landmark);
-    f->length = NULL, f->run = NULL, f->landmark = NULL;
+    f->place = f->length = NULL, f->run = NULL, f->landmark = NULL;
     f->count = 0, f->live = f->stale = 0;
 }
 
@@ -6039,68 +6044,77 @@ static ravac_status ravac__local_fields_build(const ravac_shape *shape, const ui
 {
     const ravac__mesh *m = &shape->mesh;
     uint32_t n = m->vertex_count, k, i;
-    size_t fresh = 0, total, e, capacity = (size_t)n * 4, ran = 0, pending = 0;
+    size_t fresh = 0, total, e, capacity = (size_t)n * 4, ran = 0;
     ravac__dijkstra w;
     float *dist = RAVAC__ALLOC(pool, float, n);
     int reuse = prev && prev->count == count && prev->run != NULL;
     memset(out, 0, sizeof *out);
     if (!dist) return RAVAC_ERROR_OUT_OF_MEMORY;
-    if (reuse) { /* the landmarks that moved reach about as far as before */
+    if (reuse) {
         *out = *prev;
         memset(prev, 0, sizeof *prev);
-        for (k = 0; k < count; ++k)
-            if (out->landmark[k] != landmarks[k]) pending += out->length[k] + out->length[k] / 16;
-        capacity = pending + n;
     } else {
-        out->run = RAVAC__ALLOC(pool, const ravac__reach *, (size_t)count + 1);
+        out->run = RAVAC__ALLOC(pool, ravac__reach *, (size_t)count + 1);
         out->length = RAVAC__ALLOC(pool, uint32_t, (size_t)count + 1);
+        out->place = RAVAC__ALLOC(pool, uint32_t, (size_t)count + 1);
         out->landmark = RAVAC__ALLOC(pool, uint32_t, (size_t)count + 1);
         out->offsets = RAVAC__ALLOC(pool, uint32_t, (size_t)n + 1);
-        if (!out->run || !out->length || !out->landmark || !out->offsets)
+        if (!out->run || !out->length || !out->place || !out->landmark || !out->offsets)
             return RAVAC_ERROR_OUT_OF_MEMORY;
-        for (k = 0; k < count; ++k) out->run[k] = NULL, out->length[k] = 0;
+        for (k = 0; k < count; ++k) out->run[k] = NULL, out->length[k] = out->place[k] = 0;
         out->count = count;
     }
     if (ravac__dijkstra_init(&w, n, pool) != RAVAC_OK) return RAVAC_ERROR_OUT_OF_MEMORY;
     ravac__fill(dist, n, INFINITY);
     for (k = 0; k < count; ++k) { /* the runs, in landmark order */
         ravac__reach *r;
+        uint32_t need;
         if (reuse && landmarks[k] != RAVAC_NO_MATCH && out->landmark[k] == landmarks[k]) continue;
-        pending -= reuse ? out->length[k] + out->length[k] / 16 : 0;
-        out->stale += out->length[k], out->live -= out->length[k];
+        out->live -= out->length[k];
         out->landmark[k] = landmarks[k];
-        out->run[k] = NULL, out->length[k] = 0;
+        out->length[k] = 0; /* an unmatched landmark keeps its place for later */
         if (landmarks[k] == RAVAC_NO_MATCH) continue;
         ravac__dijkstra_run(&m->graph, &w, dist, &landmarks[k], 1, radius,
                             shape->edges_only || RAVAC__LOCAL_EDGES, RAVAC_NO_MATCH);
-        if (reuse) /* a new chunk holds this run and the rest as long as they were before */
-            capacity = w.touched_count + pending + n;
-        else if (ran) /* this run and the rest at the rate so far */
-            capacity = fresh / ran * (count - k) + fresh / ran * (count - k) / 16 + n;
-        r = ravac__run_room(out, w.touched_count, capacity, pool);
-        if (!r) return RAVAC_ERROR_OUT_OF_MEMORY;
+        r = out->run[k];
+        if (w.touched_count > out->place[k]) { /* a new place; the old one dies */
+            need = keep_runs ? w.touched_count + w.touched_count / 8 + 4 : w.touched_count;
+            if (reuse) capacity = need + n;
+            else if (ran) /* this run and the rest at the rate so far */
+                capacity = fresh / ran * (count - k) + fresh / ran * (count - k) / 16 + n;
+            r = ravac__run_room(out, need, capacity, pool);
+            if (!r) return RAVAC_ERROR_OUT_OF_MEMORY;
+            out->chunks->used += need;
+            out->stale += out->place[k];
+            out->run[k] = r, out->place[k] = need;
+            fresh += need, ++ran;
+        }
         for (i = 0; i < w.touched_count; ++i) {
             r[i].vertex = w.touched[i];
             r[i].dist = dist[w.touched[i]];
         }
-        out->chunks->used += w.touched_count;
-        out->run[k] = r, out->length[k] = w.touched_count;
+        out->length[k] = w.touched_count;
         out->live += w.touched_count;
-        fresh += w.touched_count, ++ran;
         ravac__dijkstra_clear(&w, dist);
     }
-    if (out->stale > out->live) { /* more dead runs than live ones: move the live together */
+    if (out->stale > out->live) { /* more dead places than live runs: move the live together */
         ravac__run_chunk *old = out->chunks;
         ravac__reach *r;
+        size_t room = 0;
+        for (k = 0; k < count; ++k) room += out->length[k] ? out->place[k] : 0;
         out->chunks = NULL;
-        r = ravac__run_room(out, out->live, out->live, pool);
+        r = ravac__run_room(out, room, room, pool);
         if (!r) return RAVAC_ERROR_OUT_OF_MEMORY;
         for (k = 0; k < count; ++k) {
-            if (out->length[k]) memcpy(r, out->run[k], out->length[k] * sizeof *r);
+            if (!out->length[k]) { /* an unmatched landmark's place goes */
+                out->run[k] = NULL, out->place[k] = 0;
+                continue;
+            }
+            memcpy(r, out->run[k], out->length[k] * sizeof *r);
             out->run[k] = r;
-            r += out->length[k];
+            r += out->place[k];
         }
-        out->chunks->used = out->live, out->stale = 0;
+        out->chunks->used = room, out->stale = 0;
         while (old) {
             ravac__run_chunk *next = old->next;
             ravac__free(pool, old);
@@ -7064,7 +7078,7 @@ RAVAC_API size_t ravac_estimate_match_memory(const ravac_shape *source, const ra
     bytes += 8.0 * keys / 3.0; /* the voting's order of its generators (of G(3), a third) */
     /* the full map's landmark fields: about 25-45 landmarks per vertex at 3.2 radii (more
        on a fine mesh), 8 bytes each on the source and up to 32 on the target (its lists,
-       its runs, and the previous pass's runs while they are rebuilt) */
+       its runs in places an eighth larger, and dead places, at most as many as the runs) */
     bytes += 70.0 * RAVAC__LOCAL_RADIUS * RAVAC__LOCAL_RADIUS * v;
     if (n >= 5) /* the ranking's consistency tables of the 5-subsets, one per shape */
         bytes += 16.0 * (double)n * (double)(n - 1) * (double)(n - 2) * (double)(n - 3) * (double)(n - 4) / 120.0;

@@ -375,15 +375,19 @@ static size_t chunk_count(const ravac__local_fields &f)
 }
 
 /* A rebuild takes over the previous fields' runs (in chunks) and arrays, reruns the moved
-   landmarks only, and gives what a build from scratch gives: over rounds that move a third,
-   nearly all (the dead runs then outnumber the live ones: they are moved together into one
-   chunk) and one landmark, with more runs than the first chunk holds. */
+   landmarks only, and gives what a build from scratch gives, over four rounds: a third and
+   the unmatched move (the lists grow), all but one move into the middle (half the runs
+   outgrow their places), one moves to a neighbour (its new run is written over the old),
+   and seven eighths become unmatched (the dead places then outnumber the live runs: the
+   live are moved together into one chunk). The first build needs more than one chunk. */
 TEST_CASE("local fields rebuilt from the runs of unmoved landmarks equal a build from scratch")
 {
-    ravac_shape *shape = wavy_grid(40);
+    const int cells = 40;
+    ravac_shape *shape = wavy_grid(cells);
     const uint32_t n = shape->mesh.vertex_count;
+    REQUIRE(n == (uint32_t)((cells + 1) * (cells + 1)));
     std::mt19937 rng(11);
-    std::uniform_int_distribution<uint32_t> vertex(0, n - 1);
+    std::uniform_int_distribution<uint32_t> vertex(0, n - 1), middle(10, 30);
     std::vector<uint32_t> first(200), moved;
     for (size_t k = 0; k < first.size(); ++k) /* an unmatched sample has no field */
         first[k] = k % 5 == 0 ? RAVAC_NO_MATCH : vertex(rng);
@@ -399,15 +403,17 @@ TEST_CASE("local fields rebuilt from the runs of unmoved landmarks equal a build
     CHECK(current.offsets[n] > 4 * (size_t)n);     /* more than the first chunk holds */
     CHECK(chunk_count(current) > 1);
     CHECK(current.live == current.offsets[n]);
+    CHECK(current.stale == 0);
     std::vector<uint32_t> first_id(current.id, current.id + current.offsets[n]);
-    int compacted = 0;
     moved = first;
-    for (int round = 0; round < 3; ++round) {
-        const size_t room = current.room;
-        for (size_t k = 0; k < moved.size(); ++k) /* a third and the unmatched, all but one, one */
-            if (round == 0 ? k % 3 == 0 || k % 5 == 0 : round == 1 ? k != 50 : k == 9)
-                moved[k] = vertex(rng);
-        moved[7] = round == 1 ? 3 : RAVAC_NO_MATCH;
+    for (int round = 0; round < 4; ++round) {
+        const size_t room = current.room, stale = current.stale, chunks = chunk_count(current);
+        for (size_t k = 0; k < moved.size(); ++k) {
+            if (round == 0 && (k % 3 == 0 || k % 5 == 0)) moved[k] = vertex(rng);
+            if (round == 1 && k != 50) moved[k] = middle(rng) * (uint32_t)(cells + 1) + middle(rng);
+            if (round == 2 && k == 9) moved[k] += 1; /* in the middle: its right neighbour */
+            if (round == 3 && k % 8 != 0) moved[k] = RAVAC_NO_MATCH;
+        }
         REQUIRE(ravac__local_fields_build(shape, moved.data(), (uint32_t)moved.size(), radius,
                                           &current, 1, &next, &pool) == RAVAC_OK);
         CHECK(current.run == nullptr); /* taken over */
@@ -417,15 +423,33 @@ TEST_CASE("local fields rebuilt from the runs of unmoved landmarks equal a build
         CHECK(same_fields(next, scratch, n));
         CHECK(same_runs(next, scratch));
         CHECK(next.live == scratch.offsets[n]);
+        CHECK(next.stale <= next.live);
         if (round == 0) CHECK(next.room > room); /* a fifth more runs: the lists grew */
-        compacted += round == 1 && next.stale == 0 && chunk_count(next) == 1;
+        if (round == 1) CHECK(next.stale > stale + next.live / 8); /* many new places */
+        if (round == 2) CHECK((next.stale == stale && chunk_count(next) == chunks)); /* in place */
+        INFO("round " << round << " stale " << stale << " -> " << next.stale << " live " << next.live << " chunks " << chunk_count(next));
+        if (round == 3) CHECK((next.stale == 0 && chunk_count(next) == 1 && stale > next.live));
         ravac__local_fields_free(&pool, &scratch);
         current = next;
     }
-    CHECK(compacted == 1);
     /* the first build differs from the last (most landmarks moved) */
     CHECK((first_id.size() != current.offsets[n] ||
            std::memcmp(first_id.data(), current.id, first_id.size() * sizeof first_id[0]) != 0));
+    /* after the gathering, a run longer than before but within its place: written over it */
+    uint32_t chosen = RAVAC_NO_MATCH;
+    for (int d : {1, -1, cells + 1, -(cells + 1), cells + 2, -(cells + 2), 2, -2, cells, -cells}) {
+        const uint32_t candidate = (uint32_t)((int)moved[0] + d);
+        ravac__local_fields one;
+        REQUIRE(ravac__local_fields_build(shape, &candidate, 1, radius, nullptr, 0, &one, &pool) == RAVAC_OK);
+        const uint32_t length = one.offsets[n];
+        ravac__local_fields_free(&pool, &one);
+        if (length > current.length[0] && length <= current.place[0]) {
+            chosen = candidate;
+            break;
+        }
+    }
+    REQUIRE(chosen != RAVAC_NO_MATCH);
+    moved[0] = chosen;
     ravac__local_fields last;
     REQUIRE(ravac__local_fields_build(shape, moved.data(), (uint32_t)moved.size(), radius, &current, 0,
                                       &last, &pool) == RAVAC_OK);
