@@ -4386,6 +4386,7 @@ typedef struct ravac__flip_search {
     const ravac__sides *sides_s, *sides_t; /* NULL without normals */
     double sides;           /* the weight of the sides term */
     uint32_t part[RAVAC__MAX_MATCH]; /* per target extremity: its part (ravac__flip_parts) */
+    uint32_t part_s[RAVAC__MAX_MATCH]; /* per source extremity: its part (ravac__flip_source_parts) */
     double central;         /* the weight of the central-order term (0: off) */
     double theta_s[RAVAC__MAX_MATCH], theta_t[RAVAC__MAX_MATCH]; /* directions at the centres */
     unsigned char theta_ok_s[RAVAC__MAX_MATCH], theta_ok_t[RAVAC__MAX_MATCH];
@@ -4846,6 +4847,78 @@ static void ravac__flip_sources(ravac__flip_search *f, double tolerance, double 
     }
 }
 
+/* Source part exchanges: the moves of the sources for a whole part. A crop without its left
+   hand leaves the full shape's left fingertips matched to the crop's right ones (the twin
+   wins the vote where its own counterpart is gone), and the full shape's right fingertips
+   unmatched. One source at a time cannot move the hand: the four fingertips left behind hold
+   it. So the sources are grouped into parts as the targets are (ravac__flip_part_init), and
+   a move takes the matches of one source part to another part none of whose extremities is
+   matched: every match whose source lies in the first takes a free source of the other,
+   each within the vote tolerance of ravac__flip_sources, the best votes first. The best such
+   move is made when it lowers the objective; again while one does. Returns 1 when one was
+   made. (Exchanges of two matched parts too, as ravac__flip_parts makes on the targets: the
+   objective then flipped the hands of tosca-lowres gorilla1 -> gorilla5, extremity D_grd
+   0.013 -> 0.038, objective 0.84 -> 0.55.) */
+#ifndef RAVAC__FLIP_SOURCE_PARTS
+#define RAVAC__FLIP_SOURCE_PARTS 1
+#endif
+static int ravac__flip_source_parts(ravac__flip_search *f, double tolerance, double *fit)
+{
+    uint32_t keep[RAVAC__MAX_MATCH], best_source[RAVAC__MAX_MATCH];
+    uint32_t i, k, s, P, Q, ns = f->S->n;
+    double best = *fit - 1e-9, x;
+    int found = 0;
+    memcpy(keep, f->source, f->n * sizeof *keep);
+    for (P = 0; P < ns; ++P)
+        for (Q = P + 1; Q < ns; ++Q) {
+            unsigned char used[RAVAC__MAX_MATCH], moving[RAVAC__MAX_MATCH];
+            uint32_t count = 0, in_p = 0, ok = 1;
+            if (f->part_s[P] != P || f->part_s[Q] != Q) continue;
+            memset(used, 0, sizeof used);
+            for (i = 0; i < f->n; ++i) {
+                uint32_t p = f->part_s[keep[i]];
+                moving[i] = p == P || p == Q;
+                count += moving[i];
+                in_p += p == P;
+                if (!moving[i]) used[keep[i]] = 1;
+            }
+            if (count < 2) continue; /* one match: a move of ravac__flip_sources */
+            if (in_p != 0 && in_p != count) continue; /* both matched: see above */
+            for (k = 0; k < count && ok; ++k) { /* the best vote of all, each round */
+                double g = -1.0;
+                uint32_t bi = RAVAC_NO_MATCH, bs = RAVAC_NO_MATCH;
+                for (i = 0; i < f->n; ++i) {
+                    uint32_t other;
+                    if (moving[i] != 1) continue;
+                    other = f->part_s[keep[i]] == P ? Q : P;
+                    for (s = 0; s < ns; ++s) {
+                        double v = f->gamma[(size_t)s * RAVAC__MAX_MATCH + f->target[i]];
+                        if (f->part_s[s] == other && !used[s] && v > g &&
+                            f->S->is_max[s] == f->S->is_max[keep[i]] && v >= f->top[i] * (1.0 - tolerance))
+                            g = v, bi = i, bs = s;
+                    }
+                }
+                if (bi == RAVAC_NO_MATCH) ok = 0; /* the other part has too few sources */
+                else {
+                    ravac__flip_set_source(f, bi, bs);
+                    used[bs] = 1;
+                    moving[bi] = 2;
+                }
+            }
+            if (ok && (x = ravac__flip_fit(f, best)) < best) {
+                best = x;
+                found = 1;
+                memcpy(best_source, f->source, f->n * sizeof *best_source);
+            }
+            for (i = 0; i < f->n; ++i) ravac__flip_set_source(f, i, keep[i]);
+        }
+    if (found) {
+        for (i = 0; i < f->n; ++i) ravac__flip_set_source(f, i, best_source[i]);
+        *fit = best;
+    }
+    return found;
+}
+
 /* Part swaps: a mirror twin can be a whole part, a hand of five fingertips swapped for the
    other hand while the feet and the head are right. Single moves, swaps and double swaps
    reach the other hand only through worse choices, and there are too many choices for the
@@ -4868,20 +4941,20 @@ static void ravac__flip_sources(ravac__flip_search *f, double tolerance, double 
 #define RAVAC__FLIP_PART_RADIUS 0.08
 #endif
 
-/* The parts of the target's extremities: part[t] is the lowest extremity of t's part (the
+/* The parts of side X's extremities: part[e] is the lowest extremity of e's part (the
    union-find of the mesh's components, each root the lowest of its set). */
-static void ravac__flip_part_init(ravac__flip_search *f)
+static void ravac__flip_part_init(const ravac__side *X, uint32_t *part)
 {
-    uint32_t i, j, n = f->T->n;
-    double radius = RAVAC__FLIP_PART_RADIUS * f->T->shape->diameter;
-    for (i = 0; i < n; ++i) f->part[i] = i;
+    uint32_t i, j, n = X->n;
+    double radius = RAVAC__FLIP_PART_RADIUS * X->shape->diameter;
+    for (i = 0; i < n; ++i) part[i] = i;
     for (i = 0; i < n; ++i)
         for (j = i + 1; j < n; ++j)
-            if (ravac__g(f->T, i, j) < radius || ravac__g(f->T, j, i) < radius) {
-                uint32_t a = ravac__find(f->part, i), b = ravac__find(f->part, j);
-                if (a != b) f->part[a > b ? a : b] = a < b ? a : b;
+            if (ravac__g(X, i, j) < radius || ravac__g(X, j, i) < radius) {
+                uint32_t a = ravac__find(part, i), b = ravac__find(part, j);
+                if (a != b) part[a > b ? a : b] = a < b ? a : b;
             }
-    for (i = 0; i < n; ++i) f->part[i] = ravac__find(f->part, i);
+    for (i = 0; i < n; ++i) part[i] = ravac__find(part, i);
 }
 
 /* The best exchange of two parts (see above), made when it lowers the fit; 0 when none
@@ -5318,7 +5391,8 @@ static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side
     f->gamma = gamma;
     f->n = f->n0 = n;
     f->chirality = handedness ? 0.0 : RAVAC__FLIP_CHIRALITY_WEIGHT;
-    ravac__flip_part_init(f);
+    ravac__flip_part_init(T, f->part);
+    ravac__flip_part_init(S, f->part_s);
     if (!handedness && RAVAC__FLIP_CENTRAL_WEIGHT > 0.0 &&
         (double)n >= RAVAC__FLIP_CENTRAL_SHARE * S->n &&
         (double)n >= RAVAC__FLIP_CENTRAL_SHARE * T->n) { /* see RAVAC__FLIP_CENTRAL_WEIGHT */
@@ -5352,6 +5426,9 @@ static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side
         }
     }
     if (!handedness) ravac__flip_sources(f, tolerance, &fit);
+    for (i = 0; !handedness && RAVAC__FLIP_SOURCE_PARTS && i < RAVAC__MAX_MATCH &&
+                ravac__flip_source_parts(f, tolerance, &fit); ++i)
+        ravac__flip_sources(f, tolerance, &fit);
     if (!handedness && RAVAC__FLIP_JOINT) ravac__flip_joint(f, rank, tolerance, &fit);
     if (!handedness && RAVAC__FLIP_DROP) ravac__flip_drop(f, tolerance, &fit);
     if (RAVAC__FLIP_LATE_SIDES && !sides) { /* the gate opened after the moves of the sources */

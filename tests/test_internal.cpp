@@ -960,7 +960,8 @@ TEST_CASE("the mirror-twin search exchanges two parts whole")
         f.options[i][0] = f.target[i];
         f.option_count[i] = 1;
     }
-    ravac__flip_part_init(&f);
+    ravac__flip_part_init(f.T, f.part);
+    ravac__flip_part_init(f.S, f.part_s);
     CHECK(f.part[4] == 3); /* fingertips 0.11-0.15 apart: one part per hand */
     CHECK(f.part[5] == 3);
     CHECK(f.part[8] == 6);
@@ -973,6 +974,97 @@ TEST_CASE("the mirror-twin search exchanges two parts whole")
     for (uint32_t i = 0; i < 9; ++i) CHECK(f.target[i] == i);
     CHECK(fit == doctest::Approx(0.0).epsilon(1e-9));
     CHECK(!ravac__flip_parts(&f, &fit));
+    /* the sources' hands swapped instead: both parts are matched, which is no move of the
+       source parts (an exchange of two matched parts is left to the targets') */
+    for (uint32_t i = 0; i < 9; ++i) {
+        f.source[i] = i < 3 ? i : i < 6 ? i + 3 : i - 3;
+        f.target[i] = i;
+        ravac__extremity_position(&side, f.source[i], f.x + 3 * i);
+    }
+    fit = ravac__flip_fit(&f, INFINITY);
+    CHECK(fit > 0.05);
+    CHECK(!ravac__flip_source_parts(&f, 0.25, &fit));
+    for (uint32_t i = 0; i < 9; ++i) CHECK(f.source[i] == (i < 3 ? i : i < 6 ? i + 3 : i - 3));
+}
+
+/* ravac__flip_source_parts: a body (head, feet, two hands of three fingertips, mirror images
+   of each other) against a copy without its left hand. The source's left hand holds the
+   target's right hand (a mirror image: no geodesic tells it), its own right hand, unmatched,
+   votes nearly as much for it. A move of one fingertip leaves a worse mix; the move of the
+   whole hand gives the right map, which the central order (directions from the body's
+   centre) prefers. No move for votes beyond the tolerance (0.4 against 0.6, with 0.25). */
+TEST_CASE("the mirror-twin search moves a hand to the unmatched twin whole")
+{
+    const std::vector<double> ps = {0, 1.6, 0,  -0.3, -1.5, 0,   0.3, -1.5, 0,
+                                    -1, 0, 0,   -1.05, 0.1, 0,  -1.1, 0.05, 0.1,
+                                    1, 0, 0,    1.05, 0.1, 0,   1.1, 0.05, 0.1};
+    const std::vector<double> pt = {0, 1.6, 0,  -0.3, -1.5, 0,   0.3, -1.5, 0,
+                                    1, 0, 0,    1.05, 0.1, 0,   1.1, 0.05, 0.1};
+    std::vector<float> fs(ps.begin(), ps.end()), ft(pt.begin(), pt.end());
+    ravac_shape shape_s, shape_t;
+    std::memset(&shape_s, 0, sizeof shape_s);
+    std::memset(&shape_t, 0, sizeof shape_t);
+    shape_s.mesh.positions = fs.data();
+    shape_t.mesh.positions = ft.data();
+    ravac__side S, T;
+    points_side(S, ps);
+    points_side(T, pt);
+    S.shape = &shape_s;
+    T.shape = &shape_t;
+    for (uint32_t i = 0; i < S.n; ++i) S.vertex[i] = i;
+    for (uint32_t i = 0; i < T.n; ++i) T.vertex[i] = i;
+    shape_s.diameter = shape_t.diameter = 3.2f;
+    for (int variant = 0; variant < 2; ++variant) { /* 0: the move; 1: votes too low */
+        std::vector<double> gamma(RAVAC__MAX_MATCH * RAVAC__MAX_MATCH, 0.0);
+        ravac__flip_search f;
+        std::memset(&f, 0, sizeof f);
+        f.S = &S;
+        f.T = &T;
+        f.gamma = gamma.data();
+        f.n = f.n0 = 6;
+        for (uint32_t i = 0; i < 6; ++i) {
+            f.source[i] = f.target[i] = i;
+            gamma[i * RAVAC__MAX_MATCH + i] = f.top[i] = 0.6;
+            ravac__extremity_position(&S, i, f.x + 3 * i);
+            f.options[i][0] = i;
+            f.option_count[i] = 1;
+        }
+        for (uint32_t i = 6; i < 9; ++i) gamma[i * RAVAC__MAX_MATCH + i - 3] = variant ? 0.4 : 0.55;
+        gamma[7 * RAVAC__MAX_MATCH + 3] = variant ? 0.4 : 0.5; /* a worse choice for one tip */
+        f.central = 1.0;
+        for (uint32_t i = 0; i < S.n; ++i) {
+            f.theta_s[i] = std::atan2(ps[3 * i + 1], ps[3 * i]);
+            f.theta_ok_s[i] = 1;
+        }
+        for (uint32_t i = 0; i < T.n; ++i) {
+            f.theta_t[i] = std::atan2(pt[3 * i + 1], pt[3 * i]);
+            f.theta_ok_t[i] = 1;
+        }
+        ravac__flip_part_init(&S, f.part_s);
+        ravac__flip_part_init(&T, f.part);
+        CHECK(f.part_s[5] == 3); /* one part per hand */
+        CHECK(f.part_s[8] == 6);
+        double fit = ravac__flip_fit(&f, INFINITY), before = fit;
+        CHECK(fit > 0.05); /* the mirrored hand: the central order disagrees */
+        ravac__flip_sources(&f, 0.25, &fit); /* one fingertip at a time: no better */
+        for (uint32_t i = 0; i < 6; ++i) CHECK(f.source[i] == i);
+        const int moved = ravac__flip_source_parts(&f, 0.25, &fit);
+        if (variant) {
+            CHECK(!moved);
+            CHECK(fit == before);
+            for (uint32_t i = 0; i < 6; ++i) CHECK(f.source[i] == i);
+            continue;
+        }
+        REQUIRE(moved);
+        CHECK(fit < before);
+        CHECK(fit == doctest::Approx(ravac__flip_fit(&f, INFINITY)));
+        for (uint32_t i = 0; i < 6; ++i) {
+            CHECK(f.source[i] == (i < 3 ? i : i + 3)); /* the right hand, tip for tip */
+            CHECK(f.x[3 * i] == (double)fs[3 * f.source[i]]); /* the positions moved along */
+        }
+        /* only the votes given up are left: (0.6 - 0.55) / 0.6 for three of the six */
+        CHECK(fit == doctest::Approx(3.0 * 0.05 / 0.6 / 6.0).epsilon(1e-6));
+    }
 }
 
 /* The drops of the mirror-twin search (ravac__flip_drop): a body whose target lost its left
