@@ -3350,19 +3350,63 @@ typedef struct ravac__reach {
     float dist;
 } ravac__reach;
 
+/* Runs are stored in chunks, a list of them (the newest first), that are never moved or
+   copied: a grown array copies what it holds and takes fresh memory for all of it, whose
+   page faults cost more than the copy. */
+typedef struct ravac__run_chunk {
+    struct ravac__run_chunk *next;
+    size_t used, capacity;   /* ravac__reach entries, stored after the header */
+} ravac__run_chunk;
+#define RAVAC__CHUNK_ITEMS(c) ((ravac__reach *)((c) + 1))
+
+/* Room for count more entries in the list *chunks: the newest chunk, else the first chunk
+   of the list *spare (may be NULL: none) that holds count, else a new one of capacity
+   entries (at least count). NULL when out of memory. */
+static ravac__reach *ravac__run_room(ravac__run_chunk **chunks, ravac__run_chunk **spare,
+                                     size_t count, size_t capacity, ravac__pool *pool)
+{
+    ravac__run_chunk *c = *chunks, **at;
+    if (c && c->capacity - c->used >= count) return RAVAC__CHUNK_ITEMS(c) + c->used;
+    for (at = spare; at && *at; at = &(*at)->next)
+        if ((*at)->capacity >= count) { /* memory written before: no page faults */
+            c = *at;
+            *at = c->next;
+            c->next = *chunks, c->used = 0;
+            *chunks = c;
+            return RAVAC__CHUNK_ITEMS(c);
+        }
+    {
+        if (capacity < count) capacity = count;
+        if (capacity > ((size_t)-1 - sizeof *c) / sizeof(ravac__reach)) return NULL;
+        c = (ravac__run_chunk *)ravac__alloc(pool, 1, sizeof *c + capacity * sizeof(ravac__reach));
+        if (!c) return NULL;
+        c->next = *chunks, c->used = 0, c->capacity = capacity;
+        *chunks = c;
+    }
+    return RAVAC__CHUNK_ITEMS(c) + c->used;
+}
+
+static void ravac__run_chunks_free(ravac__run_chunk **chunks, ravac__pool *pool)
+{
+    while (*chunks) {
+        ravac__run_chunk *next = (*chunks)->next;
+        ravac__free(pool, *chunks);
+        *chunks = next;
+    }
+}
+
 /* Cached covers (the dense stage: a sample is covered again in every region it lies in).
-   Vertex v's disk is item[at[v] .. at[v] + length[v]): the vertices within radius[v] of v
-   alone, with their distances. */
+   Vertex v's disk is at[v][0 .. length[v]): the vertices within radius[v] of v alone, with
+   their distances. */
 typedef struct ravac__disks {
-    size_t *at;             /* per vertex, or RAVAC__NO_DISK */
+    const ravac__reach **at; /* per vertex, or NULL */
     uint32_t *length;
     float *radius, *dist;   /* dist: INFINITY between runs */
-    ravac__reach *item;
-    size_t count, capacity;
+    ravac__run_chunk *chunks; /* the disks' storage */
+    size_t count;           /* the entries of every disk computed */
     ravac__pool *pool;
     int failed;             /* an allocation failed (the cover then ran without the cache) */
 } ravac__disks;
-#define RAVAC__NO_DISK ((size_t)-1)
 #define RAVAC__DISK_SLACK 1.25f /* a disk reaches this much farther, for larger radii later */
 
 /* Per-task buffers for one shape: a Dijkstra workspace and the arrays of sampling. */
@@ -3397,21 +3441,21 @@ static ravac_status ravac__disks_init(ravac__disks *k, uint32_t n, ravac__pool *
     uint32_t v;
     k->pool = pool;
     k->failed = 0;
-    k->count = k->capacity = 0;
-    k->item = NULL;
-    k->at = RAVAC__ALLOC(pool, size_t, n);
+    k->count = 0;
+    k->chunks = NULL;
+    k->at = RAVAC__ALLOC(pool, const ravac__reach *, n);
     k->length = RAVAC__ALLOC(pool, uint32_t, n);
     k->radius = RAVAC__ALLOC(pool, float, n);
     k->dist = RAVAC__ALLOC(pool, float, n);
     if (!k->at || !k->length || !k->radius || !k->dist) return RAVAC_ERROR_OUT_OF_MEMORY;
-    for (v = 0; v < n; ++v) k->at[v] = RAVAC__NO_DISK;
+    for (v = 0; v < n; ++v) k->at[v] = NULL;
     ravac__fill(k->dist, n, INFINITY);
     return RAVAC_OK;
 }
 
 static void ravac__disks_free(ravac__disks *k)
 {
-    ravac__free(k->pool, k->item);
+    ravac__run_chunks_free(&k->chunks, k->pool);
     ravac__free(k->pool, k->dist);
     ravac__free(k->pool, k->radius);
     ravac__free(k->pool, k->length);
@@ -3478,33 +3522,31 @@ static void ravac__cover(const ravac_shape *shape, ravac__sampling_work *w, uint
     uint32_t i;
     ravac__dijkstra *d = &w->dijkstra;
     ravac__disks *k = w->disks;
-    if (k && (k->at[v] == RAVAC__NO_DISK || k->radius[v] < radius)) { /* v's disk, once */
+    if (k && (!k->at[v] || k->radius[v] < radius)) { /* v's disk, once */
         float reach = radius * RAVAC__DISK_SLACK;
+        /* a new chunk: as much as all disks so far, at least an eighth of the mesh */
+        ravac__reach *r;
         ravac__dijkstra_run(&shape->mesh.graph, d, k->dist, &v, 1, reach, 1, RAVAC_NO_MATCH);
-        if (k->count + d->touched_count > k->capacity) {
-            size_t grown = 2 * k->capacity + d->touched_count + shape->mesh.vertex_count / 8;
-            ravac__reach *bigger = RAVAC__ALLOC(k->pool, ravac__reach, grown);
-            if (bigger) {
-                if (k->count) memcpy(bigger, k->item, k->count * sizeof *bigger);
-                ravac__free(k->pool, k->item);
-                k->item = bigger, k->capacity = grown;
-            } else {
-                k->failed = 1;
-            }
-        }
-        if (k->count + d->touched_count <= k->capacity) {
-            k->at[v] = k->count;
+        r = ravac__run_room(&k->chunks, NULL, d->touched_count,
+                            k->count + shape->mesh.vertex_count / 8, k->pool);
+        if (r) {
+            k->at[v] = r;
             k->length[v] = d->touched_count;
             k->radius[v] = reach;
             for (i = 0; i < d->touched_count; ++i) {
-                k->item[k->count].vertex = d->touched[i];
-                k->item[k->count++].dist = k->dist[d->touched[i]];
+                r[i].vertex = d->touched[i];
+                r[i].dist = k->dist[d->touched[i]];
             }
-        } /* else: out of memory, the plain run below (the caller reports it) */
+            k->chunks->used += d->touched_count;
+            k->count += d->touched_count;
+        } else { /* out of memory: the plain run below (the caller reports it) */
+            k->failed = 1;
+            k->at[v] = NULL;
+        }
         ravac__dijkstra_clear(d, k->dist);
     }
-    if (k && k->at[v] != RAVAC__NO_DISK && k->radius[v] >= radius) {
-        const ravac__reach *r = k->item + k->at[v];
+    if (k && k->at[v] && k->radius[v] >= radius) {
+        const ravac__reach *r = k->at[v];
         for (i = 0; i < k->length[v]; ++i)
             if (r[i].dist <= radius && r[i].dist < w->nearest[r[i].vertex]) {
                 w->nearest[r[i].vertex] = r[i].dist;
@@ -6043,11 +6085,6 @@ static ravac_status ravac__dense_blend(const ravac__dense *D, const ravac__sampl
    tosca-hires horse0 -> horse5; new places for every moved run, and the copy that gathered
    them when the dead places outgrew the live runs, took 7 ms of 76 in the vertex map of SCAPE
    mesh000 -> mesh001.) */
-typedef struct ravac__run_chunk {
-    struct ravac__run_chunk *next;
-    size_t used, capacity;   /* ravac__reach entries, stored after the header */
-} ravac__run_chunk;
-#define RAVAC__CHUNK_ITEMS(c) ((ravac__reach *)((c) + 1))
 
 typedef struct ravac__local_fields {
     uint32_t *offsets, *id;
@@ -6071,11 +6108,7 @@ static uint32_t ravac__longest_list(const ravac__local_fields *f, uint32_t n)
 
 static void ravac__local_fields_free_runs(ravac__pool *pool, ravac__local_fields *f)
 {
-    while (f->chunks) {
-        ravac__run_chunk *next = f->chunks->next;
-        ravac__free(pool, f->chunks);
-        f->chunks = next;
-    }
+    ravac__run_chunks_free(&f->chunks, pool);
     ravac__free(pool, f->place);
     ravac__free(pool, f->length);
     ravac__free(pool, f->run);
@@ -6093,31 +6126,18 @@ static void ravac__local_fields_free(ravac__pool *pool, ravac__local_fields *f)
     memset(f, 0, sizeof *f);
 }
 
-/* Room for count more entries of runs: the newest chunk, or a new one of capacity entries
-   (at least count). */
-static ravac__reach *ravac__run_room(ravac__local_fields *f, size_t count, size_t capacity,
-                                     ravac__pool *pool)
-{
-    ravac__run_chunk *c = f->chunks;
-    if (!c || c->capacity - c->used < count) {
-        if (capacity < count) capacity = count;
-        if (capacity > ((size_t)-1 - sizeof *c) / sizeof(ravac__reach)) return NULL;
-        c = (ravac__run_chunk *)ravac__alloc(pool, 1, sizeof *c + capacity * sizeof(ravac__reach));
-        if (!c) return NULL;
-        c->next = f->chunks, c->used = 0, c->capacity = capacity;
-        f->chunks = c;
-    }
-    return RAVAC__CHUNK_ITEMS(c) + c->used;
-}
-
 /* The fields of landmarks[0..count) within radius into out, their runs kept when
    keep_runs. With prev (kept runs of as many landmarks with the same radius, or NULL), out
    takes over prev's runs and arrays (prev is left empty), and a landmark that prev has at
-   the same place keeps its run instead of a new Dijkstra: the same result. */
+   the same place keeps its run instead of a new Dijkstra: the same result. With spare (or
+   NULL), new runs go to its chunks first, and the runs not kept leave theirs there: the
+   target's fields then take the memory of the source's, already written (tosca-hires horse:
+   10 MB, 2.5K page faults). */
 static ravac_status ravac__local_fields_build(const ravac_shape *shape, const uint32_t *landmarks,
                                               uint32_t count, float radius,
                                               ravac__local_fields *prev, int keep_runs,
-                                              ravac__local_fields *out, ravac__pool *pool)
+                                              ravac__run_chunk **spare, ravac__local_fields *out,
+                                              ravac__pool *pool)
 {
     const ravac__mesh *m = &shape->mesh;
     uint32_t n = m->vertex_count, k, i;
@@ -6159,7 +6179,7 @@ static ravac_status ravac__local_fields_build(const ravac_shape *shape, const ui
             if (reuse) capacity = need + n;
             else if (ran) /* this run and the rest at the rate so far */
                 capacity = fresh / ran * (count - k) + fresh / ran * (count - k) / 16 + n;
-            r = ravac__run_room(out, need, capacity, pool);
+            r = ravac__run_room(&out->chunks, spare, need, capacity, pool);
             if (!r) return RAVAC_ERROR_OUT_OF_MEMORY;
             out->chunks->used += need;
             out->stale += out->place[k];
@@ -6180,7 +6200,7 @@ static ravac_status ravac__local_fields_build(const ravac_shape *shape, const ui
         size_t room = 0;
         for (k = 0; k < count; ++k) room += out->length[k] ? out->place[k] : 0;
         out->chunks = NULL;
-        r = ravac__run_room(out, room, room, pool);
+        r = ravac__run_room(&out->chunks, NULL, room, room, pool);
         if (!r) return RAVAC_ERROR_OUT_OF_MEMORY;
         for (k = 0; k < count; ++k) {
             if (!out->length[k]) { /* an unmatched landmark's place goes */
@@ -6192,11 +6212,7 @@ static ravac_status ravac__local_fields_build(const ravac_shape *shape, const ui
             r += out->place[k];
         }
         out->chunks->used = room, out->stale = 0;
-        while (old) {
-            ravac__run_chunk *next = old->next;
-            ravac__free(pool, old);
-            old = next;
-        }
+        ravac__run_chunks_free(&old, pool);
     }
     memset(out->offsets, 0, ((size_t)n + 1) * sizeof *out->offsets);
     for (k = 0; k < count; ++k)
@@ -6220,6 +6236,15 @@ static ravac_status ravac__local_fields_build(const ravac_shape *shape, const ui
             out->id[slot] = k;
             out->dist[slot] = r[e].dist;
         }
+    }
+    if (!keep_runs && spare) { /* the chunks, emptied, for a later build */
+        ravac__run_chunk *c = out->chunks;
+        while (c) {
+            ravac__run_chunk *next = c->next;
+            c->next = *spare, *spare = c;
+            c = next;
+        }
+        out->chunks = NULL;
     }
     if (!keep_runs) ravac__local_fields_free_runs(pool, out);
     ravac__free(pool, w.touched);
@@ -6527,7 +6552,8 @@ static ravac_status ravac__beyond_rim(const ravac__mesh *ms, const ravac__mesh *
 static ravac_status ravac__full_map(const ravac__dense *D, const ravac__sample_set *ss,
                                     const ravac__local_fields *ls, const uint32_t *blend,
                                     const unsigned char *covered, double radius, uint32_t *image,
-                                    const ravac_hooks *hooks, ravac__pool *pool)
+                                    ravac__run_chunk **spare, const ravac_hooks *hooks,
+                                    ravac__pool *pool)
 {
     const ravac__mesh *ms = &D->S->shape->mesh, *mt = &D->T->shape->mesh;
     uint32_t n = ms->vertex_count, i, head = 0, tail = 0, next_report, round, moved;
@@ -6557,7 +6583,7 @@ static ravac_status ravac__full_map(const ravac__dense *D, const ravac__sample_s
     for (round = 0;; ++round) {
         int last = round + 1 == RAVAC__FIT_ROUNDS;
         status = ravac__local_fields_build(D->T->shape, targets, ss->count, (float)F.target_radius,
-                                           round ? &previous : NULL, !last, &lt, pool);
+                                           round ? &previous : NULL, !last, spare, &lt, pool);
         if (status != RAVAC_OK) return status;
         if (round > 0) {
             ravac__local_fields_free(pool, &previous);
@@ -6742,6 +6768,7 @@ static ravac_status ravac__dense_run(const ravac__side *S, const ravac__side *T,
     ravac__dense D;
     ravac__sample_set ss, ts;
     ravac__local_fields ls;
+    ravac__run_chunk *spare = NULL; /* the source fields' chunks, for the target's */
     unsigned char *covered;
     uint32_t *blend, *image = NULL, i, a;
     float *confidence;
@@ -6810,7 +6837,8 @@ static ravac_status ravac__dense_run(const ravac__side *S, const ravac__side *T,
         /* the samples' local fields: their neighbours here, the full map's terms later */
         if (status == RAVAC_OK && (full || filter))
             status = ravac__local_fields_build(S->shape, ss.list, ss.count,
-                                               (float)(RAVAC__LOCAL_RADIUS * radius), NULL, 0, &ls, scratch);
+                                               (float)(RAVAC__LOCAL_RADIUS * radius), NULL, 0,
+                                               full ? &spare : NULL, &ls, scratch);
         if (status == RAVAC_OK && filter) status = ravac__orientation_filter(&D, &ss, &ls, blend, scratch);
         if (status != RAVAC_OK) return status;
     } else {
@@ -6841,7 +6869,8 @@ static ravac_status ravac__dense_run(const ravac__side *S, const ravac__side *T,
     c->vertex_map = RAVAC__ALLOC(&c->pool, uint32_t, (size_t)ms->input_count + 1);
     if (!image || !c->vertex_map) return RAVAC_ERROR_OUT_OF_MEMORY;
     if (count >= 3) {
-        status = ravac__full_map(&D, &ss, &ls, blend, covered, radius, image, hooks, scratch);
+        status = ravac__full_map(&D, &ss, &ls, blend, covered, radius, image, &spare, hooks, scratch);
+        ravac__run_chunks_free(&spare, scratch);
         ravac__local_fields_free(scratch, &ls);
         if (status != RAVAC_OK) return status;
     } else {

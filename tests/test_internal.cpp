@@ -397,7 +397,7 @@ TEST_CASE("local fields rebuilt from the runs of unmoved landmarks equal a build
     ravac__pool_init(&pool, &none);
     ravac__local_fields current, next, scratch;
     const float radius = 6.0f;
-    REQUIRE(ravac__local_fields_build(shape, first.data(), (uint32_t)first.size(), radius, nullptr, 1,
+    REQUIRE(ravac__local_fields_build(shape, first.data(), (uint32_t)first.size(), radius, nullptr, 1, nullptr,
                                       &current, &pool) == RAVAC_OK);
     CHECK(current.offsets[n] > 20 * first.size()); /* the runs reach well beyond one ring */
     CHECK(current.offsets[n] > 4 * (size_t)n);     /* more than the first chunk holds */
@@ -415,11 +415,11 @@ TEST_CASE("local fields rebuilt from the runs of unmoved landmarks equal a build
             if (round == 3 && k % 8 != 0) moved[k] = RAVAC_NO_MATCH;
         }
         REQUIRE(ravac__local_fields_build(shape, moved.data(), (uint32_t)moved.size(), radius,
-                                          &current, 1, &next, &pool) == RAVAC_OK);
+                                          &current, 1, nullptr, &next, &pool) == RAVAC_OK);
         CHECK(current.run == nullptr); /* taken over */
         CHECK(current.offsets == nullptr);
         REQUIRE(ravac__local_fields_build(shape, moved.data(), (uint32_t)moved.size(), radius,
-                                          nullptr, 1, &scratch, &pool) == RAVAC_OK);
+                                          nullptr, 1, nullptr, &scratch, &pool) == RAVAC_OK);
         CHECK(same_fields(next, scratch, n));
         CHECK(same_runs(next, scratch));
         CHECK(next.live == scratch.offsets[n]);
@@ -440,7 +440,7 @@ TEST_CASE("local fields rebuilt from the runs of unmoved landmarks equal a build
     for (int d : {1, -1, cells + 1, -(cells + 1), cells + 2, -(cells + 2), 2, -2, cells, -cells}) {
         const uint32_t candidate = (uint32_t)((int)moved[0] + d);
         ravac__local_fields one;
-        REQUIRE(ravac__local_fields_build(shape, &candidate, 1, radius, nullptr, 0, &one, &pool) == RAVAC_OK);
+        REQUIRE(ravac__local_fields_build(shape, &candidate, 1, radius, nullptr, 0, nullptr, &one, &pool) == RAVAC_OK);
         const uint32_t length = one.offsets[n];
         ravac__local_fields_free(&pool, &one);
         if (length > current.length[0] && length <= current.place[0]) {
@@ -451,13 +451,39 @@ TEST_CASE("local fields rebuilt from the runs of unmoved landmarks equal a build
     REQUIRE(chosen != RAVAC_NO_MATCH);
     moved[0] = chosen;
     ravac__local_fields last;
-    REQUIRE(ravac__local_fields_build(shape, moved.data(), (uint32_t)moved.size(), radius, &current, 0,
+    REQUIRE(ravac__local_fields_build(shape, moved.data(), (uint32_t)moved.size(), radius, &current, 0, nullptr,
                                       &last, &pool) == RAVAC_OK);
-    REQUIRE(ravac__local_fields_build(shape, moved.data(), (uint32_t)moved.size(), radius, nullptr, 0,
+    REQUIRE(ravac__local_fields_build(shape, moved.data(), (uint32_t)moved.size(), radius, nullptr, 0, nullptr,
                                       &scratch, &pool) == RAVAC_OK);
     CHECK(same_fields(last, scratch, n));
     CHECK(last.run == nullptr); /* not kept */
     CHECK(last.chunks == nullptr);
+    /* with a spare list, fields not kept leave their chunks there, and the next build takes
+       its memory from them: the same fields */
+    ravac__run_chunk *spare = nullptr;
+    ravac__local_fields a, b;
+    REQUIRE(ravac__local_fields_build(shape, first.data(), (uint32_t)first.size(), radius, nullptr, 0,
+                                      &spare, &a, &pool) == RAVAC_OK);
+    CHECK(a.chunks == nullptr);
+    REQUIRE(spare != nullptr);
+    size_t spared = 0;
+    std::vector<const ravac__run_chunk *> spared_chunks;
+    for (const ravac__run_chunk *c = spare; c; c = c->next) spared += c->capacity, spared_chunks.push_back(c);
+    CHECK(spared >= a.offsets[n]);
+    REQUIRE(ravac__local_fields_build(shape, moved.data(), (uint32_t)moved.size(), radius, nullptr, 1,
+                                      &spare, &b, &pool) == RAVAC_OK);
+    CHECK(same_fields(b, scratch, n));
+    CHECK(chunk_count(b) >= 1);
+    size_t left = 0;
+    for (const ravac__run_chunk *c = spare; c; c = c->next) left += c->capacity;
+    CHECK(left < spared); /* taken from the spare list */
+    size_t reused = 0;
+    for (const ravac__run_chunk *c = b.chunks; c; c = c->next)
+        reused += std::find(spared_chunks.begin(), spared_chunks.end(), c) != spared_chunks.end();
+    CHECK(reused >= 1);
+    ravac__run_chunks_free(&spare, &pool);
+    ravac__local_fields_free(&pool, &a);
+    ravac__local_fields_free(&pool, &b);
     ravac__local_fields_free(&pool, &last);
     ravac__local_fields_free(&pool, &scratch);
     CHECK(pool.bytes == 0); /* nothing left behind */
@@ -494,7 +520,7 @@ TEST_CASE("the orientation filter drops the dense pairs of a reflected patch, an
         }
     REQUIRE(shape->mesh.vertex_count == (uint32_t)(stride * stride)); /* no welding moved ids */
     ravac__local_fields ls;
-    REQUIRE(ravac__local_fields_build(shape, ss.list, ss.count, 6.0f, nullptr, 0, &ls, &pool) == RAVAC_OK);
+    REQUIRE(ravac__local_fields_build(shape, ss.list, ss.count, 6.0f, nullptr, 0, nullptr, &ls, &pool) == RAVAC_OK);
     auto in_patch = [](int v) { return v >= 6 && v <= 18; };
     std::vector<uint32_t> blend(ss.count);
     for (uint32_t i = 0; i < ss.count; ++i) {
@@ -1286,8 +1312,8 @@ TEST_CASE("the vertex map's energy equals the merge of the two landmark lists, a
         lt_marks.push_back((k * 149u + 33u) % n);
     }
     ravac__local_fields ls, lt;
-    REQUIRE(ravac__local_fields_build(source, ls_marks.data(), 60, 6.0f, nullptr, 0, &ls, &pool) == RAVAC_OK);
-    REQUIRE(ravac__local_fields_build(target, lt_marks.data(), 60, 6.0f, nullptr, 0, &lt, &pool) == RAVAC_OK);
+    REQUIRE(ravac__local_fields_build(source, ls_marks.data(), 60, 6.0f, nullptr, 0, nullptr, &ls, &pool) == RAVAC_OK);
+    REQUIRE(ravac__local_fields_build(target, lt_marks.data(), 60, 6.0f, nullptr, 0, nullptr, &lt, &pool) == RAVAC_OK);
     ravac__side T;
     std::memset(&T, 0, sizeof T);
     T.shape = target;
