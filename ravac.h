@@ -3466,9 +3466,13 @@ static void ravac__disks_free(ravac__disks *k)
    w->mask, and its vertices in w->region (index order): closer than g_lmax to all three,
    and not within g(s, s') / 2 of a tip s' outside the triplet (s: the member closest to
    s'). The tips are the maximal extremities, or with only non-NULL those e among them with
-   only[e] set. Returns the area; *g_lmax the triplet's largest geodesic. */
+   only[e] set. Also not within extra_radius[k] on extra_field[k], k < extra_count (the
+   dense stage: see RAVAC__REGION_IMAGES). Returns the area; *g_lmax the triplet's largest
+   geodesic. */
 static double ravac__region(const ravac__side *side, const uint32_t *m,
-                            const unsigned char *only, ravac__sampling_work *w, double *g_lmax)
+                            const unsigned char *only, const float *const *extra_field,
+                            const double *extra_radius, uint32_t extra_count,
+                            ravac__sampling_work *w, double *g_lmax)
 {
     const ravac__mesh *mesh = &side->shape->mesh;
     const float *f0 = side->field[m[0]], *f1 = side->field[m[1]], *f2 = side->field[m[2]];
@@ -3494,6 +3498,16 @@ static double ravac__region(const ravac__side *side, const uint32_t *m,
         if (near == INFINITY) continue;
         near *= 0.5;
         for (i = 0, n = kept, kept = 0; i < n; ++i) { /* the list shrinks, in order */
+            v = list[i];
+            if (f[v] <= near) mask[v] = 0;
+            else list[kept++] = v;
+        }
+    }
+    for (e = 0; e < extra_count; ++e) {
+        const float *f = extra_field[e];
+        double near = extra_radius[e];
+        if (!(near > 0.0)) continue;
+        for (i = 0, n = kept, kept = 0; i < n; ++i) {
             v = list[i];
             if (f[v] <= near) mask[v] = 0;
             else list[kept++] = v;
@@ -3788,7 +3802,7 @@ static void ravac__source_region_task(size_t task, void *context)
         int l;
         float radius;
         ravac__members(R->mask, m);
-        R->area = ravac__region(V->S, m, NULL, w, &R->g_lmax);
+        R->area = ravac__region(V->S, m, NULL, NULL, NULL, 0, w, &R->g_lmax);
         radius = (float)(V->cfg->dense_radius_factor * sqrt(R->area / 3.14159265358979323846));
         for (l = 0; l < 3; ++l) first[l] = V->S->vertex[m[l]];
         R->count = ravac__dense_samples(V->S->shape, w, first, 3, radius, R->samples);
@@ -3909,7 +3923,7 @@ static void ravac__vote_generator(ravac__voting *V, size_t task, size_t g)
         if (!(kappa > 0.0) || kappa == INFINITY || !(R->area > 0.0)) continue;
         if (t_area < 0.0) { /* the region of B: the last one of this task's work, mostly */
             if (V->region_target[slot] != B) {
-                V->region_area[slot] = ravac__region(V->T, b, NULL, w, &t_lmax);
+                V->region_area[slot] = ravac__region(V->T, b, NULL, NULL, NULL, 0, w, &t_lmax);
                 V->region_target[slot] = B;
             }
             t_area = V->region_area[slot];
@@ -5926,6 +5940,28 @@ static int ravac__has_counterpart(const ravac__dense *D, int source_side, uint32
    0.0625 -> 0.0613, false matches 0.502 -> 0.501; the four functional-maps pairs 0.0241 ->
    0.0229, 0.919 -> 0.985. Without the counterpart test (no unmatched tip given way to) a
    removed limb is mapped onto a closed target (tests/test_match.cpp: false matches 0.94). */
+/* Beyond the paper: a tip on a cut without a counterpart (a crop's stump: the other shape
+   goes on beyond it) gives way on its own shape, but the other shape's region went on past
+   the place where it points. The two regions then differ by the part beyond the cut, and
+   the dense matching sends that part onto the stump. So each such tip's image is cut away
+   too: around the vertex w of the other shape whose geodesics to the matched pairs agree
+   best with the tip's (ravac__agreeing_vertex), within the tip's own radius (half its
+   geodesic to the nearest member of the triplet) less the mean disagreement at w, in the
+   other shape's units. Only tips on the mesh boundary: a tip inside a shape whose part the
+   other lacks (a full body's removed hand) has no image beside a cut, and cutting the other
+   shape's region there took the crop's stump area out (coverage of scape-part 0.965 ->
+   0.924, shrec16-cuts-cat 0.997 -> 0.757). Measured (ravac-bench --threads 1; generated crops
+   --limit 4 --crop 1 / 2 / 3, 24 pairs each): false matches 0.308 / 0.315 / 0.300 -> 0.297
+   / 0.280 / 0.291, coverage 0.880 / 0.894 / 0.880 -> 0.873 / 0.890 / 0.877, vertex map
+   D_grd 0.0957 / 0.0574 / 0.0650 -> 0.0938 / 0.0576 / 0.0642; the same bits on the 51 pairs
+   of the issue-5 suites (--limit 8) and the 17 full -> crop pairs. With the counterpart
+   test at 0.04 instead of RAVAC__EXTEND_TOLERANCE as well (more tips give way): false
+   matches 0.237 / 0.224 / 0.248, but coverage 0.834 / 0.854 / 0.855, tosca-hires-centaur
+   0.984 -> 0.910, the 17 pairs' false matches 0.245 -> 0.257. */
+#ifndef RAVAC__REGION_IMAGES
+#define RAVAC__REGION_IMAGES 1
+#endif
+
 static ravac_status ravac__dense_regions(ravac__dense *D, ravac__sample_set *ss,
                                          ravac__sample_set *ts, unsigned char *covered,
                                          double dense_radius_factor, double *radius,
@@ -5937,6 +5973,12 @@ static ravac_status ravac__dense_regions(ravac__dense *D, ravac__sample_set *ss,
     size_t t = 0;
     double radius_sum = 0.0;
     unsigned char give_way_s[RAVAC__MAX_MATCH], give_way_t[RAVAC__MAX_MATCH];
+    /* per side X (0: source, 1: target), see RAVAC__REGION_IMAGES: X's tips on a cut without
+       a counterpart, the field on the other side from the vertex their geodesics point at,
+       their mean disagreement there (X's units), and the radius of a triplet's cut there */
+    float *image_field[2][RAVAC__MAX_MATCH];
+    uint32_t image_tip[2][RAVAC__MAX_MATCH], image_count[2] = {0, 0};
+    double image_gap[2][RAVAC__MAX_MATCH], image_radius[2][RAVAC__MAX_MATCH];
     ravac__sampling_work ws, wt;
     ravac__disks disks[2];  /* a sample's cover is the same in every region it lies in */
     ravac_status status = ravac__sampling_work_init(&ws, ms->vertex_count, pool);
@@ -5962,6 +6004,32 @@ static ravac_status ravac__dense_regions(ravac__dense *D, ravac__sample_set *ss,
         give_way_s[a] = give_way_s[a] || !D->S->is_max[a] || !ravac__has_counterpart(D, 1, a);
     for (a = 0; a < D->T->n; ++a)
         give_way_t[a] = give_way_t[a] || !D->T->is_max[a] || !ravac__has_counterpart(D, 0, a);
+    if (RAVAC__REGION_IMAGES) {
+        unsigned char matched[2][RAVAC__MAX_MATCH];
+        memset(matched, 0, sizeof matched);
+        for (a = 0; a < D->pair_count; ++a) matched[0][D->pairs[a].source] = matched[1][D->pairs[a].target] = 1;
+        for (l = 0; l < 2; ++l) {
+            const ravac__side *X = l ? D->T : D->S, *Y = l ? D->S : D->T;
+            const unsigned char *gives_way = l ? give_way_t : give_way_s;
+            for (a = 0; a < X->n; ++a) {
+                double error, size;
+                uint32_t w;
+                float *f;
+                if (!X->is_max[a] || matched[l][a] || !gives_way[a] ||
+                    !X->shape->mesh.boundary[X->vertex[a]])
+                    continue;
+                w = ravac__agreeing_vertex(D->S, D->T, D->kappa, D->pairs, D->pair_count,
+                                           RAVAC_NO_MATCH, !l, a, &error, &size);
+                if (w == RAVAC_NO_MATCH) continue;
+                f = RAVAC__ALLOC(pool, float, Y->shape->mesh.vertex_count);
+                if (!f) return RAVAC_ERROR_OUT_OF_MEMORY;
+                ravac__geodesic_field(&Y->shape->mesh.graph, l ? &ws.dijkstra : &wt.dijkstra, f, &w, 1, 0);
+                image_field[l][image_count[l]] = f;
+                image_tip[l][image_count[l]] = a;
+                image_gap[l][image_count[l]++] = error * size;
+            }
+        }
+    }
     for (a = 0; a < n; ++a)
         for (b = a + 1; b < n; ++b)
             for (c = b + 1; c < n; ++c, ++t) {
@@ -5988,8 +6056,22 @@ static ravac_status ravac__dense_regions(ravac__dense *D, ravac__sample_set *ss,
                 R->target = RAVAC__ALLOC(pool, uint32_t, RAVAC__MAX_DENSE);
                 R->match = RAVAC__ALLOC(pool, uint32_t, RAVAC__MAX_DENSE);
                 if (!R->source || !R->target || !R->match) return RAVAC_ERROR_OUT_OF_MEMORY;
-                area_s = ravac__region(D->S, ms3, give_way_s, &ws, &g_s);
-                ravac__region(D->T, mt3, give_way_t, &wt, &g_t);
+                for (l = 0; l < 2; ++l) { /* the other side's cut around the image of X's tip */
+                    const ravac__side *X = l ? D->T : D->S;
+                    const uint32_t *m3 = l ? mt3 : ms3;
+                    double k = l ? 1.0 / D->kappa : D->kappa; /* X's units / k: the other's */
+                    for (v = 0; v < image_count[l]; ++v) {
+                        double near = INFINITY;
+                        uint32_t q;
+                        for (q = 0; q < 3; ++q)
+                            if (ravac__g(X, m3[q], image_tip[l][v]) < near) near = ravac__g(X, m3[q], image_tip[l][v]);
+                        image_radius[l][v] = near == INFINITY ? 0.0 : (0.5 * near - image_gap[l][v]) / k;
+                    }
+                }
+                area_s = ravac__region(D->S, ms3, give_way_s, (const float *const *)image_field[1],
+                                       image_radius[1], image_count[1], &ws, &g_s);
+                ravac__region(D->T, mt3, give_way_t, (const float *const *)image_field[0],
+                              image_radius[0], image_count[0], &wt, &g_t);
                 for (v = 0; v < ms->vertex_count; ++v) covered[v] |= ws.mask[v];
                 r = dense_radius_factor * sqrt(area_s / 3.14159265358979323846);
                 radius_sum += r;
@@ -6000,6 +6082,8 @@ static ravac_status ravac__dense_regions(ravac__dense *D, ravac__sample_set *ss,
                     return RAVAC_ERROR_CANCELLED;
             }
     *radius = t ? radius_sum / (double)t : 0.0;
+    for (l = 0; l < 2; ++l)
+        for (v = image_count[l]; v > 0; --v) ravac__free(pool, image_field[l][v - 1]);
     ravac__disks_free(&disks[1]);
     ravac__disks_free(&disks[0]);
     return RAVAC_OK;

@@ -915,6 +915,54 @@ TEST_CASE("cached covers give the dense samples that fresh covers give")
     ravac_shape_destroy(shape);
 }
 
+/* ravac__region with extra cuts (the dense stage's images of tips on a cut): a triplet of
+   three corners of a grid, and a field from a fourth point; the region loses exactly the
+   vertices within the radius on that field, and nothing for a radius of 0 or less. */
+TEST_CASE("a triplet's region also gives way within the radius of an extra field")
+{
+    ravac_allocator none;
+    std::memset(&none, 0, sizeof none);
+    ravac__pool pool;
+    ravac__pool_init(&pool, &none);
+    const int cells = 30, w = cells + 1;
+    ravac_shape *shape = wavy_grid(cells);
+    const uint32_t n = shape->mesh.vertex_count;
+    std::vector<uint32_t> tips = {0u, (uint32_t)cells, (uint32_t)(cells * w)};
+    std::vector<float> storage;
+    ravac__side side;
+    side_of(side, shape, tips, storage, &pool);
+    ravac__sampling_work work;
+    REQUIRE(ravac__sampling_work_init(&work, n, &pool) == RAVAC_OK);
+    const uint32_t m[3] = {0, 1, 2}, centre = (uint32_t)(15 * w + 15);
+    std::vector<float> field(n);
+    ravac__dijkstra d;
+    REQUIRE(ravac__dijkstra_init(&d, n, &pool) == RAVAC_OK);
+    ravac__geodesic_field(&shape->mesh.graph, &d, field.data(), &centre, 1, shape->edges_only);
+    const float *fields[1] = {field.data()};
+    double g_lmax = 0.0;
+    const double whole = ravac__region(&side, m, nullptr, nullptr, nullptr, 0, &work, &g_lmax);
+    const uint32_t all = work.region_count;
+    std::vector<unsigned char> before(work.mask, work.mask + n);
+    CHECK(all > n / 4);
+    for (double radius : {5.0, 0.0, -3.0}) {
+        CAPTURE(radius);
+        const double area = ravac__region(&side, m, nullptr, fields, &radius, 1, &work, &g_lmax);
+        uint32_t expect = 0;
+        bool same = true;
+        for (uint32_t v = 0; v < n; ++v) {
+            const bool in = before[v] && !(radius > 0.0 && field[v] <= radius);
+            expect += in;
+            same = same && (work.mask[v] != 0) == in;
+        }
+        CHECK(same);
+        CHECK(work.region_count == expect);
+        if (radius > 0.0) CHECK((expect < all - 40 && area < whole));
+        else CHECK((expect == all && area == whole));
+    }
+    ravac_shape_destroy(shape);
+    ravac__pool_release(&pool);
+}
+
 /* ravac__near_swaps: on a wavy grid matched onto itself (the identity is an exact isometry),
    two tips 3 apart (0.07 of the diameter) with crossed targets are uncrossed; two far corners
    crossed are not its business (the mirror-twin search decides those) and stay crossed. */
