@@ -1061,6 +1061,28 @@ TEST_CASE("the mirror-twin search exchanges two parts whole")
     for (uint32_t i = 0; i < 9; ++i) CHECK(f.source[i] == (i < 3 ? i : i < 6 ? i + 3 : i - 3));
 }
 
+/* Two sides of points (ps, pt: 3 coordinates each), geodesics their distances, on shapes
+   whose vertices are the points. */
+struct PointSides {
+    std::vector<float> fs, ft;
+    ravac_shape shape_s, shape_t;
+    ravac__side S, T;
+    PointSides(const std::vector<double> &ps, const std::vector<double> &pt)
+        : fs(ps.begin(), ps.end()), ft(pt.begin(), pt.end())
+    {
+        std::memset(&shape_s, 0, sizeof shape_s);
+        std::memset(&shape_t, 0, sizeof shape_t);
+        shape_s.mesh.positions = fs.data();
+        shape_t.mesh.positions = ft.data();
+        points_side(S, ps);
+        points_side(T, pt);
+        S.shape = &shape_s;
+        T.shape = &shape_t;
+        for (uint32_t i = 0; i < S.n; ++i) S.vertex[i] = i;
+        for (uint32_t i = 0; i < T.n; ++i) T.vertex[i] = i;
+    }
+};
+
 /* ravac__flip_source_parts: a body (head, feet, two hands of three fingertips, mirror images
    of each other) against a copy without its left hand. The source's left hand holds the
    target's right hand (a mirror image: no geodesic tells it), its own right hand, unmatched,
@@ -1074,20 +1096,10 @@ TEST_CASE("the mirror-twin search moves a hand to the unmatched twin whole")
                                     1, 0, 0,    1.05, 0.1, 0,   1.1, 0.05, 0.1};
     const std::vector<double> pt = {0, 1.6, 0,  -0.3, -1.5, 0,   0.3, -1.5, 0,
                                     1, 0, 0,    1.05, 0.1, 0,   1.1, 0.05, 0.1};
-    std::vector<float> fs(ps.begin(), ps.end()), ft(pt.begin(), pt.end());
-    ravac_shape shape_s, shape_t;
-    std::memset(&shape_s, 0, sizeof shape_s);
-    std::memset(&shape_t, 0, sizeof shape_t);
-    shape_s.mesh.positions = fs.data();
-    shape_t.mesh.positions = ft.data();
-    ravac__side S, T;
-    points_side(S, ps);
-    points_side(T, pt);
-    S.shape = &shape_s;
-    T.shape = &shape_t;
-    for (uint32_t i = 0; i < S.n; ++i) S.vertex[i] = i;
-    for (uint32_t i = 0; i < T.n; ++i) T.vertex[i] = i;
-    shape_s.diameter = shape_t.diameter = 3.2f;
+    PointSides sides(ps, pt);
+    ravac__side &S = sides.S, &T = sides.T;
+    const std::vector<float> &fs = sides.fs;
+    sides.shape_s.diameter = sides.shape_t.diameter = 3.2f;
     for (int variant = 0; variant < 2; ++variant) { /* 0: the move; 1: votes too low */
         std::vector<double> gamma(RAVAC__MAX_MATCH * RAVAC__MAX_MATCH, 0.0);
         ravac__flip_search f;
@@ -1160,19 +1172,9 @@ TEST_CASE("the mirror-twin search drops the match a twin leaves behind")
     /* left foot, right foot, head, right hand, right elbow */
     const std::vector<double> pt = {-0.4, -1.5, 0,   0.4, -1.5, 0,   0, 1.6, 0,
                                     1.0, 1.2, 0.2,   0.5, 1.0, 0};
-    std::vector<float> fs(ps.begin(), ps.end()), ft(pt.begin(), pt.end());
-    ravac_shape shape_s, shape_t;
-    std::memset(&shape_s, 0, sizeof shape_s);
-    std::memset(&shape_t, 0, sizeof shape_t);
-    shape_s.mesh.positions = fs.data();
-    shape_t.mesh.positions = ft.data();
-    ravac__side S, T;
-    points_side(S, ps);
-    points_side(T, pt);
-    S.shape = &shape_s;
-    T.shape = &shape_t;
-    for (uint32_t i = 0; i < S.n; ++i) S.vertex[i] = i;
-    for (uint32_t i = 0; i < T.n; ++i) T.vertex[i] = i;
+    PointSides sides(ps, pt);
+    ravac__side &S = sides.S, &T = sides.T;
+    const std::vector<float> &fs = sides.fs;
     for (int variant = 0; variant < 3; ++variant) { /* 0: the move; 1, 2: none */
         std::vector<double> gamma(RAVAC__MAX_MATCH * RAVAC__MAX_MATCH, 0.0);
         ravac__flip_search f;
