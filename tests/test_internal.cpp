@@ -1083,6 +1083,38 @@ struct PointSides {
     }
 };
 
+/* A search over matches i -> i (i < n) of S and T, each with vote 0.6 and no other option. */
+static void identity_search(ravac__flip_search &f, const ravac__side &S, const ravac__side &T,
+                            std::vector<double> &gamma, uint32_t n)
+{
+    std::memset(&f, 0, sizeof f);
+    f.S = &S;
+    f.T = &T;
+    f.gamma = gamma.data();
+    f.n = f.n0 = n;
+    for (uint32_t i = 0; i < n; ++i) {
+        f.source[i] = f.target[i] = i;
+        gamma[i * RAVAC__MAX_MATCH + i] = f.top[i] = 0.6;
+        ravac__extremity_position(&S, i, f.x + 3 * i);
+        f.options[i][0] = i;
+        f.option_count[i] = 1;
+    }
+}
+
+/* The central order's directions of points ps, pt, taken from (0, 0) in the x-y plane. */
+static void central_from_origin(ravac__flip_search &f, const std::vector<double> &ps,
+                                const std::vector<double> &pt)
+{
+    for (uint32_t i = 0; i < f.S->n; ++i) {
+        f.theta_s[i] = std::atan2(ps[3 * i + 1], ps[3 * i]);
+        f.theta_ok_s[i] = 1;
+    }
+    for (uint32_t i = 0; i < f.T->n; ++i) {
+        f.theta_t[i] = std::atan2(pt[3 * i + 1], pt[3 * i]);
+        f.theta_ok_t[i] = 1;
+    }
+}
+
 /* ravac__flip_source_parts: a body (head, feet, two hands of three fingertips, mirror images
    of each other) against a copy without its left hand. The source's left hand holds the
    target's right hand (a mirror image: no geodesic tells it), its own right hand, unmatched,
@@ -1103,29 +1135,11 @@ TEST_CASE("the mirror-twin search moves a hand to the unmatched twin whole")
     for (int variant = 0; variant < 2; ++variant) { /* 0: the move; 1: votes too low */
         std::vector<double> gamma(RAVAC__MAX_MATCH * RAVAC__MAX_MATCH, 0.0);
         ravac__flip_search f;
-        std::memset(&f, 0, sizeof f);
-        f.S = &S;
-        f.T = &T;
-        f.gamma = gamma.data();
-        f.n = f.n0 = 6;
-        for (uint32_t i = 0; i < 6; ++i) {
-            f.source[i] = f.target[i] = i;
-            gamma[i * RAVAC__MAX_MATCH + i] = f.top[i] = 0.6;
-            ravac__extremity_position(&S, i, f.x + 3 * i);
-            f.options[i][0] = i;
-            f.option_count[i] = 1;
-        }
+        identity_search(f, S, T, gamma, 6);
         for (uint32_t i = 6; i < 9; ++i) gamma[i * RAVAC__MAX_MATCH + i - 3] = variant ? 0.4 : 0.55;
         gamma[7 * RAVAC__MAX_MATCH + 3] = variant ? 0.4 : 0.5; /* a worse choice for one tip */
         f.central = 1.0;
-        for (uint32_t i = 0; i < S.n; ++i) {
-            f.theta_s[i] = std::atan2(ps[3 * i + 1], ps[3 * i]);
-            f.theta_ok_s[i] = 1;
-        }
-        for (uint32_t i = 0; i < T.n; ++i) {
-            f.theta_t[i] = std::atan2(pt[3 * i + 1], pt[3 * i]);
-            f.theta_ok_t[i] = 1;
-        }
+        central_from_origin(f, ps, pt);
         ravac__flip_part_init(&S, f.part_s);
         ravac__flip_part_init(&T, f.part);
         CHECK(f.part_s[5] == 3); /* one part per hand */
@@ -1178,27 +1192,9 @@ TEST_CASE("the mirror-twin search drops the match a twin leaves behind")
     for (int variant = 0; variant < 3; ++variant) { /* 0: the move; 1, 2: none */
         std::vector<double> gamma(RAVAC__MAX_MATCH * RAVAC__MAX_MATCH, 0.0);
         ravac__flip_search f;
-        std::memset(&f, 0, sizeof f);
-        f.S = &S;
-        f.T = &T;
-        f.gamma = gamma.data();
-        f.n = f.n0 = 5;
-        for (uint32_t i = 0; i < 5; ++i) {
-            f.source[i] = f.target[i] = i;
-            gamma[i * RAVAC__MAX_MATCH + i] = f.top[i] = 0.6;
-            ravac__extremity_position(&S, i, f.x + 3 * i);
-            f.options[i][0] = i;
-            f.option_count[i] = 1;
-        }
+        identity_search(f, S, T, gamma, 5);
         f.central = variant == 2 ? 0.0 : 1.0; /* the directions from (0, 0): central order */
-        for (uint32_t i = 0; i < S.n; ++i) {
-            f.theta_s[i] = std::atan2(ps[3 * i + 1], ps[3 * i]);
-            f.theta_ok_s[i] = 1;
-        }
-        for (uint32_t i = 0; i < T.n; ++i) {
-            f.theta_t[i] = std::atan2(pt[3 * i + 1], pt[3 * i]);
-            f.theta_ok_t[i] = 1;
-        }
+        central_from_origin(f, ps, pt);
         gamma[5 * RAVAC__MAX_MATCH + 3] = variant == 1 ? 0.4 : variant == 2 ? 0.46 : 0.55;
         const double distortion = ravac__flip_distortion(&f);
         CHECK(distortion > 0.0);
