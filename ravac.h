@@ -3375,15 +3375,13 @@ static ravac__reach *ravac__run_room(ravac__run_chunk **chunks, ravac__run_chunk
             *chunks = c;
             return RAVAC__CHUNK_ITEMS(c);
         }
-    {
-        if (capacity < count) capacity = count;
-        if (capacity > ((size_t)-1 - sizeof *c) / sizeof(ravac__reach)) return NULL;
-        c = (ravac__run_chunk *)ravac__alloc(pool, 1, sizeof *c + capacity * sizeof(ravac__reach));
-        if (!c) return NULL;
-        c->next = *chunks, c->used = 0, c->capacity = capacity;
-        *chunks = c;
-    }
-    return RAVAC__CHUNK_ITEMS(c) + c->used;
+    if (capacity < count) capacity = count;
+    if (capacity > ((size_t)-1 - sizeof *c) / sizeof(ravac__reach)) return NULL;
+    c = (ravac__run_chunk *)ravac__alloc(pool, 1, sizeof *c + capacity * sizeof(ravac__reach));
+    if (!c) return NULL;
+    c->next = *chunks, c->used = 0, c->capacity = capacity;
+    *chunks = c;
+    return RAVAC__CHUNK_ITEMS(c);
 }
 
 static void ravac__run_chunks_free(ravac__run_chunk **chunks, ravac__pool *pool)
@@ -4903,7 +4901,7 @@ static void ravac__flip_sources(ravac__flip_search *f, double tolerance, double 
     }
 }
 
-/* Source part exchanges: the moves of the sources for a whole part. A crop without its left
+/* Source part moves: the moves of the sources for a whole part. A crop without its left
    hand leaves the full shape's left fingertips matched to the crop's right ones (the twin
    wins the vote where its own counterpart is gone), and the full shape's right fingertips
    unmatched. One source at a time cannot move the hand: the four fingertips left behind hold
@@ -5927,19 +5925,6 @@ static int ravac__has_counterpart(const ravac__dense *D, int source_side, uint32
            error < RAVAC__EXTEND_TOLERANCE;
 }
 
-/* The triplets of the first min(pair_count, RAVAC__DENSE_PAIRS) pairs, their regions and
-   samples (sequential: each region starts from the samples of the earlier ones), and the
-   union of the source regions in covered. *radius gets the mean source sampling radius.
-   Unlike the voting's, these regions do not give way to an unmatched tip that has a
-   counterpart (ravac__has_counterpart): a common part the combining dropped (a horse's
-   tail) still needs samples, while a part with no counterpart stays out. Measured against
-   giving way to every tip (ravac-bench --limit 8, full map D_grd and coverage):
-   tosca-hires-horse 0.0109 -> 0.0074 and 0.983 -> 0.998; scape 0.0922 -> 0.0892 and
-   0.967 -> 0.986; tosca-hires-part 0.0381 -> 0.0380, 0.874 -> 0.888, false matches
-   0.232 -> 0.179; scape-part 0.0922 -> 0.0943, 0.908 -> 0.927; 8 full -> crop pairs
-   0.0625 -> 0.0613, false matches 0.502 -> 0.501; the four functional-maps pairs 0.0241 ->
-   0.0229, 0.919 -> 0.985. Without the counterpart test (no unmatched tip given way to) a
-   removed limb is mapped onto a closed target (tests/test_match.cpp: false matches 0.94). */
 /* Beyond the paper: a tip on a cut without a counterpart (a crop's stump: the other shape
    goes on beyond it) gives way on its own shape, but the other shape's region went on past
    the place where it points. The two regions then differ by the part beyond the cut, and
@@ -5962,6 +5947,19 @@ static int ravac__has_counterpart(const ravac__dense *D, int source_side, uint32
 #define RAVAC__REGION_IMAGES 1
 #endif
 
+/* The triplets of the first min(pair_count, RAVAC__DENSE_PAIRS) pairs, their regions and
+   samples (sequential: each region starts from the samples of the earlier ones), and the
+   union of the source regions in covered. *radius gets the mean source sampling radius.
+   Unlike the voting's, these regions do not give way to an unmatched tip that has a
+   counterpart (ravac__has_counterpart): a common part the combining dropped (a horse's
+   tail) still needs samples, while a part with no counterpart stays out. Measured against
+   giving way to every tip (ravac-bench --limit 8, full map D_grd and coverage):
+   tosca-hires-horse 0.0109 -> 0.0074 and 0.983 -> 0.998; scape 0.0922 -> 0.0892 and
+   0.967 -> 0.986; tosca-hires-part 0.0381 -> 0.0380, 0.874 -> 0.888, false matches
+   0.232 -> 0.179; scape-part 0.0922 -> 0.0943, 0.908 -> 0.927; 8 full -> crop pairs
+   0.0625 -> 0.0613, false matches 0.502 -> 0.501; the four functional-maps pairs 0.0241 ->
+   0.0229, 0.919 -> 0.985. Without the counterpart test (no unmatched tip given way to) a
+   removed limb is mapped onto a closed target (tests/test_match.cpp: false matches 0.94). */
 static ravac_status ravac__dense_regions(ravac__dense *D, ravac__sample_set *ss,
                                          ravac__sample_set *ts, unsigned char *covered,
                                          double dense_radius_factor, double *radius,
@@ -6023,7 +6021,8 @@ static ravac_status ravac__dense_regions(ravac__dense *D, ravac__sample_set *ss,
                 if (w == RAVAC_NO_MATCH) continue;
                 f = RAVAC__ALLOC(pool, float, Y->shape->mesh.vertex_count);
                 if (!f) return RAVAC_ERROR_OUT_OF_MEMORY;
-                ravac__geodesic_field(&Y->shape->mesh.graph, l ? &ws.dijkstra : &wt.dijkstra, f, &w, 1, 0);
+                ravac__geodesic_field(&Y->shape->mesh.graph, l ? &ws.dijkstra : &wt.dijkstra, f, &w, 1,
+                                      Y->shape->edges_only);
                 image_field[l][image_count[l]] = f;
                 image_tip[l][image_count[l]] = a;
                 image_gap[l][image_count[l]++] = error * size;
