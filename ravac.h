@@ -82,7 +82,9 @@
        other matches in place (SCAPE mesh010 -> a renumbered mesh012: an elbow and both
        hands), and with a match dropped, when the twin it replaced came with a match of its
        own part (a full body's left hand and elbow had won a crop's right ones: false matches
-       0.998 -> 0.167 on that pair, RAVAC__FLIP_DROP).
+       0.998 -> 0.167 on that pair, RAVAC__FLIP_DROP); a whole part's matches may move to
+       an unmatched twin part (a removed hand's fingertips holding the other hand,
+       RAVAC__FLIP_SOURCE_PARTS).
        Between near-isometric shapes the objective also counts an intrinsic orientation
        test, which poses cannot fool: on which side of the geodesic path between two
        matched extremities a third one lies (the surface's handedness at the path's
@@ -3384,6 +3386,17 @@ static ravac__reach *ravac__run_room(ravac__run_chunk **chunks, ravac__run_chunk
     return RAVAC__CHUNK_ITEMS(c);
 }
 
+/* The run of the Dijkstra workspace d (its touched vertices, at their distances in dist)
+   into r. */
+static void ravac__copy_run(ravac__reach *r, const ravac__dijkstra *d, const float *dist)
+{
+    uint32_t i;
+    for (i = 0; i < d->touched_count; ++i) {
+        r[i].vertex = d->touched[i];
+        r[i].dist = dist[d->touched[i]];
+    }
+}
+
 static void ravac__run_chunks_free(ravac__run_chunk **chunks, ravac__pool *pool)
 {
     while (*chunks) {
@@ -3545,10 +3558,7 @@ static void ravac__cover(const ravac_shape *shape, ravac__sampling_work *w, uint
             k->at[v] = r;
             k->length[v] = d->touched_count;
             k->radius[v] = reach;
-            for (i = 0; i < d->touched_count; ++i) {
-                r[i].vertex = d->touched[i];
-                r[i].dist = k->dist[d->touched[i]];
-            }
+            ravac__copy_run(r, d, k->dist);
             k->chunks->used += d->touched_count;
             k->count += d->touched_count;
         } else { /* out of memory: the plain run below (the caller reports it) */
@@ -4901,78 +4911,6 @@ static void ravac__flip_sources(ravac__flip_search *f, double tolerance, double 
     }
 }
 
-/* Source part moves: the moves of the sources for a whole part. A crop without its left
-   hand leaves the full shape's left fingertips matched to the crop's right ones (the twin
-   wins the vote where its own counterpart is gone), and the full shape's right fingertips
-   unmatched. One source at a time cannot move the hand: the four fingertips left behind hold
-   it. So the sources are grouped into parts as the targets are (ravac__flip_part_init), and
-   a move takes the matches of one source part to another part none of whose extremities is
-   matched: every match whose source lies in the first takes a free source of the other,
-   each within the vote tolerance of ravac__flip_sources, the best votes first. The best such
-   move is made when it lowers the objective; again while one does. Returns 1 when one was
-   made. (Exchanges of two matched parts too, as ravac__flip_parts makes on the targets: the
-   objective then flipped the hands of tosca-lowres gorilla1 -> gorilla5, extremity D_grd
-   0.013 -> 0.038, objective 0.84 -> 0.55.) */
-#ifndef RAVAC__FLIP_SOURCE_PARTS
-#define RAVAC__FLIP_SOURCE_PARTS 1
-#endif
-static int ravac__flip_source_parts(ravac__flip_search *f, double tolerance, double *fit)
-{
-    uint32_t keep[RAVAC__MAX_MATCH], best_source[RAVAC__MAX_MATCH];
-    uint32_t i, k, s, P, Q, ns = f->S->n;
-    double best = *fit - 1e-9, x;
-    int found = 0;
-    memcpy(keep, f->source, f->n * sizeof *keep);
-    for (P = 0; P < ns; ++P)
-        for (Q = P + 1; Q < ns; ++Q) {
-            unsigned char used[RAVAC__MAX_MATCH], moving[RAVAC__MAX_MATCH];
-            uint32_t count = 0, in_p = 0, ok = 1;
-            if (f->part_s[P] != P || f->part_s[Q] != Q) continue;
-            memset(used, 0, sizeof used);
-            for (i = 0; i < f->n; ++i) {
-                uint32_t p = f->part_s[keep[i]];
-                moving[i] = p == P || p == Q;
-                count += moving[i];
-                in_p += p == P;
-                if (!moving[i]) used[keep[i]] = 1;
-            }
-            if (count < 2) continue; /* one match: a move of ravac__flip_sources */
-            if (in_p != 0 && in_p != count) continue; /* both matched: see above */
-            for (k = 0; k < count && ok; ++k) { /* the best vote of all, each round */
-                double g = -1.0;
-                uint32_t bi = RAVAC_NO_MATCH, bs = RAVAC_NO_MATCH;
-                for (i = 0; i < f->n; ++i) {
-                    uint32_t other;
-                    if (moving[i] != 1) continue;
-                    other = f->part_s[keep[i]] == P ? Q : P;
-                    for (s = 0; s < ns; ++s) {
-                        double v = f->gamma[(size_t)s * RAVAC__MAX_MATCH + f->target[i]];
-                        if (f->part_s[s] == other && !used[s] && v > g &&
-                            f->S->is_max[s] == f->S->is_max[keep[i]] && v >= f->top[i] * (1.0 - tolerance))
-                            g = v, bi = i, bs = s;
-                    }
-                }
-                if (bi == RAVAC_NO_MATCH) ok = 0; /* the other part has too few sources */
-                else {
-                    ravac__flip_set_source(f, bi, bs);
-                    used[bs] = 1;
-                    moving[bi] = 2;
-                }
-            }
-            if (ok && (x = ravac__flip_fit(f, best)) < best) {
-                best = x;
-                found = 1;
-                memcpy(best_source, f->source, f->n * sizeof *best_source);
-            }
-            for (i = 0; i < f->n; ++i) ravac__flip_set_source(f, i, keep[i]);
-        }
-    if (found) {
-        for (i = 0; i < f->n; ++i) ravac__flip_set_source(f, i, best_source[i]);
-        *fit = best;
-    }
-    return found;
-}
-
 /* Part swaps: a mirror twin can be a whole part, a hand of five fingertips swapped for the
    other hand while the feet and the head are right. Single moves, swaps and double swaps
    reach the other hand only through worse choices, and there are too many choices for the
@@ -5065,6 +5003,78 @@ static int ravac__flip_parts(ravac__flip_search *f, double *fit)
         }
     if (found) {
         memcpy(f->target, best_target, f->n * sizeof *best_target);
+        *fit = best;
+    }
+    return found;
+}
+
+/* Source part moves: the moves of the sources for a whole part. A crop without its left
+   hand leaves the full shape's left fingertips matched to the crop's right ones (the twin
+   wins the vote where its own counterpart is gone), and the full shape's right fingertips
+   unmatched. One source at a time cannot move the hand: the four fingertips left behind hold
+   it. So the sources are grouped into parts as the targets are (ravac__flip_part_init), and
+   a move takes the matches of one source part to another part none of whose extremities is
+   matched: every match whose source lies in the first takes a free source of the other,
+   each within the vote tolerance of ravac__flip_sources, the best votes first. The best such
+   move is made when it lowers the objective; again while one does. Returns 1 when one was
+   made. (Exchanges of two matched parts too, as ravac__flip_parts makes on the targets: the
+   objective then flipped the hands of tosca-lowres gorilla1 -> gorilla5, extremity D_grd
+   0.013 -> 0.038, objective 0.84 -> 0.55.) */
+#ifndef RAVAC__FLIP_SOURCE_PARTS
+#define RAVAC__FLIP_SOURCE_PARTS 1
+#endif
+static int ravac__flip_source_parts(ravac__flip_search *f, double tolerance, double *fit)
+{
+    uint32_t keep[RAVAC__MAX_MATCH], best_source[RAVAC__MAX_MATCH];
+    uint32_t i, k, s, P, Q, ns = f->S->n;
+    double best = *fit - 1e-9, x;
+    int found = 0;
+    memcpy(keep, f->source, f->n * sizeof *keep);
+    for (P = 0; P < ns; ++P)
+        for (Q = P + 1; Q < ns; ++Q) {
+            unsigned char used[RAVAC__MAX_MATCH], moving[RAVAC__MAX_MATCH];
+            uint32_t count = 0, in_p = 0, ok = 1;
+            if (f->part_s[P] != P || f->part_s[Q] != Q) continue;
+            memset(used, 0, sizeof used);
+            for (i = 0; i < f->n; ++i) {
+                uint32_t p = f->part_s[keep[i]];
+                moving[i] = p == P || p == Q;
+                count += moving[i];
+                in_p += p == P;
+                if (!moving[i]) used[keep[i]] = 1;
+            }
+            if (count < 2) continue; /* one match: a move of ravac__flip_sources */
+            if (in_p != 0 && in_p != count) continue; /* both matched: see above */
+            for (k = 0; k < count && ok; ++k) { /* the best vote of all, each round */
+                double g = -1.0;
+                uint32_t bi = RAVAC_NO_MATCH, bs = RAVAC_NO_MATCH;
+                for (i = 0; i < f->n; ++i) {
+                    uint32_t other;
+                    if (moving[i] != 1) continue;
+                    other = f->part_s[keep[i]] == P ? Q : P;
+                    for (s = 0; s < ns; ++s) {
+                        double v = f->gamma[(size_t)s * RAVAC__MAX_MATCH + f->target[i]];
+                        if (f->part_s[s] == other && !used[s] && v > g &&
+                            f->S->is_max[s] == f->S->is_max[keep[i]] && v >= f->top[i] * (1.0 - tolerance))
+                            g = v, bi = i, bs = s;
+                    }
+                }
+                if (bi == RAVAC_NO_MATCH) ok = 0; /* the other part has too few sources */
+                else {
+                    ravac__flip_set_source(f, bi, bs);
+                    used[bs] = 1;
+                    moving[bi] = 2;
+                }
+            }
+            if (ok && (x = ravac__flip_fit(f, best)) < best) {
+                best = x;
+                found = 1;
+                memcpy(best_source, f->source, f->n * sizeof *best_source);
+            }
+            for (i = 0; i < f->n; ++i) ravac__flip_set_source(f, i, keep[i]);
+        }
+    if (found) {
+        for (i = 0; i < f->n; ++i) ravac__flip_set_source(f, i, best_source[i]);
         *fit = best;
     }
     return found;
@@ -5415,9 +5425,9 @@ static ravac_status ravac__flip_sides_on(ravac__flip_search *f, float **normal_s
    (ravac__flip_targets). Between near-isometric shapes the search runs again with the
    sides term, weighted by the distortion of the first search's choice
    (RAVAC__FLIP_SIDES_WEIGHT), from that choice and from the combining choice; the better
-   end is kept. Then the sources move (ravac__flip_sources), then sources and targets
-   together (ravac__flip_joint), then a source moves and a match is dropped (ravac__flip_drop:
-   *count can fall); when the sides term's gate opens only then, the targets are searched
+   end is kept. Then the sources move (ravac__flip_sources, and whole source parts:
+   ravac__flip_source_parts), then sources and targets together (ravac__flip_joint), then a
+   source moves and a match is dropped (ravac__flip_drop: *count can fall); when the sides term's gate opens only then, the targets are searched
    once more with it (RAVAC__FLIP_LATE_SIDES). The central-order term is on from the
    start when enough of both shapes' extremities are matched (RAVAC__FLIP_CENTRAL_SHARE). Its
    outward normals are *normal_s and *normal_t, computed here when still NULL and left there.
@@ -5530,7 +5540,6 @@ static ravac_status ravac__combine(const double *gamma, uint32_t ns, uint32_t nt
     *out_count = n;
     return RAVAC_OK;
 }
-
 
 #ifndef RAVAC__EXTEND_TOLERANCE
 #define RAVAC__EXTEND_TOLERANCE 0.08 /* relative geodesic disagreement of a counterpart */
@@ -5916,13 +5925,16 @@ static void ravac__dense_match_task(size_t task, void *context)
 
 /* Does extremity e of side A have a counterpart on side B: some vertex w of B whose
    geodesics to the matched pairs agree with e's (ravac__agreeing_vertex), mean
-   |g_A(e, a) - k g_B(w, b)| below RAVAC__EXTEND_TOLERANCE times mean g_A(e, a)? */
-static int ravac__has_counterpart(const ravac__dense *D, int source_side, uint32_t e)
+   |g_A(e, a) - k g_B(w, b)| below RAVAC__EXTEND_TOLERANCE times mean g_A(e, a)? *w gets the
+   vertex that agrees best (RAVAC_NO_MATCH: none), *gap that mean (in A's units). */
+static int ravac__has_counterpart(const ravac__dense *D, int source_side, uint32_t e,
+                                  uint32_t *w, double *gap)
 {
-    double error, size;
-    return ravac__agreeing_vertex(D->S, D->T, D->kappa, D->pairs, D->pair_count, RAVAC_NO_MATCH,
-                                  source_side, e, &error, &size) != RAVAC_NO_MATCH &&
-           error < RAVAC__EXTEND_TOLERANCE;
+    double error = INFINITY, size = 0.0;
+    *w = ravac__agreeing_vertex(D->S, D->T, D->kappa, D->pairs, D->pair_count, RAVAC_NO_MATCH,
+                                source_side, e, &error, &size);
+    *gap = error * size;
+    return *w != RAVAC_NO_MATCH && error < RAVAC__EXTEND_TOLERANCE;
 }
 
 /* Beyond the paper: a tip on a cut without a counterpart (a crop's stump: the other shape
@@ -5971,9 +5983,12 @@ static ravac_status ravac__dense_regions(ravac__dense *D, ravac__sample_set *ss,
     size_t t = 0;
     double radius_sum = 0.0;
     unsigned char give_way_s[RAVAC__MAX_MATCH], give_way_t[RAVAC__MAX_MATCH];
-    /* per side X (0: source, 1: target), see RAVAC__REGION_IMAGES: X's tips on a cut without
-       a counterpart, the field on the other side from the vertex their geodesics point at,
-       their mean disagreement there (X's units), and the radius of a triplet's cut there */
+    /* per side X (0: source, 1: target): for each unmatched maximum of X, the vertex of the
+       other side its geodesics point at (ravac__has_counterpart) and their mean disagreement
+       there; then, see RAVAC__REGION_IMAGES, X's tips on a cut without a counterpart, the
+       field from that vertex, the disagreement (X's units) and the radius of a triplet's cut */
+    uint32_t pointed[2][RAVAC__MAX_MATCH];
+    double disagreement[2][RAVAC__MAX_MATCH];
     float *image_field[2][RAVAC__MAX_MATCH];
     uint32_t image_tip[2][RAVAC__MAX_MATCH], image_count[2] = {0, 0};
     double image_gap[2][RAVAC__MAX_MATCH], image_radius[2][RAVAC__MAX_MATCH];
@@ -5998,35 +6013,30 @@ static ravac_status ravac__dense_regions(ravac__dense *D, ravac__sample_set *ss,
         give_way_s[D->pairs[a].source] = 1;
         give_way_t[D->pairs[a].target] = 1;
     }
-    for (a = 0; a < D->S->n; ++a) /* and so is an unmatched one without a counterpart */
-        give_way_s[a] = give_way_s[a] || !D->S->is_max[a] || !ravac__has_counterpart(D, 1, a);
-    for (a = 0; a < D->T->n; ++a)
-        give_way_t[a] = give_way_t[a] || !D->T->is_max[a] || !ravac__has_counterpart(D, 0, a);
-    if (RAVAC__REGION_IMAGES) {
-        unsigned char matched[2][RAVAC__MAX_MATCH];
-        memset(matched, 0, sizeof matched);
-        for (a = 0; a < D->pair_count; ++a) matched[0][D->pairs[a].source] = matched[1][D->pairs[a].target] = 1;
-        for (l = 0; l < 2; ++l) {
-            const ravac__side *X = l ? D->T : D->S, *Y = l ? D->S : D->T;
-            const unsigned char *gives_way = l ? give_way_t : give_way_s;
-            for (a = 0; a < X->n; ++a) {
-                double error, size;
-                uint32_t w;
-                float *f;
-                if (!X->is_max[a] || matched[l][a] || !gives_way[a] ||
-                    !X->shape->mesh.boundary[X->vertex[a]])
-                    continue;
-                w = ravac__agreeing_vertex(D->S, D->T, D->kappa, D->pairs, D->pair_count,
-                                           RAVAC_NO_MATCH, !l, a, &error, &size);
-                if (w == RAVAC_NO_MATCH) continue;
-                f = RAVAC__ALLOC(pool, float, Y->shape->mesh.vertex_count);
-                if (!f) return RAVAC_ERROR_OUT_OF_MEMORY;
-                ravac__geodesic_field(&Y->shape->mesh.graph, l ? &ws.dijkstra : &wt.dijkstra, f, &w, 1,
-                                      Y->shape->edges_only);
-                image_field[l][image_count[l]] = f;
-                image_tip[l][image_count[l]] = a;
-                image_gap[l][image_count[l]++] = error * size;
-            }
+    for (l = 0; l < 2; ++l) { /* and so is an unmatched one without a counterpart */
+        const ravac__side *X = l ? D->T : D->S;
+        unsigned char *gives_way = l ? give_way_t : give_way_s;
+        for (a = 0; a < X->n; ++a) {
+            pointed[l][a] = RAVAC_NO_MATCH;
+            gives_way[a] = gives_way[a] || !X->is_max[a] ||
+                           !ravac__has_counterpart(D, !l, a, &pointed[l][a], &disagreement[l][a]);
+        }
+    }
+    for (l = 0; RAVAC__REGION_IMAGES && l < 2; ++l) {
+        const ravac__side *X = l ? D->T : D->S, *Y = l ? D->S : D->T;
+        const unsigned char *gives_way = l ? give_way_t : give_way_s;
+        for (a = 0; a < X->n; ++a) { /* pointed: an unmatched maximum's */
+            float *f;
+            if (!gives_way[a] || pointed[l][a] == RAVAC_NO_MATCH ||
+                !X->shape->mesh.boundary[X->vertex[a]])
+                continue;
+            f = RAVAC__ALLOC(pool, float, Y->shape->mesh.vertex_count);
+            if (!f) return RAVAC_ERROR_OUT_OF_MEMORY;
+            ravac__geodesic_field(&Y->shape->mesh.graph, l ? &ws.dijkstra : &wt.dijkstra, f,
+                                  &pointed[l][a], 1, Y->shape->edges_only);
+            image_field[l][image_count[l]] = f;
+            image_tip[l][image_count[l]] = a;
+            image_gap[l][image_count[l]++] = disagreement[l][a];
         }
     }
     for (a = 0; a < n; ++a)
@@ -6269,10 +6279,7 @@ static ravac_status ravac__local_fields_build(const ravac_shape *shape, const ui
             out->run[k] = r, out->place[k] = need;
             fresh += need, ++ran;
         }
-        for (i = 0; i < w.touched_count; ++i) {
-            r[i].vertex = w.touched[i];
-            r[i].dist = dist[w.touched[i]];
-        }
+        ravac__copy_run(r, &w, dist);
         out->length[k] = w.touched_count;
         out->live += w.touched_count;
         ravac__dijkstra_clear(&w, dist);
