@@ -2023,6 +2023,19 @@ static ravac_status ravac__sap_init(ravac__sap *s, size_t small, size_t large, r
     return RAVAC_OK;
 }
 
+static void ravac__sap_free(ravac__sap *s, ravac__pool *pool)
+{
+    void *arrays[16];
+    size_t i;
+    arrays[0] = s->c, arrays[1] = s->u, arrays[2] = s->v, arrays[3] = s->shortest;
+    arrays[4] = s->path, arrays[5] = s->row4col, arrays[6] = s->remaining;
+    arrays[7] = s->dummy_remaining, arrays[8] = s->rem_v, arrays[9] = s->rem_shortest;
+    arrays[10] = s->rem_path, arrays[11] = s->col4row, arrays[12] = s->row_seen;
+    arrays[13] = s->col_done, arrays[14] = s->row_free, arrays[15] = s->col_free;
+    for (i = 0; i < 16; ++i) ravac__free(pool, arrays[i]);
+    memset(s, 0, sizeof *s);
+}
+
 /* Marks the rows and columns of the forced pairs (oriented); 0 for a bad list. */
 static int ravac__sap_force(ravac__sap *s, const ravac__matrix *cost, int transposed,
                             const ravac__assign_pair *forced, size_t forced_count)
@@ -3346,37 +3359,42 @@ static void ravac__qualify(const ravac__side *S, const ravac__side *T, ravac__ra
 
 #define RAVAC__MAX_DENSE 384u  /* dense samples per region at most */
 
-/* One reached vertex of a run from a source (a landmark's field, a sample's disk). */
+/* One entry of a run from a source (a landmark's field, a sample's disk): the vertex
+   reached, at dist. In the lists of landmark fields (ravac__local_fields), a landmark that
+   reaches the list's vertex. */
 typedef struct ravac__reach {
-    uint32_t vertex;
+    uint32_t id;
     float dist;
 } ravac__reach;
 
 /* Runs are stored in chunks, a list of them (the newest first), that are never moved or
    copied: a grown array copies what it holds and takes fresh memory for all of it, whose
-   page faults cost more than the copy. */
+   page faults cost more than the copy. A stage that is done with its chunks can leave them,
+   emptied, in a spare list for a later one (ravac__run_chunks_give): memory already written,
+   without page faults. */
 typedef struct ravac__run_chunk {
     struct ravac__run_chunk *next;
     size_t used, capacity;   /* ravac__reach entries, stored after the header */
 } ravac__run_chunk;
 #define RAVAC__CHUNK_ITEMS(c) ((ravac__reach *)((c) + 1))
 
-/* Room for count more entries in the list *chunks: the newest chunk, else the first chunk
-   of the list *spare (may be NULL: none) that holds count, else a new one of capacity
+/* Room for count more entries in the list *chunks: the newest chunk, else the smallest
+   chunk of the list *spare (may be NULL: none) that holds count, else a new one of capacity
    entries (at least count). NULL when out of memory. */
 static ravac__reach *ravac__run_room(ravac__run_chunk **chunks, ravac__run_chunk **spare,
                                      size_t count, size_t capacity, ravac__pool *pool)
 {
-    ravac__run_chunk *c = *chunks, **at;
+    ravac__run_chunk *c = *chunks, **at, **fit = NULL;
     if (c && c->capacity - c->used >= count) return RAVAC__CHUNK_ITEMS(c) + c->used;
-    for (at = spare; at && *at; at = &(*at)->next)
-        if ((*at)->capacity >= count) { /* memory written before: no page faults */
-            c = *at;
-            *at = c->next;
-            c->next = *chunks, c->used = 0;
-            *chunks = c;
-            return RAVAC__CHUNK_ITEMS(c);
-        }
+    for (at = spare; at && *at; at = &(*at)->next) /* memory written before: no page faults */
+        if ((*at)->capacity >= count && (!fit || (*at)->capacity < (*fit)->capacity)) fit = at;
+    if (fit) { /* the smallest that holds count: the large stay for large requests */
+        c = *fit;
+        *fit = c->next;
+        c->next = *chunks, c->used = 0;
+        *chunks = c;
+        return RAVAC__CHUNK_ITEMS(c);
+    }
     if (capacity < count) capacity = count;
     if (capacity > ((size_t)-1 - sizeof *c) / sizeof(ravac__reach)) return NULL;
     c = (ravac__run_chunk *)ravac__alloc(pool, 1, sizeof *c + capacity * sizeof(ravac__reach));
@@ -3392,7 +3410,7 @@ static void ravac__copy_run(ravac__reach *r, const ravac__dijkstra *d, const flo
 {
     uint32_t i;
     for (i = 0; i < d->touched_count; ++i) {
-        r[i].vertex = d->touched[i];
+        r[i].id = d->touched[i];
         r[i].dist = dist[d->touched[i]];
     }
 }
@@ -3403,6 +3421,23 @@ static void ravac__run_chunks_free(ravac__run_chunk **chunks, ravac__pool *pool)
         ravac__run_chunk *next = (*chunks)->next;
         ravac__free(pool, *chunks);
         *chunks = next;
+    }
+}
+
+/* The chunks *chunks, emptied, into the list *spare for a later stage; freed when spare is
+   NULL. *chunks is left empty. */
+static void ravac__run_chunks_give(ravac__run_chunk **chunks, ravac__run_chunk **spare,
+                                   ravac__pool *pool)
+{
+    if (!spare) {
+        ravac__run_chunks_free(chunks, pool);
+        return;
+    }
+    while (*chunks) {
+        ravac__run_chunk *c = *chunks;
+        *chunks = c->next;
+        c->used = 0;
+        c->next = *spare, *spare = c;
     }
 }
 
@@ -3447,6 +3482,17 @@ static ravac_status ravac__sampling_work_init(ravac__sampling_work *w, uint32_t 
     return RAVAC_OK;
 }
 
+static void ravac__sampling_work_free(ravac__sampling_work *w, ravac__pool *pool)
+{
+    ravac__free(pool, w->region);
+    ravac__free(pool, w->mask);
+    ravac__free(pool, w->dirty);
+    ravac__free(pool, w->nearest);
+    ravac__free(pool, w->dijkstra.touched);
+    ravac__free(pool, w->dijkstra.slot);
+    ravac__free(pool, w->dijkstra.heap);
+}
+
 static ravac_status ravac__disks_init(ravac__disks *k, uint32_t n, ravac__pool *pool)
 {
     uint32_t v;
@@ -3464,9 +3510,10 @@ static ravac_status ravac__disks_init(ravac__disks *k, uint32_t n, ravac__pool *
     return RAVAC_OK;
 }
 
-static void ravac__disks_free(ravac__disks *k)
+/* Frees k; its chunks go to spare (see ravac__run_chunks_give). */
+static void ravac__disks_free(ravac__disks *k, ravac__run_chunk **spare)
 {
-    ravac__run_chunks_free(&k->chunks, k->pool);
+    ravac__run_chunks_give(&k->chunks, spare, k->pool);
     ravac__free(k->pool, k->dist);
     ravac__free(k->pool, k->radius);
     ravac__free(k->pool, k->length);
@@ -3570,9 +3617,9 @@ static void ravac__cover(const ravac_shape *shape, ravac__sampling_work *w, uint
     if (k && k->at[v] && k->radius[v] >= radius) {
         const ravac__reach *r = k->at[v];
         for (i = 0; i < k->length[v]; ++i)
-            if (r[i].dist <= radius && r[i].dist < w->nearest[r[i].vertex]) {
-                w->nearest[r[i].vertex] = r[i].dist;
-                w->dirty[w->dirty_count++] = r[i].vertex;
+            if (r[i].dist <= radius && r[i].dist < w->nearest[r[i].id]) {
+                w->nearest[r[i].id] = r[i].dist;
+                w->dirty[w->dirty_count++] = r[i].id;
             }
     } else {
         ravac__dijkstra_run(&shape->mesh.graph, d, w->nearest, &v, 1, radius, 1,
@@ -5962,6 +6009,7 @@ static int ravac__has_counterpart(const ravac__dense *D, int source_side, uint32
 /* The triplets of the first min(pair_count, RAVAC__DENSE_PAIRS) pairs, their regions and
    samples (sequential: each region starts from the samples of the earlier ones), and the
    union of the source regions in covered. *radius gets the mean source sampling radius.
+   The cover disks' chunks end in *spare (spare NULL: freed).
    Unlike the voting's, these regions do not give way to an unmatched tip that has a
    counterpart (ravac__has_counterpart): a common part the combining dropped (a horse's
    tail) still needs samples, while a part with no counterpart stays out. Measured against
@@ -5975,7 +6023,8 @@ static int ravac__has_counterpart(const ravac__dense *D, int source_side, uint32
 static ravac_status ravac__dense_regions(ravac__dense *D, ravac__sample_set *ss,
                                          ravac__sample_set *ts, unsigned char *covered,
                                          double dense_radius_factor, double *radius,
-                                         const ravac_hooks *hooks, ravac__pool *pool)
+                                         ravac__run_chunk **spare, const ravac_hooks *hooks,
+                                         ravac__pool *pool)
 {
     const ravac__mesh *ms = &D->S->shape->mesh, *mt = &D->T->shape->mesh;
     uint32_t n = D->pair_count < RAVAC__DENSE_PAIRS ? D->pair_count : RAVAC__DENSE_PAIRS;
@@ -6093,8 +6142,10 @@ static ravac_status ravac__dense_regions(ravac__dense *D, ravac__sample_set *ss,
     *radius = t ? radius_sum / (double)t : 0.0;
     for (l = 0; l < 2; ++l)
         for (v = image_count[l]; v > 0; --v) ravac__free(pool, image_field[l][v - 1]);
-    ravac__disks_free(&disks[1]);
-    ravac__disks_free(&disks[0]);
+    ravac__disks_free(&disks[1], spare);
+    ravac__disks_free(&disks[0], spare);
+    ravac__sampling_work_free(&wt, pool);
+    ravac__sampling_work_free(&ws, pool);
     return RAVAC_OK;
 }
 
@@ -6167,22 +6218,24 @@ static ravac_status ravac__dense_blend(const ravac__dense *D, const ravac__sampl
 }
 
 /* Bounded fields from landmarks, stored by vertex: the landmarks within radius of vertex
-   v are id[offsets[v] .. offsets[v + 1]) (ascending), at distances dist[...]. The runs
+   v are entry[offsets[v] .. offsets[v + 1]) (id ascending, at dist). The runs
    themselves can be kept too (landmark k reached run[k][0 .. length[k])), so that a rebuild
    for moved landmarks reruns only the landmarks that moved. The runs live in chunks, which a
    rebuild takes over. A kept run has a place of an eighth more entries than it needs, and a
    moved landmark's new run is written over its old one when it fits (nearly always: a
-   landmark moves by a vertex or two), so a run is not copied, and the lists' arrays are
-   reused while they have room. (Runs grown in one array were copied at every growth, and a
+   landmark moves by a vertex or two), so a run is not copied, and the lists' chunk is
+   reused while it has room (a first build keeping its runs leaves room for its unmatched
+   landmarks at the mean run length: a later pass matches most of them). (Runs grown in one array were copied at every growth, and a
    rebuild copied every run it kept: memcpy and the page faults of the new arrays took 5.5% of
    tosca-hires horse0 -> horse5; new places for every moved run, and the copy that gathered
    them when the dead places outgrew the live runs, took 7 ms of 76 in the vertex map of SCAPE
    mesh000 -> mesh001.) */
 
 typedef struct ravac__local_fields {
-    uint32_t *offsets, *id;
-    float *dist;
-    size_t room;               /* the entries id and dist have room for */
+    uint32_t *offsets;
+    ravac__reach *entry;       /* the lists: a landmark (id) and its distance */
+    ravac__run_chunk *lists;   /* the one chunk that holds them */
+    size_t room;               /* the entries it has room for */
     uint32_t *landmark, count; /* the landmarks of the kept runs (count 0: none kept) */
     ravac__reach **run;
     uint32_t *length, *place;  /* run k's entries, and the entries its place has room for */
@@ -6213,8 +6266,7 @@ static void ravac__local_fields_free_runs(ravac__pool *pool, ravac__local_fields
 static void ravac__local_fields_free(ravac__pool *pool, ravac__local_fields *f)
 {
     ravac__local_fields_free_runs(pool, f);
-    ravac__free(pool, f->dist);
-    ravac__free(pool, f->id);
+    ravac__run_chunks_free(&f->lists, pool);
     ravac__free(pool, f->offsets);
     memset(f, 0, sizeof *f);
 }
@@ -6223,9 +6275,9 @@ static void ravac__local_fields_free(ravac__pool *pool, ravac__local_fields *f)
    keep_runs. With prev (kept runs of as many landmarks with the same radius, or NULL), out
    takes over prev's runs and arrays (prev is left empty), and a landmark that prev has at
    the same place keeps its run instead of a new Dijkstra: the same result. With spare (or
-   NULL), new runs go to its chunks first, and the runs not kept leave theirs there: the
-   target's fields then take the memory of the source's, already written (tosca-hires horse:
-   10 MB, 2.5K page faults). */
+   NULL), new runs and lists go to its chunks first, and the runs not kept leave theirs
+   there, as do lists outgrown: the target's fields then take the memory of the source's,
+   already written (tosca-hires horse: 10 MB, 2.5K page faults). */
 static ravac_status ravac__local_fields_build(const ravac_shape *shape, const uint32_t *landmarks,
                                               uint32_t count, float radius,
                                               ravac__local_fields *prev, int keep_runs,
@@ -6306,37 +6358,35 @@ static ravac_status ravac__local_fields_build(const ravac_shape *shape, const ui
     }
     memset(out->offsets, 0, ((size_t)n + 1) * sizeof *out->offsets);
     for (k = 0; k < count; ++k)
-        for (e = 0; e < out->length[k]; ++e) ++out->offsets[out->run[k][e].vertex + 1];
+        for (e = 0; e < out->length[k]; ++e) ++out->offsets[out->run[k][e].id + 1];
     for (i = 0; i < n; ++i) out->offsets[i + 1] += out->offsets[i];
     total = out->offsets[n];
-    if (out->room < total + 1) { /* a rebuild reuses them: room for a little more */
-        size_t room = total + 1 + (keep_runs ? total / 32 : 0);
-        ravac__free(pool, out->dist);
-        ravac__free(pool, out->id);
-        out->id = RAVAC__ALLOC(pool, uint32_t, room);
-        out->dist = RAVAC__ALLOC(pool, float, room);
-        if (!out->id || !out->dist) return RAVAC_ERROR_OUT_OF_MEMORY;
+    if (out->room < total + 1) { /* a rebuild reuses them: room for a little more, and for
+                                    the unmatched landmarks' runs at the mean length */
+        size_t room = total + 1, matched = 0;
+        if (keep_runs) {
+            for (k = 0; k < count; ++k) matched += landmarks[k] != RAVAC_NO_MATCH;
+            room += total / 32 + (matched ? total / matched * (count - matched) : 0);
+        }
+        ravac__run_chunks_give(&out->lists, spare, pool);
+        out->entry = ravac__run_room(&out->lists, spare, room, room, pool);
+        if (!out->entry) return RAVAC_ERROR_OUT_OF_MEMORY;
+        out->lists->used = room;
         out->room = room;
     }
     memcpy(w.touched, out->offsets, (size_t)n * sizeof *w.touched); /* fill cursors */
     for (k = 0; k < count; ++k) { /* stable by vertex: landmark order in each list */
         const ravac__reach *r = out->run[k];
         for (e = 0; e < out->length[k]; ++e) {
-            uint32_t slot = w.touched[r[e].vertex]++;
-            out->id[slot] = k;
-            out->dist[slot] = r[e].dist;
+            ravac__reach *slot = out->entry + w.touched[r[e].id]++;
+            slot->id = k;
+            slot->dist = r[e].dist;
         }
     }
-    if (!keep_runs && spare) { /* the chunks, emptied, for a later build */
-        ravac__run_chunk *c = out->chunks;
-        while (c) {
-            ravac__run_chunk *next = c->next;
-            c->next = *spare, *spare = c;
-            c = next;
-        }
-        out->chunks = NULL;
+    if (!keep_runs) { /* the chunks, emptied, for a later build */
+        ravac__run_chunks_give(&out->chunks, spare, pool);
+        ravac__local_fields_free_runs(pool, out);
     }
-    if (!keep_runs) ravac__local_fields_free_runs(pool, out);
     ravac__free(pool, w.touched);
     ravac__free(pool, w.slot);
     ravac__free(pool, w.heap);
@@ -6405,7 +6455,7 @@ static ravac_status ravac__orientation_filter(const ravac__dense *D, const ravac
         pv = ms->positions + 3 * (size_t)v, qv = mt->positions + 3 * (size_t)blend[i];
         nv = ns + 3 * (size_t)v, nw = nt + 3 * (size_t)blend[i];
         for (a = begin; a < end; ++a) { /* the neighbours with an image, in list order */
-            uint32_t ka = ls->id[a];
+            uint32_t ka = ls->entry[a].id;
             const float *pa, *qa;
             double *o = offset + 6 * (size_t)used;
             if (ka == i || blend[ka] == RAVAC_NO_MATCH) continue;
@@ -6477,7 +6527,7 @@ static void ravac__fit_source_init(const ravac__fit *F, uint32_t v, ravac__fit_s
     }
     if (F->local)
         for (i = F->ls->offsets[v]; i < F->ls->offsets[v + 1]; ++i)
-            F->weights[i - F->ls->offsets[v]] = 1.0 / (F->ls->dist[i] + F->r0);
+            F->weights[i - F->ls->offsets[v]] = 1.0 / (F->ls->entry[i].dist + F->r0);
 }
 
 static double ravac__fit_energy(const ravac__fit *F, const ravac__fit_source *src, uint32_t w)
@@ -6499,12 +6549,12 @@ static double ravac__fit_energy(const ravac__fit *F, const ravac__fit_source *sr
             call = stamp[F->landmarks] = 1;
         }
         for (j = F->lt->offsets[w]; j < je; ++j) {
-            stamp[F->lt->id[j]] = call;
-            F->reach[F->lt->id[j]] = F->lt->dist[j];
+            stamp[F->lt->entry[j].id] = call;
+            F->reach[F->lt->entry[j].id] = F->lt->entry[j].dist;
         }
         for (i = ib; i < ie; ++i) {
-            uint32_t k = F->ls->id[i];
-            double a = F->ls->dist[i];
+            uint32_t k = F->ls->entry[i].id;
+            double a = F->ls->entry[i].dist;
             if (stamp[k] == call) e += fabs(a - kappa * F->reach[k]) * F->weights[i - ib];
             else e += (kappa * F->target_radius - a) * F->weights[i - ib]; /* beyond the field: at least this */
         }
@@ -6561,7 +6611,7 @@ static int ravac__reached_by(const ravac__local_fields *ls, uint32_t v, const un
 {
     uint32_t k;
     for (k = ls->offsets[v]; k < ls->offsets[v + 1]; ++k)
-        if (flag[ls->id[k]]) return 1;
+        if (flag[ls->entry[k].id]) return 1;
     return 0;
 }
 
@@ -6858,7 +6908,13 @@ static ravac_status ravac__dense_run(const ravac__side *S, const ravac__side *T,
     ravac__dense D;
     ravac__sample_set ss, ts;
     ravac__local_fields ls;
-    ravac__run_chunk *spare = NULL; /* the source fields' chunks, for the target's */
+    /* The dense stage's cover disks leave their chunks here for the source fields' runs,
+       whose chunks then hold the target's; the assignment buffers and the regions' work
+       arrays are freed before the fields, whose lists take chunks from here as well.
+       Measured (page faults of the dense and vertex maps, ravac-bench --limit 1): SCAPE
+       mesh000 -> mesh001 2815 -> 2234, tosca-hires horse0 -> horse5 10971 -> 8223, the same
+       bits; a fault costs about 9 us on the machine measured. */
+    ravac__run_chunk *spare = NULL;
     unsigned char *covered;
     uint32_t *blend, *image = NULL, i, a;
     float *confidence;
@@ -6889,7 +6945,7 @@ static ravac_status ravac__dense_run(const ravac__side *S, const ravac__side *T,
     if (count >= 3) {
         status = ravac__dense_regions(&D, &ss, &ts, covered,
                                       cfg->dense_radius_factor * RAVAC__DENSE_MAP_RADIUS, &radius,
-                                      hooks, scratch);
+                                      &spare, hooks, scratch);
         if (status != RAVAC_OK) return status;
         D.tasks = D.triplet_count < RAVAC__MU_TASKS ? D.triplet_count : RAVAC__MU_TASKS;
         D.threaded = hooks->parallel_for != NULL;
@@ -6910,6 +6966,11 @@ static ravac_status ravac__dense_run(const ravac__side *S, const ravac__side *T,
                 return RAVAC_ERROR_OUT_OF_MEMORY;
         }
         ravac__parallel_for(hooks, D.tasks, ravac__dense_match_task, &D);
+        for (t = 0; t < slots; ++t) { /* freed before the fields: their memory serves them */
+            ravac__free(scratch, D.costs[t]);
+            if (D.handedness) ravac__free(scratch, D.handedness[t]);
+            ravac__sap_free(&D.sap[t], scratch);
+        }
     } else { /* too few pairs for a region: the extremity pairs are the dense map */
         for (a = 0; a < count; ++a) {
             ravac__sample_set_add(&ss, S->vertex[matches[a].source]);
@@ -6928,7 +6989,7 @@ static ravac_status ravac__dense_run(const ravac__side *S, const ravac__side *T,
         if (status == RAVAC_OK && (full || filter))
             status = ravac__local_fields_build(S->shape, ss.list, ss.count,
                                                (float)(RAVAC__LOCAL_RADIUS * radius), NULL, 0,
-                                               full ? &spare : NULL, &ls, scratch);
+                                               &spare, &ls, scratch);
         if (status == RAVAC_OK && filter) status = ravac__orientation_filter(&D, &ss, &ls, blend, scratch);
         if (status != RAVAC_OK) return status;
     } else {
@@ -6951,6 +7012,7 @@ static ravac_status ravac__dense_run(const ravac__side *S, const ravac__side *T,
     c->stats.dense_pairs = c->dense_count;
     if (ravac__progress(hooks, 1.0f, "dense")) return RAVAC_ERROR_CANCELLED;
     if (!full) {
+        ravac__run_chunks_free(&spare, scratch);
         ravac__local_fields_free(scratch, &ls);
         return RAVAC_OK;
     }

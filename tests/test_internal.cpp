@@ -270,8 +270,7 @@ static ravac_shape *wavy_grid(int cells)
 static bool same_fields(const ravac__local_fields &a, const ravac__local_fields &b, uint32_t n)
 {
     if (std::memcmp(a.offsets, b.offsets, (n + 1) * sizeof *a.offsets) != 0) return false;
-    return std::memcmp(a.id, b.id, a.offsets[n] * sizeof *a.id) == 0 &&
-           std::memcmp(a.dist, b.dist, a.offsets[n] * sizeof *a.dist) == 0;
+    return std::memcmp(a.entry, b.entry, a.offsets[n] * sizeof *a.entry) == 0;
 }
 
 /* The bucket queue (ravac__bucket_run) against the heap (ravac__heap_run): the same distance
@@ -404,7 +403,9 @@ TEST_CASE("local fields rebuilt from the runs of unmoved landmarks equal a build
     CHECK(chunk_count(current) > 1);
     CHECK(current.live == current.offsets[n]);
     CHECK(current.stale == 0);
-    std::vector<uint32_t> first_id(current.id, current.id + current.offsets[n]);
+    /* room for the unmatched fifth at the mean run length, and a 32nd more */
+    CHECK(current.room >= current.offsets[n] + current.offsets[n] / 4);
+    std::vector<ravac__reach> first_entry(current.entry, current.entry + current.offsets[n]);
     moved = first;
     for (int round = 0; round < 4; ++round) {
         const size_t room = current.room, stale = current.stale, chunks = chunk_count(current);
@@ -424,7 +425,8 @@ TEST_CASE("local fields rebuilt from the runs of unmoved landmarks equal a build
         CHECK(same_runs(next, scratch));
         CHECK(next.live == scratch.offsets[n]);
         CHECK(next.stale <= next.live);
-        if (round == 0) CHECK(next.room > room); /* a fifth more runs: the lists grew */
+        if (round == 0) /* a fifth more runs: the lists are reused where they fit */
+            CHECK((next.offsets[n] < room ? next.room == room : next.room > room));
         if (round == 1) CHECK(next.stale > stale + next.live / 8); /* many new places */
         if (round == 2) CHECK((next.stale == stale && chunk_count(next) == chunks)); /* in place */
         INFO("round " << round << " stale " << stale << " -> " << next.stale << " live " << next.live << " chunks " << chunk_count(next));
@@ -433,8 +435,8 @@ TEST_CASE("local fields rebuilt from the runs of unmoved landmarks equal a build
         current = next;
     }
     /* the first build differs from the last (most landmarks moved) */
-    CHECK((first_id.size() != current.offsets[n] ||
-           std::memcmp(first_id.data(), current.id, first_id.size() * sizeof first_id[0]) != 0));
+    CHECK((first_entry.size() != current.offsets[n] ||
+           std::memcmp(first_entry.data(), current.entry, first_entry.size() * sizeof first_entry[0]) != 0));
     /* after the gathering, a run longer than before but within its place: written over it */
     uint32_t chosen = RAVAC_NO_MATCH;
     for (int d : {1, -1, cells + 1, -(cells + 1), cells + 2, -(cells + 2), 2, -2, cells, -cells}) {
@@ -489,6 +491,54 @@ TEST_CASE("local fields rebuilt from the runs of unmoved landmarks equal a build
     CHECK(pool.bytes == 0); /* nothing left behind */
     ravac__pool_release(&pool);
     ravac_shape_destroy(shape);
+}
+
+/* A spare list of chunks: chunks given to it come back emptied, a request takes the
+   smallest that holds it (the large stay for large requests), and a new chunk is made only
+   when none does. The dense stage's cover disks leave their chunks there. */
+TEST_CASE("spare chunks: given back emptied, the smallest that holds a request taken")
+{
+    ravac_allocator none;
+    std::memset(&none, 0, sizeof none);
+    ravac__pool pool;
+    ravac__pool_init(&pool, &none);
+    ravac__run_chunk *list = nullptr, *spare = nullptr, *taker = nullptr;
+    for (size_t capacity : {100, 400, 200}) {
+        REQUIRE(ravac__run_room(&list, nullptr, capacity, capacity, &pool) != nullptr);
+        list->used = capacity; /* full: the next request makes a new chunk */
+    }
+    const size_t held = pool.bytes;
+    ravac__run_chunks_give(&list, &spare, &pool);
+    CHECK(list == nullptr);
+    size_t count = 0;
+    for (const ravac__run_chunk *c = spare; c; c = c->next, ++count) CHECK(c->used == 0);
+    CHECK(count == 3);
+    CHECK(pool.bytes == held); /* kept, not freed */
+    ravac__reach *r = ravac__run_room(&taker, &spare, 150, 1000, &pool);
+    REQUIRE(r != nullptr);
+    CHECK(taker->capacity == 200);
+    CHECK(r == RAVAC__CHUNK_ITEMS(taker));
+    taker->used = 150;
+    REQUIRE(ravac__run_room(&taker, &spare, 60, 1000, &pool) != nullptr); /* 50 left: the 100 */
+    CHECK(taker->capacity == 100);
+    CHECK(spare != nullptr);
+    CHECK(spare->next == nullptr);
+    CHECK(spare->capacity == 400);
+    REQUIRE(ravac__run_room(&taker, &spare, 500, 700, &pool) != nullptr); /* none holds 500 */
+    CHECK(taker->capacity == 700);
+    CHECK(pool.bytes > held);
+    ravac__run_chunks_give(&taker, nullptr, &pool); /* no spare list: freed */
+    CHECK(taker == nullptr);
+    ravac__disks k;
+    REQUIRE(ravac__disks_init(&k, 50, &pool) == RAVAC_OK);
+    REQUIRE(ravac__run_room(&k.chunks, nullptr, 30, 30, &pool) != nullptr);
+    ravac__run_chunk *disk_chunk = k.chunks;
+    ravac__disks_free(&k, &spare);
+    CHECK(spare == disk_chunk);
+    CHECK(spare->next != nullptr);
+    ravac__run_chunks_free(&spare, &pool);
+    CHECK(pool.bytes == 0);
+    ravac__pool_release(&pool);
 }
 
 /* The orientation filter drops the dense pairs of a patch that the map reflects, and only
@@ -910,7 +960,7 @@ TEST_CASE("cached covers give the dense samples that fresh covers give")
     }
     CHECK(recomputed > 0);
     CHECK(total > 100);
-    ravac__disks_free(&disks);
+    ravac__disks_free(&disks, nullptr);
     ravac__pool_release(&pool);
     ravac_shape_destroy(shape);
 }
@@ -1391,10 +1441,10 @@ TEST_CASE("the vertex map's energy equals the merge of the two landmark lists, a
             double e = 0.0;
             uint32_t j = lt.offsets[w], je = lt.offsets[w + 1];
             for (uint32_t i = ls.offsets[v]; i < ls.offsets[v + 1]; ++i) { /* the merge */
-                uint32_t k = ls.id[i];
-                double a = ls.dist[i], wt = weights[i - ls.offsets[v]];
-                while (j < je && lt.id[j] < k) ++j;
-                if (j < je && lt.id[j] == k) e += std::fabs(a - D.kappa * lt.dist[j]) * wt, ++both;
+                uint32_t k = ls.entry[i].id;
+                double a = ls.entry[i].dist, wt = weights[i - ls.offsets[v]];
+                while (j < je && lt.entry[j].id < k) ++j;
+                if (j < je && lt.entry[j].id == k) e += std::fabs(a - D.kappa * lt.entry[j].dist) * wt, ++both;
                 else e += (D.kappa * F.target_radius - a) * wt, ++only_v;
             }
             CHECK(ravac__fit_energy(&F, &src, w) == e);
