@@ -754,6 +754,10 @@ typedef struct ravac__graph {
     uint32_t *targets;
     float *weights;
     double bucket_width; /* of the bucket queue (ravac__graph_buckets); 0: heap only */
+    /* with chords: the edges alone again, packed (rows edge_offsets[u] .. [u + 1], in the
+       order of the rows above, the same weights), or NULL */
+    uint32_t *edge_offsets, *edge_targets;
+    float *edge_weights;
 } ravac__graph;
 
 typedef struct ravac__mesh {
@@ -1220,7 +1224,8 @@ static void ravac__graph_buckets(ravac__graph *g)
 
 /* Edges plus (unless edges_only) chords to the 2-ring, weighted by Euclidean length: u's
    chords are the neighbours of its neighbours v, through every v of at most
-   RAVAC__CHORD_DEGREE neighbours. */
+   RAVAC__CHORD_DEGREE neighbours. With chords, the edge rows are packed again on their own
+   (see ravac__edge_rows). */
 static ravac_status ravac__build_graph(ravac__mesh *m, int edges_only, ravac__pool *pool,
                                        ravac__pool *scratch)
 {
@@ -1278,6 +1283,24 @@ static ravac_status ravac__build_graph(ravac__mesh *m, int edges_only, ravac__po
                                              m->positions + 3 * (size_t)g->targets[j]);
     }
     ravac__graph_buckets(g);
+    g->edge_offsets = g->edge_targets = NULL;
+    g->edge_weights = NULL;
+    if (!edges_only) {
+        size_t edges = eoff[n];
+        g->edge_offsets = RAVAC__ALLOC(pool, uint32_t, (size_t)n + 1);
+        g->edge_targets = RAVAC__ALLOC(pool, uint32_t, edges + 1);
+        g->edge_weights = RAVAC__ALLOC(pool, float, edges + 1);
+        if (!g->edge_offsets || !g->edge_targets || !g->edge_weights) return RAVAC_ERROR_OUT_OF_MEMORY;
+        for (u = 0, write = 0; u < n; ++u) {
+            uint32_t j;
+            g->edge_offsets[u] = (uint32_t)write;
+            for (j = g->offsets[u]; j < g->edge_end[u]; ++j, ++write) {
+                g->edge_targets[write] = g->targets[j];
+                g->edge_weights[write] = g->weights[j];
+            }
+        }
+        g->edge_offsets[n] = (uint32_t)write;
+    }
     ravac__free(scratch, stamp);
     ravac__free(scratch, etar);
     ravac__free(scratch, eoff);
@@ -1612,6 +1635,23 @@ static void ravac__bucket_run(const ravac__graph *g, ravac__dijkstra *w, float *
     }
 }
 
+/* g's edges alone: g, or with chords a view of g whose rows offsets[v] .. edge_end[v] are
+   its packed edge rows (in view). The same neighbours in the same order at the same
+   weights, in a third of the memory: a run or a descent along the edges reads fewer cache
+   lines. Measured (ravac-bench --limit 1, medians of 9 and 5 runs alternating with the build
+   before): SCAPE mesh000 -> mesh001 voting 0.120 -> 0.106 s, dense + vertex map 0.118 ->
+   0.112 s; tosca-hires horse0 -> horse5 voting 0.62 -> 0.56 s, dense + vertex map 0.59 ->
+   0.55 s; the same bits. */
+static const ravac__graph *ravac__edge_rows(const ravac__graph *g, ravac__graph *view)
+{
+    if (!g->edge_offsets) return g;
+    *view = *g;
+    view->offsets = g->edge_offsets, view->edge_end = g->edge_offsets + 1;
+    view->targets = g->edge_targets, view->weights = g->edge_weights;
+    view->edge_offsets = NULL;
+    return view;
+}
+
 /* Multi-source Dijkstra into dist (which must hold INFINITY at every vertex the run may
    reach, e.g. after ravac__dijkstra_clear). Vertices farther than radius stay INFINITY and
    are never queued. Edges only, or edges and chords. The run ends early once vertex stop
@@ -1629,6 +1669,8 @@ static void ravac__dijkstra_run(const ravac__graph *g, ravac__dijkstra *w, float
                                 const uint32_t *sources, size_t source_count, float radius,
                                 int edges_only, uint32_t stop)
 {
+    ravac__graph view;
+    if (edges_only) g = ravac__edge_rows(g, &view);
     if (stop == RAVAC_NO_MATCH && g->bucket_width > 0.0)
         ravac__bucket_run(g, w, dist, sources, source_count, radius, edges_only);
     else
@@ -2223,6 +2265,8 @@ static ravac_status ravac__reweighted_graph(const ravac__graph *g, const float *
 {
     uint32_t u, j;
     *out = *g;
+    out->edge_offsets = out->edge_targets = NULL; /* their weights are g's */
+    out->edge_weights = NULL;
     out->weights = RAVAC__ALLOC(scratch, float, g->offsets[g->vertex_count] + 1);
     if (!out->weights) return RAVAC_ERROR_OUT_OF_MEMORY;
     for (u = 0; u < g->vertex_count; ++u)
@@ -6578,7 +6622,8 @@ static double ravac__fit_residual(const ravac__fit *F, uint32_t v, uint32_t w)
 #define RAVAC__DESCENT_MEMO 32u
 static uint32_t ravac__fit_descend(const ravac__fit *F, uint32_t v, uint32_t w)
 {
-    const ravac__graph *g = &F->D->T->shape->mesh.graph;
+    ravac__graph view;
+    const ravac__graph *g = ravac__edge_rows(&F->D->T->shape->mesh.graph, &view);
     ravac__fit_source src;
     uint32_t memo_vertex[RAVAC__DESCENT_MEMO], memo_count = 0, step;
     double memo_energy[RAVAC__DESCENT_MEMO], e;

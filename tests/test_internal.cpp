@@ -355,6 +355,76 @@ TEST_CASE("the bucket queue reaches the heap's vertices with the heap's distance
     ravac_shape_destroy(shape);
 }
 
+/* With chords, the graph packs its edge rows again on their own (ravac__edge_rows): the
+   same neighbours in the same order at the same weights; a run along the edges through
+   them (bounded, full, and with an early stop, which takes the heap) gives the same
+   distances and reaches the same vertices in the same order as on the unpacked rows. A
+   graph of edges only has no packed copy. */
+TEST_CASE("packed edge rows: the edges of the chord graph, and the same runs along them")
+{
+    ravac_shape *shape = wavy_grid(30);
+    const ravac__graph *g = &shape->mesh.graph;
+    const uint32_t n = g->vertex_count;
+    REQUIRE(!shape->edges_only);
+    REQUIRE(g->edge_offsets != nullptr);
+    ravac__graph view;
+    const ravac__graph *e = ravac__edge_rows(g, &view);
+    REQUIRE(e == &view);
+    size_t chords = 0;
+    for (uint32_t v = 0; v < n; ++v) {
+        REQUIRE(e->edge_end[v] - e->offsets[v] == g->edge_end[v] - g->offsets[v]);
+        CHECK(std::memcmp(e->targets + e->offsets[v], g->targets + g->offsets[v],
+                          (g->edge_end[v] - g->offsets[v]) * sizeof *g->targets) == 0);
+        CHECK(std::memcmp(e->weights + e->offsets[v], g->weights + g->offsets[v],
+                          (g->edge_end[v] - g->offsets[v]) * sizeof *g->weights) == 0);
+        chords += g->offsets[v + 1] - g->edge_end[v];
+    }
+    CHECK(chords > n); /* the full rows hold more than the edges */
+    CHECK(e->offsets[n] < g->offsets[n] / 2);
+    ravac__graph unpacked = *g;
+    unpacked.edge_offsets = nullptr;
+    CHECK(ravac__edge_rows(&unpacked, &view) == &unpacked);
+    ravac_allocator none;
+    std::memset(&none, 0, sizeof none);
+    ravac__pool pool;
+    ravac__pool_init(&pool, &none);
+    ravac__dijkstra a, b;
+    REQUIRE(ravac__dijkstra_init(&a, n, &pool) == RAVAC_OK);
+    REQUIRE(ravac__dijkstra_init(&b, n, &pool) == RAVAC_OK);
+    std::vector<float> da(n, INFINITY), db(n, INFINITY);
+    const uint32_t source = 40, stop = n - 35;
+    for (float radius : {5.5f, INFINITY})
+        for (uint32_t until : {(uint32_t)RAVAC_NO_MATCH, stop}) {
+            ravac__dijkstra_run(g, &a, da.data(), &source, 1, radius, 1, until);
+            ravac__dijkstra_run(&unpacked, &b, db.data(), &source, 1, radius, 1, until);
+            CHECK(a.touched_count > 30);
+            REQUIRE(a.touched_count == b.touched_count);
+            CHECK(std::memcmp(a.touched, b.touched, a.touched_count * sizeof *a.touched) == 0);
+            CHECK(std::memcmp(da.data(), db.data(), n * sizeof da[0]) == 0);
+            ravac__dijkstra_clear(&a, da.data());
+            ravac__dijkstra_clear(&b, db.data());
+        }
+    ravac_shape_options options;
+    std::memset(&options, 0, sizeof options);
+    options.geodesic_graph = RAVAC_GEODESIC_EDGES;
+    ravac_shape *edges = nullptr;
+    ravac_mesh_desc desc;
+    std::memset(&desc, 0, sizeof desc);
+    std::vector<float> p(shape->mesh.positions, shape->mesh.positions + 3 * (size_t)n);
+    std::vector<uint32_t> t(shape->mesh.triangles, shape->mesh.triangles + 3 * (size_t)shape->mesh.triangle_count);
+    desc.positions = p.data();
+    desc.vertex_count = n;
+    desc.indices = t.data();
+    desc.triangle_count = shape->mesh.triangle_count;
+    REQUIRE(ravac_shape_create(&desc, &options, &edges) == RAVAC_OK);
+    CHECK(edges->edges_only);
+    CHECK(edges->mesh.graph.edge_offsets == nullptr);
+    CHECK(ravac__edge_rows(&edges->mesh.graph, &view) == &edges->mesh.graph);
+    ravac_shape_destroy(edges);
+    ravac__pool_release(&pool);
+    ravac_shape_destroy(shape);
+}
+
 /* The kept runs of f and g are the same, landmark by landmark. */
 static bool same_runs(const ravac__local_fields &f, const ravac__local_fields &g)
 {
