@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <map>
 #include <memory>
 #include <random>
 #include <vector>
@@ -865,6 +866,92 @@ TEST_CASE("outward normals are those of a consistently wound mesh whatever the w
     }
     ravac__pool_release(&pool);
     ravac_shape_destroy(good);
+}
+
+/* The pairing of half-edges in ravac__consistent_winding against a plain one (a map from
+   each edge to its half-edges, then the same breadth-first walk and majority): a closed
+   surface with a patch of reversed triangles, a hole (boundary edges), a fin on one edge
+   (three triangles there: no join across it) and a second component wound the other way.
+   The flips agree triangle by triangle. */
+TEST_CASE("consistent winding pairs the half-edges of an edge as a plain map does")
+{
+    const int rings = 9, around = 14;
+    std::vector<float> p;
+    std::vector<uint32_t> t;
+    lumpy_ellipsoid_mesh(false, rings, around, p, t);
+    const uint32_t n0 = (uint32_t)(p.size() / 3);
+    std::vector<uint32_t> u;
+    for (size_t k = 0; k < t.size() / 3; ++k) {
+        if (k >= 30 && k < 34) continue; /* a hole */
+        uint32_t a = t[3 * k], b = t[3 * k + 1], c = t[3 * k + 2];
+        if (k >= 50 && k < 90) std::swap(b, c); /* a reversed patch */
+        u.insert(u.end(), {a, b, c});
+    }
+    p.insert(p.end(), {0.3f, 2.5f, 0.1f}); /* a fin on the edge of the first triangle */
+    u.insert(u.end(), {u[0], u[1], n0});
+    for (size_t k = 0; k < t.size() / 3; ++k) { /* the second component, shifted, reversed */
+        u.insert(u.end(), {t[3 * k] + n0 + 1, t[3 * k + 2] + n0 + 1, t[3 * k + 1] + n0 + 1});
+    }
+    for (uint32_t v = 0; v < n0; ++v)
+        p.insert(p.end(), {p[3 * v] + 9.0f, p[3 * v + 1], p[3 * v + 2]});
+    ravac_shape *shape = shape_of(p, u);
+    const ravac__mesh &m = shape->mesh;
+    const uint32_t n = m.triangle_count;
+    REQUIRE(n == u.size() / 3);
+    ravac_allocator none;
+    std::memset(&none, 0, sizeof none);
+    ravac__pool pool;
+    ravac__pool_init(&pool, &none);
+    std::vector<unsigned char> flip(n);
+    REQUIRE(ravac__consistent_winding(&m, flip.data(), &pool) == RAVAC_OK);
+    /* the plain pairing */
+    std::map<std::pair<uint32_t, uint32_t>, std::vector<uint32_t>> edges;
+    for (uint32_t x = 0; x < 3 * n; ++x) {
+        uint32_t a = m.triangles[x], b = m.triangles[x % 3 == 2 ? x - 2 : x + 1];
+        edges[{std::min(a, b), std::max(a, b)}].push_back(x);
+    }
+    std::vector<uint32_t> across(3 * (size_t)n, RAVAC_NO_MATCH);
+    std::vector<unsigned char> same(3 * (size_t)n, 0);
+    size_t joined = 0, fins = 0, open = 0;
+    for (const auto &e : edges) {
+        if (e.second.size() != 2) {
+            (e.second.size() == 1 ? open : fins) += 1;
+            continue;
+        }
+        uint32_t x = e.second[0], y = e.second[1];
+        across[x] = y / 3, across[y] = x / 3;
+        auto forward = [&](uint32_t z) { return m.triangles[z] < m.triangles[z % 3 == 2 ? z - 2 : z + 1]; };
+        same[x] = same[y] = forward(x) == forward(y);
+        ++joined;
+    }
+    CHECK(open >= 6);
+    CHECK(fins == 1);
+    std::vector<unsigned char> expect(n, 0), seen(n, 0);
+    for (uint32_t s = 0; s < n; ++s) {
+        if (seen[s]) continue;
+        std::vector<uint32_t> queue{s};
+        seen[s] = 1;
+        size_t flipped = 0;
+        for (size_t i = 0; i < queue.size(); ++i) {
+            uint32_t a = queue[i];
+            flipped += expect[a];
+            for (int k = 0; k < 3; ++k) {
+                uint32_t b = across[3 * (size_t)a + k];
+                if (b == RAVAC_NO_MATCH || seen[b]) continue;
+                expect[b] = (unsigned char)(expect[a] ^ same[3 * (size_t)a + k]);
+                seen[b] = 1;
+                queue.push_back(b);
+            }
+        }
+        if (2 * flipped > queue.size())
+            for (uint32_t a : queue) expect[a] ^= 1;
+    }
+    CHECK(flip == expect);
+    size_t flips = 0;
+    for (unsigned char f : flip) flips += f;
+    CHECK(flips >= 40); /* the reversed patch turned back */
+    ravac__pool_release(&pool);
+    ravac_shape_destroy(shape);
 }
 
 /* The sides test of the flip resolution: a map of six points of a lumpy ellipsoid onto
