@@ -1303,7 +1303,8 @@ static ravac_status ravac__build_graph(ravac__mesh *m, int edges_only, ravac__po
         g->edge_offsets = RAVAC__ALLOC(pool, uint32_t, (size_t)n + 1);
         g->edge_targets = RAVAC__ALLOC(pool, uint32_t, edges + 1);
         g->edge_weights = RAVAC__ALLOC(pool, float, edges + 1);
-        if (!g->edge_offsets || !g->edge_targets || !g->edge_weights) return RAVAC_ERROR_OUT_OF_MEMORY;
+        if (!g->edge_offsets || !g->edge_targets || !g->edge_weights)
+            return RAVAC_ERROR_OUT_OF_MEMORY;
         for (u = 0, write = 0; u < n; ++u) {
             uint32_t j;
             g->edge_offsets[u] = (uint32_t)write;
@@ -6282,11 +6283,11 @@ static ravac_status ravac__dense_blend(const ravac__dense *D, const ravac__sampl
    moved landmark's new run is written over its old one when it fits (nearly always: a
    landmark moves by a vertex or two), so a run is not copied, and the lists' chunk is
    reused while it has room (a first build keeping its runs leaves room for its unmatched
-   landmarks at the mean run length: a later pass matches most of them). (Runs grown in one array were copied at every growth, and a
-   rebuild copied every run it kept: memcpy and the page faults of the new arrays took 5.5% of
-   tosca-hires horse0 -> horse5; new places for every moved run, and the copy that gathered
-   them when the dead places outgrew the live runs, took 7 ms of 76 in the vertex map of SCAPE
-   mesh000 -> mesh001.) */
+   landmarks at the mean run length: a later pass matches most of them). (Runs grown in one
+   array were copied at every growth, and a rebuild copied every run it kept: memcpy and the
+   page faults of the new arrays took 5.5% of tosca-hires horse0 -> horse5; new places for
+   every moved run, and the copy that gathered them when the dead places outgrew the live
+   runs, took 7 ms of 76 in the vertex map of SCAPE mesh000 -> mesh001.) */
 
 typedef struct ravac__local_fields {
     uint32_t *offsets;
