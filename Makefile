@@ -124,6 +124,10 @@ check-compile: | $(B)
 	  echo "#include \"ravac.hpp\"" | $$cxx -x c++ -std=c++17 $(WARN) -I. -fsyntax-only -; done; \
 	echo "compile RAVAC_STATIC"; \
 	$(CC) -std=c99 $(WARN) -I. tests/check_static.c -lm -o $(B)/check-static && $(B)/check-static; \
+	echo "plain C (RAVAC__SSE2=0) against the default build: the same fields and extremities"; \
+	$(CC) -std=c99 $(WARN) -O2 -I. tests/check_sse.c -lm -o $(B)/check-sse; \
+	$(CC) -std=c99 $(WARN) -O2 -DRAVAC__SSE2=0 -I. tests/check_sse.c -lm -o $(B)/check-plain; \
+	a=$$($(B)/check-sse); b=$$($(B)/check-plain); echo "  $$a"; test "$$a" = "$$b"; \
 	rm -f $(B)/check.o
 
 # ThreadSanitizer: matches sharing shapes across threads, parallel_for on real threads

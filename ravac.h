@@ -1405,6 +1405,23 @@ static ravac_status ravac__component_seeds(ravac__mesh *m, ravac__pool *pool,
 
 /* >>geodesic =========================================================================== */
 
+/* SSE2 (every x86-64 compiler; 32-bit x86 when enabled): the bucket queue tests four
+   neighbours at a time, with the same float sums and comparisons as plain C, so the same
+   bits (tests/check_sse.c compares the two builds). Measured (build/bench-geodesic, SCAPE
+   mesh000, medians): a full field on the chord graph 0.652 -> 0.557 ms, on the edges alone
+   unchanged (rows of about six); creating a SCAPE shape 0.12 -> 0.10 s. Define RAVAC__SSE2 0
+   to keep to plain C. */
+#ifndef RAVAC__SSE2
+#if defined(__SSE2__) || defined(_M_X64) || (defined(_M_IX86_FP) && _M_IX86_FP >= 2)
+#define RAVAC__SSE2 1
+#else
+#define RAVAC__SSE2 0
+#endif
+#endif
+#if RAVAC__SSE2
+#include <emmintrin.h>
+#endif
+
 /* A hint to fetch the cache line at p (GCC and Clang; elsewhere nothing). */
 #if defined(__GNUC__) || defined(__clang__)
 #define RAVAC__PREFETCH(p) __builtin_prefetch(p)
@@ -1630,8 +1647,20 @@ static void ravac__bucket_run(const ravac__graph *g, ravac__dijkstra *w, float *
         for (j = offsets[u], end = ends[u]; j < end; j += 32) {
             /* which of (up to) 32 neighbours get nearer, without a branch per neighbour
                (they mispredict); a row lists each neighbour once */
-            uint32_t k, chunk = end - j < 32 ? end - j : 32, lower = 0;
-            for (k = 0; k < chunk; ++k) {
+            uint32_t k = 0, chunk = end - j < 32 ? end - j : 32, lower = 0;
+#if RAVAC__SSE2
+            { /* four at a time: the same float sums and comparisons */
+                const __m128 vdu = _mm_set1_ps(du), vradius = _mm_set1_ps(radius);
+                const uint32_t *t = g->targets + j;
+                for (; k + 4 <= chunk; k += 4) {
+                    __m128 d = _mm_add_ps(vdu, _mm_loadu_ps(g->weights + j + k));
+                    __m128 now = _mm_set_ps(dist[t[k + 3]], dist[t[k + 2]], dist[t[k + 1]], dist[t[k]]);
+                    __m128 m = _mm_and_ps(_mm_cmplt_ps(d, now), _mm_cmple_ps(d, vradius));
+                    lower |= (uint32_t)_mm_movemask_ps(m) << k;
+                }
+            }
+#endif
+            for (; k < chunk; ++k) {
                 float d = du + g->weights[j + k];
                 lower |= ((uint32_t)(d < dist[g->targets[j + k]]) & (uint32_t)(d <= radius)) << k;
             }
