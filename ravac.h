@@ -3614,6 +3614,20 @@ static void ravac__disks_free(ravac__disks *k, ravac__run_chunk **spare)
    only[e] set. Also not within extra_radius[k] on extra_field[k], k < extra_count (the
    dense stage: see RAVAC__REGION_IMAGES). Returns the area; *g_lmax the triplet's largest
    geodesic. */
+/* Drops from list[0..kept) (and from mask) the vertices within near on field f, keeping the
+   order of the rest; returns how many are left. */
+static uint32_t ravac__region_cut(uint32_t *list, uint32_t kept, unsigned char *mask,
+                                  const float *f, double near)
+{
+    uint32_t i, left = 0;
+    for (i = 0; i < kept; ++i) {
+        uint32_t v = list[i];
+        if (f[v] <= near) mask[v] = 0;
+        else list[left++] = v;
+    }
+    return left;
+}
+
 static double ravac__region(const ravac__side *side, const uint32_t *m,
                             const unsigned char *only, const float *const *extra_field,
                             const double *extra_radius, uint32_t extra_count,
@@ -3641,23 +3655,11 @@ static double ravac__region(const ravac__side *side, const uint32_t *m,
         for (a = 0; a < 3; ++a)
             if (ravac__g(side, m[a], e) < near) near = ravac__g(side, m[a], e);
         if (near == INFINITY) continue;
-        near *= 0.5;
-        for (i = 0, n = kept, kept = 0; i < n; ++i) { /* the list shrinks, in order */
-            v = list[i];
-            if (f[v] <= near) mask[v] = 0;
-            else list[kept++] = v;
-        }
+        kept = ravac__region_cut(list, kept, mask, f, 0.5 * near);
     }
-    for (e = 0; e < extra_count; ++e) {
-        const float *f = extra_field[e];
-        double near = extra_radius[e];
-        if (!(near > 0.0)) continue;
-        for (i = 0, n = kept, kept = 0; i < n; ++i) {
-            v = list[i];
-            if (f[v] <= near) mask[v] = 0;
-            else list[kept++] = v;
-        }
-    }
+    for (e = 0; e < extra_count; ++e)
+        if (extra_radius[e] > 0.0)
+            kept = ravac__region_cut(list, kept, mask, extra_field[e], extra_radius[e]);
     w->region_count = kept;
     for (i = 0; i < kept; ++i) area += mesh->vertex_areas[list[i]];
     return area;
