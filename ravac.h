@@ -6696,6 +6696,43 @@ static uint32_t ravac__fit_descend(const ravac__fit *F, uint32_t v, uint32_t w)
     return w;
 }
 
+/* Breadth first over the covered source vertices (welded) from queue[0 .. seeds), each
+   with its start in from[] (the others' from[] RAVAC_NO_MATCH): a vertex popped that
+   descends gets image[v], its descent from from[v], and passes its image on (one that does
+   not, its own start) as the start of its neighbours not reached yet. With samples_only
+   (the first pass), the seeds and the other samples (sample_index[v] set) descend; else
+   (the last), every vertex but the seeds, whose images are final. Progress from
+   progress_from over progress_span. */
+static ravac_status ravac__fit_spread(const ravac__fit *F, const unsigned char *covered,
+                                      const uint32_t *sample_index, int samples_only,
+                                      uint32_t seeds, uint32_t *queue, uint32_t *from,
+                                      uint32_t *image, const ravac_hooks *hooks,
+                                      float progress_from, float progress_span)
+{
+    const ravac__graph *g = &F->D->S->shape->mesh.graph;
+    uint32_t n = g->vertex_count, head = 0, tail = seeds, next_report = n / 4;
+    while (head < tail) {
+        uint32_t v = queue[head], j, start;
+        int seed = head++ < seeds;
+        if (samples_only ? seed || sample_index[v] != RAVAC_NO_MATCH : !seed)
+            image[v] = ravac__fit_descend(F, v, from[v]);
+        start = image[v] != RAVAC_NO_MATCH ? image[v] : from[v];
+        for (j = g->offsets[v]; j < g->edge_end[v]; ++j) {
+            uint32_t u = g->targets[j];
+            if (!covered[u] || from[u] != RAVAC_NO_MATCH) continue;
+            from[u] = start;
+            queue[tail++] = u;
+        }
+        if (head >= next_report) {
+            next_report += n / 4 + 1;
+            if (ravac__progress(hooks, progress_from + progress_span * (float)head / (float)n,
+                                "vertex map"))
+                return RAVAC_ERROR_CANCELLED;
+        }
+    }
+    return RAVAC_OK;
+}
+
 /* Whether the local fields that reach source vertex v include a landmark with flag set. */
 static int ravac__reached_by(const ravac__local_fields *ls, uint32_t v, const unsigned char *flag)
 {
@@ -6765,20 +6802,24 @@ static ravac_status ravac__beyond_rim(const ravac__mesh *ms, const ravac__mesh *
     return RAVAC_OK;
 }
 
-/* The full map over the covered source vertices (welded), breadth first from the dense
-   samples; image[v] = target welded vertex or RAVAC_NO_MATCH. Then passes over the samples
-   alone (their images are the next pass's landmarks, and nothing else feeds back), each
-   with the dense landmarks moved to the previous pass's images of the samples, until at
-   most 1 / RAVAC__FIT_SETTLED of them moves (those few images do not become landmarks) or
-   RAVAC__FIT_ROUNDS passes have run. A pass reruns only the fields of the landmarks that
-   moved, and descends again only from the samples whose fields contain one of them: the
-   energy of the others is the one their image already minimises. Then the
-   other vertices descend once more where a landmark of theirs moved. Then a vertex keeps no
-   match when it lies beyond the rim of a cut (ravac__beyond_rim), when its distances disagree
-   (residual above RAVAC__FIT_TOLERANCE), or when it lands on the target's boundary (a hole
-   or a cut: the descent slides a part with no counterpart to the nearest edge of what is
-   there) while it is not on the source's own boundary; and what these cut off from every
-   landmark extremity keeps no match either. */
+/* The full map over the covered source vertices (welded); image[v] = target welded vertex
+   or RAVAC_NO_MATCH. First the dense samples descend (ravac__fit_descend), from their
+   blended targets (the samples the orientation filter dropped: from the image of the
+   nearest sample, breadth first). Then passes over the samples alone (their images are the
+   next pass's landmarks, and nothing else feeds back), each with the dense landmarks moved
+   to the previous pass's images of the samples, until at most 1 / RAVAC__FIT_SETTLED of
+   them moves (those few images do not become landmarks) or RAVAC__FIT_ROUNDS passes have
+   run. A pass reruns only the fields of the landmarks that moved, and descends again only
+   from the samples whose fields contain one of them: the energy of the others is the one
+   their image already minimises. Then the other vertices, breadth first from the samples,
+   each descending from the image of the neighbour that reached it, with the final
+   landmarks (they descended in the first pass too, and again where a landmark of theirs
+   had moved: on SCAPE mesh000 -> mesh001, 13 and 10.5 ms of a 55 ms vertex map). Then a
+   vertex keeps no match when it lies beyond the rim of a cut (ravac__beyond_rim), when its
+   distances disagree (residual above RAVAC__FIT_TOLERANCE), or when it lands on the
+   target's boundary (a hole or a cut: the descent slides a part with no counterpart to the
+   nearest edge of what is there) while it is not on the source's own boundary; and what
+   these cut off from every landmark extremity keeps no match either. */
 static ravac_status ravac__full_map(const ravac__dense *D, const ravac__sample_set *ss,
                                     const ravac__local_fields *ls, const uint32_t *blend,
                                     const unsigned char *covered, double radius, uint32_t *image,
@@ -6786,16 +6827,14 @@ static ravac_status ravac__full_map(const ravac__dense *D, const ravac__sample_s
                                     ravac__pool *pool)
 {
     const ravac__mesh *ms = &D->S->shape->mesh, *mt = &D->T->shape->mesh;
-    uint32_t n = ms->vertex_count, i, head = 0, tail = 0, next_report, round, moved;
+    uint32_t n = ms->vertex_count, i, head = 0, tail = 0, round, moved;
     uint32_t *queue = RAVAC__ALLOC(pool, uint32_t, n), *from = RAVAC__ALLOC(pool, uint32_t, n);
     uint32_t *targets = RAVAC__ALLOC(pool, uint32_t, ss->count + 1);
-    unsigned char *move = RAVAC__ALLOC(pool, unsigned char, 2 * (size_t)ss->count + 1), *ever;
+    unsigned char *move = RAVAC__ALLOC(pool, unsigned char, (size_t)ss->count + 1);
     ravac__local_fields lt, previous;
     ravac__fit F;
     ravac_status status;
     if (!queue || !from || !targets || !move) return RAVAC_ERROR_OUT_OF_MEMORY;
-    ever = move + ss->count;  /* landmarks moved since the first pass */
-    memset(ever, 0, ss->count);
     memset(&previous, 0, sizeof previous);
     for (i = 0; i < ss->count; ++i) targets[i] = blend[i];
     F.D = D;
@@ -6822,30 +6861,18 @@ static ravac_status ravac__full_map(const ravac__dense *D, const ravac__sample_s
                 if (image[v] != RAVAC_NO_MATCH && ravac__reached_by(ls, v, move))
                     image[v] = ravac__fit_descend(&F, v, image[v]);
             }
-        } else {
+        } else { /* the samples, from their blended targets or (the samples the
+                    orientation filter dropped) from the image of the nearest sample */
             for (i = 0; i < n; ++i) image[i] = RAVAC_NO_MATCH, from[i] = RAVAC_NO_MATCH;
-            for (i = 0; i < ss->count; ++i) {
+            for (i = 0, tail = 0; i < ss->count; ++i) {
                 uint32_t v = ss->list[i];
                 if (blend[i] == RAVAC_NO_MATCH) continue;
                 from[v] = blend[i];   /* the start of v's descent */
                 queue[tail++] = v;
             }
-            next_report = n / 4;
-            while (head < tail) {
-                uint32_t v = queue[head++], j;
-                image[v] = ravac__fit_descend(&F, v, from[v]);
-                for (j = ms->graph.offsets[v]; j < ms->graph.edge_end[v]; ++j) {
-                    uint32_t u = ms->graph.targets[j];
-                    if (!covered[u] || from[u] != RAVAC_NO_MATCH) continue;
-                    from[u] = image[v];
-                    queue[tail++] = u;
-                }
-                if (head >= next_report) {
-                    next_report += n / 4 + 1;
-                    if (ravac__progress(hooks, 0.5f * (float)head / (float)n, "vertex map"))
-                        return RAVAC_ERROR_CANCELLED;
-                }
-            }
+            status = ravac__fit_spread(&F, covered, ss->index, 1, tail, queue, from, image,
+                                       hooks, 0.0f, 0.05f);
+            if (status != RAVAC_OK) return status;
         }
         /* the next pass's dense landmarks: the images of the samples under this map */
         for (i = 0, moved = 0; i < ss->count; ++i) {
@@ -6856,14 +6883,21 @@ static ravac_status ravac__full_map(const ravac__dense *D, const ravac__sample_s
         if (last || !moved || (RAVAC__FIT_SETTLED && moved * RAVAC__FIT_SETTLED <= ss->count)) break;
         previous = lt; /* the next pass reruns only the moved, and takes over the rest */
         for (i = 0; i < ss->count; ++i)
-            if (move[i]) targets[i] = image[ss->list[i]], ever[i] = 1;
-        if (ravac__progress(hooks, 0.5f + 0.5f * (float)(round + 1) / RAVAC__FIT_ROUNDS, "vertex map"))
+            if (move[i]) targets[i] = image[ss->list[i]];
+        if (ravac__progress(hooks, 0.05f + 0.45f * (float)(round + 1) / RAVAC__FIT_ROUNDS, "vertex map"))
             return RAVAC_ERROR_CANCELLED;
     }
-    for (i = 0; i < n; ++i) /* the other vertices, with the final landmarks */
-        if (image[i] != RAVAC_NO_MATCH && ss->index[i] == RAVAC_NO_MATCH &&
-            ravac__reached_by(ls, i, ever))
-            image[i] = ravac__fit_descend(&F, i, image[i]);
+    /* the other vertices, with the final landmarks, each from its neighbour's image */
+    for (i = 0; i < n; ++i) from[i] = RAVAC_NO_MATCH;
+    for (i = 0, tail = 0; i < ss->count; ++i) {
+        uint32_t v = ss->list[i];
+        if (image[v] == RAVAC_NO_MATCH) continue;
+        from[v] = image[v];
+        queue[tail++] = v;
+    }
+    status = ravac__fit_spread(&F, covered, ss->index, 0, tail, queue, from, image, hooks,
+                               0.5f, 0.45f);
+    if (status != RAVAC_OK) return status;
     if (RAVAC__RIM_TEST) {
         status = ravac__beyond_rim(ms, mt, D->kappa, RAVAC__RIM_BAND * radius / D->kappa,
                                    RAVAC__RIM_SLACK * radius, image, pool);
