@@ -124,7 +124,7 @@ check-compile: | $(B)
 	  echo "#include \"ravac.hpp\"" | $$cxx -x c++ -std=c++17 $(WARN) -I. -fsyntax-only -; done; \
 	echo "compile RAVAC_STATIC"; \
 	$(CC) -std=c99 $(WARN) -I. tests/check_static.c -lm -o $(B)/check-static && $(B)/check-static; \
-	echo "plain C (RAVAC__SSE2=0) against the default build: the same fields and extremities"; \
+	echo "plain C (RAVAC__SSE2=0) against the default build: the same fields, extremities and assignments"; \
 	$(CC) -std=c99 $(WARN) -O2 -I. tests/check_sse.c -lm -o $(B)/check-sse; \
 	$(CC) -std=c99 $(WARN) -O2 -DRAVAC__SSE2=0 -I. tests/check_sse.c -lm -o $(B)/check-plain; \
 	a=$$($(B)/check-sse); b=$$($(B)/check-plain); echo "  $$a"; test "$$a" = "$$b"; \

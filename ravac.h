@@ -1407,7 +1407,8 @@ static ravac_status ravac__component_seeds(ravac__mesh *m, ravac__pool *pool,
 
 /* SSE2 (every x86-64 compiler; 32-bit x86 when enabled): the bucket queue tests four
    neighbours at a time, with the same float sums and comparisons as plain C, so the same
-   bits (tests/check_sse.c compares the two builds). Measured (build/bench-geodesic, SCAPE
+   bits (tests/check_sse.c compares the two builds); so does the assignment solver's scan
+   (RAVAC__SSE2_SAP, below). Measured (build/bench-geodesic, SCAPE
    mesh000, medians): a full field on the chord graph 0.652 -> 0.557 ms, on the edges alone
    unchanged (rows of about six); creating a SCAPE shape 0.12 -> 0.10 s. Define RAVAC__SSE2 0
    to keep to plain C. */
@@ -1420,6 +1421,13 @@ static ravac_status ravac__component_seeds(ravac__mesh *m, ravac__pool *pool,
 #endif
 #if RAVAC__SSE2
 #include <emmintrin.h>
+#endif
+/* The assignment solver's scan with SSE2 as well, where a size_t is 64 bits (its path
+   selects work on 64-bit lanes); see ravac__sap_scan. */
+#if RAVAC__SSE2 && defined(SIZE_MAX) && SIZE_MAX == 0xFFFFFFFFFFFFFFFFu
+#define RAVAC__SSE2_SAP 1
+#else
+#define RAVAC__SSE2_SAP 0
 #endif
 
 /* A hint to fetch the cache line at p (GCC and Clang; elsewhere nothing). */
@@ -1921,7 +1929,13 @@ static void ravac__sap_closest(const ravac__sap *s, const size_t *list, size_t n
    their list's order (rem_*), so that only the costs are gathered. Two passes, the same
    choice as one sequential pass: the relaxation and a minimum over two interleaved lanes,
    with selects instead of branches (which column improves is unpredictable); then the
-   winner among the columns at that minimum: the last free one, else the first. */
+   winner among the columns at that minimum: the last free one, else the first. With
+   RAVAC__SSE2_SAP the first pass takes two columns at a time, the two lanes of the minimum
+   in SSE2's two doubles: the same sums, comparisons and choices (tests/check_sse.c).
+   Measured (medians of 7 runs alternating with the build before): build/bench-assign's
+   uniform 500 x 500 problems 6.5 -> 4.8 ms; ravac-match tosca-lowres centaur0 -> horse0,
+   where the assignments were half of the time, voting 0.86 -> 0.69 s and dense map 0.64 ->
+   0.43 s; the same bits on every corpus set measured. */
 static void ravac__sap_scan(ravac__sap *s, size_t i, size_t nrem, double min_value,
                             double *lowest, size_t *best, size_t *best_list)
 {
@@ -1932,8 +1946,30 @@ static void ravac__sap_scan(ravac__sap *s, size_t i, size_t nrem, double min_val
     double *shortest = s->rem_shortest;
     size_t *path = s->rem_path;
     double base = min_value - s->u[i], low = INFINITY, low1 = INFINITY;
-    size_t k, first = RAVAC__NONE, last_free = RAVAC__NONE;
-    for (k = 0; k < nrem; ++k) {
+    size_t k = 0, first = RAVAC__NONE, last_free = RAVAC__NONE;
+#if RAVAC__SSE2_SAP
+    { /* two columns at a time, lane 0 the even ones and lane 1 the odd: the same double
+         sums, comparisons and minima (_mm_min_pd(a, b) is a < b ? a : b) */
+        const __m128d vbase = _mm_set1_pd(base), vlo = _mm_set1_pd(lo);
+        const __m128i vi = _mm_set1_epi64x((long long)i);
+        __m128d vlow = _mm_set1_pd(INFINITY);
+        for (; k + 2 <= nrem; k += 2) {
+            __m128d c = _mm_set_pd((double)row[remaining[k + 1]], (double)row[remaining[k]]);
+            __m128d r = _mm_sub_pd(_mm_add_pd(vbase, _mm_sub_pd(c, vlo)), _mm_loadu_pd(v + k));
+            __m128d d = _mm_loadu_pd(shortest + k);
+            __m128i keep = _mm_castpd_si128(_mm_cmple_pd(d, r));
+            __m128i p = _mm_loadu_si128((const __m128i *)(const void *)(path + k));
+            p = _mm_or_si128(_mm_and_si128(p, keep), _mm_andnot_si128(keep, vi));
+            _mm_storeu_si128((__m128i *)(void *)(path + k), p);
+            d = _mm_min_pd(r, d);
+            _mm_storeu_pd(shortest + k, d);
+            vlow = _mm_min_pd(d, vlow);
+        }
+        low = _mm_cvtsd_f64(vlow);
+        low1 = _mm_cvtsd_f64(_mm_unpackhi_pd(vlow, vlow));
+    }
+#endif
+    for (; k < nrem; ++k) {
         size_t keep;
         double r = base + ((double)row[remaining[k]] - lo) - v[k], d = shortest[k];
         keep = (size_t)0 - (size_t)(d <= r); /* all ones: no improvement */

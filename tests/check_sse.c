@@ -1,6 +1,8 @@
-/* The bucket queue's SSE2 test of four neighbours at a time (RAVAC__SSE2) against plain C:
-   the Makefile builds this twice, with and without it, and compares what the two print:
-   the bits of geodesic fields on the chord graph of a wavy grid, and its extremities. */
+/* The SSE2 paths (RAVAC__SSE2: the bucket queue's test of four neighbours at a time, the
+   assignment solver's scan of two columns at a time) against plain C: the Makefile builds
+   this twice, with and without them, and compares what the two print: the bits of geodesic
+   fields on the chord graph of a wavy grid, its extremities, and the assignments of
+   problems full of ties (costs of a few values) and forbidden entries, of both shapes. */
 #define RAVAC_STATIC
 #define RAVAC_IMPLEMENTATION
 #include "ravac.h"
@@ -10,6 +12,34 @@
 
 #define CELLS 48
 #define SIDE (CELLS + 1)
+
+/* A hash of the assignments of a few problems drawn with a fixed linear congruential
+   generator: square, wide and tall, with costs of 4 values (ties everywhere) and 1 in 8
+   entries forbidden, or of a continuum; 0 on a failure. */
+static uint64_t assignment_hash(void)
+{
+    static float cost[61 * 47];
+    static uint32_t match[61];
+    static const size_t shapes[][2] = {{40, 40}, {33, 47}, {61, 29}, {47, 47}, {1, 9}, {9, 1}};
+    uint64_t hash = 1469598103934665603u, state = 12345u;
+    size_t p, i, rounds;
+    for (rounds = 0; rounds < 4; ++rounds)
+        for (p = 0; p < sizeof shapes / sizeof shapes[0]; ++p) {
+            size_t rows = shapes[p][0], cols = shapes[p][1];
+            double total = 0.0;
+            for (i = 0; i < rows * cols; ++i) {
+                uint32_t r;
+                state = state * 6364136223846793005u + 1442695040888963407u;
+                r = (uint32_t)(state >> 33);
+                if (rounds & 1) cost[i] = (float)(r % 1000003u) / 1000.0f;
+                else cost[i] = (r & 7u) == 0 && rounds == 2 ? INFINITY : (float)(r % 4u);
+            }
+            if (ravac_assign(cost, rows, cols, NULL, 0, NULL, match, &total) != RAVAC_OK) return 0;
+            for (i = 0; i < rows; ++i) hash = (hash ^ match[i]) * 1099511628211u;
+            hash = (hash ^ (uint64_t)(total * 1000.0)) * 1099511628211u;
+        }
+    return hash;
+}
 
 int main(void)
 {
@@ -51,7 +81,7 @@ int main(void)
     count = ravac_shape_extremity_count(s);
     printf("fields %016llx, %u extremities:", (unsigned long long)hash, (unsigned)count);
     for (j = 0; j < count; ++j) printf(" %u", (unsigned)e[j].vertex);
-    printf("\n");
+    printf(", assignments %016llx\n", (unsigned long long)assignment_hash());
     ravac_shape_destroy(s);
     return count > 0 ? 0 : 1;
 }
