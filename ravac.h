@@ -1931,11 +1931,13 @@ static void ravac__sap_closest(const ravac__sap *s, const size_t *list, size_t n
    with selects instead of branches (which column improves is unpredictable); then the
    winner among the columns at that minimum: the last free one, else the first. With
    RAVAC__SSE2_SAP the first pass takes two columns at a time, the two lanes of the minimum
-   in SSE2's two doubles: the same sums, comparisons and choices (tests/check_sse.c).
-   Measured (medians of 7 runs alternating with the build before): build/bench-assign's
-   uniform 500 x 500 problems 6.5 -> 4.8 ms; ravac-match tosca-lowres centaur0 -> horse0,
-   where the assignments were half of the time, voting 0.86 -> 0.69 s and dense map 0.64 ->
-   0.43 s; the same bits on every corpus set measured. */
+   in SSE2's two doubles, and the second tests two at a time for the minimum: the same
+   sums, comparisons and choices (tests/check_sse.c). Measured (medians of 7 runs
+   alternating with the build before): build/bench-assign's uniform 500 x 500 problems 6.5
+   -> 4.8 ms with the first pass, 4.05 ms with both; ravac-match tosca-lowres centaur0 ->
+   horse0, where the assignments were half of the time, voting 0.86 -> 0.69 s and dense map
+   0.64 -> 0.43 s with the first, the whole match 1.46 -> 1.42 s with the second; the same
+   bits on every corpus set measured. */
 static void ravac__sap_scan(ravac__sap *s, size_t i, size_t nrem, double min_value,
                             double *lowest, size_t *best, size_t *best_list)
 {
@@ -1981,7 +1983,24 @@ static void ravac__sap_scan(ravac__sap *s, size_t i, size_t nrem, double min_val
     }
     if (low1 < low) low = low1;
     if (low == INFINITY) return;
-    for (k = 0; k < nrem; ++k) {
+    k = 0;
+#if RAVAC__SSE2_SAP
+    { /* the columns at the minimum, two tested at a time */
+        const __m128d vlow = _mm_set1_pd(low);
+        for (; k + 2 <= nrem; k += 2) {
+            int at = _mm_movemask_pd(_mm_cmpeq_pd(_mm_loadu_pd(shortest + k), vlow));
+            if (at & 1) {
+                if (first == RAVAC__NONE) first = k;
+                if (row4col[remaining[k]] == RAVAC__NONE) last_free = k;
+            }
+            if (at & 2) {
+                if (first == RAVAC__NONE) first = k + 1;
+                if (row4col[remaining[k + 1]] == RAVAC__NONE) last_free = k + 1;
+            }
+        }
+    }
+#endif
+    for (; k < nrem; ++k) {
         if (shortest[k] != low) continue;
         if (first == RAVAC__NONE) first = k;
         if (row4col[remaining[k]] == RAVAC__NONE) last_free = k;
