@@ -5859,34 +5859,6 @@ static ravac_status ravac__cut_filter(const ravac__side *S, const ravac__side *T
     return RAVAC_OK;
 }
 
-#ifndef RAVAC__DROP_UNVOTED
-#define RAVAC__DROP_UNVOTED 1
-#endif
-
-/* Beyond the paper: the flip resolution's moves (twins, parts, drops) can put a match on an
-   entry of the vote matrix that no triplet map voted for (confidence 0). The paper's
-   combining takes its pairs from the votes; such a pair has no support from them, only the
-   geodesic fit of the moves. It is dropped, when at least 3 matches stay. On the generated
-   crops these pairs were mostly wrong (of the 4 in the 24 crops of --crop 1: 3 a removed tip
-   matched, 1 a wrong pair), on complete shapes about half of them. Measured (ravac-bench
-   --threads 1; extremity D_grd / vertex map D_grd / coverage / false matches, 24 generated
-   crops each, --limit 4 --crop 1, 2, 3): 0.1088 / 0.0935 / 0.873 / 0.300 -> 0.1057 / 0.0917 /
-   0.882 / 0.273, 0.0569 / 0.0576 / 0.892 / 0.284 -> 0.0563 / 0.0568 / 0.889 / 0.281, 0.0702 /
-   0.0642 / 0.875 / 0.295 -> 0.0729 / 0.0519 / 0.897 / 0.298; the 88 pairs of sets (1) and (2)
-   (--flags 3) 0.0427 -> 0.0430 (9 changed: 4 better, 5 worse; SCAPE 6.4 -> 6.0 pairs on
-   average); the 32 hi-res pairs 0.0659 -> 0.0659; the 51 dense-suite pairs' vertex map
-   0.0178 -> 0.0179; the 17 full -> crop pairs' false matches 0.236 -> 0.238. Returns the new
-   count. */
-static uint32_t ravac__drop_unvoted(ravac__match_pair *m, uint32_t count)
-{
-    uint32_t i, kept = 0;
-    for (i = 0; i < count; ++i) kept += m[i].confidence > 0.0;
-    if (kept == count || kept < 3) return count;
-    for (i = 0, kept = 0; i < count; ++i)
-        if (m[i].confidence > 0.0) m[kept++] = m[i];
-    return kept;
-}
-
 #ifndef RAVAC__NEAR_SWAPS
 #define RAVAC__NEAR_SWAPS 1
 #endif
@@ -7427,7 +7399,6 @@ static ravac_status ravac__match_run(const ravac_shape *source, const ravac_shap
     count = ravac__reachability_filter(S, T, matches, count);
     if (RAVAC__CUT_FILTER) status = ravac__cut_filter(S, T, matches, &count, scratch);
     if (status != RAVAC_OK) return status;
-    if (RAVAC__DROP_UNVOTED) count = ravac__drop_unvoted(matches, count);
     c->pairs = RAVAC__ALLOC(&c->pool, ravac_pair, count ? count : 1);
     if (!c->pairs) return RAVAC_ERROR_OUT_OF_MEMORY;
     for (i = 0; i < count; ++i) {

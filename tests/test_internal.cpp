@@ -1205,28 +1205,6 @@ TEST_CASE("near tips with crossed partners swap back; far ones are left alone")
     ravac__pool_release(&pool);
 }
 
-/* ravac__drop_unvoted: the matches no triplet map voted for (confidence 0) go, the others
-   keep their order; unless fewer than 3 would be left, then all stay. */
-TEST_CASE("matches without a vote are dropped, but never below three")
-{
-    const double some[6] = {0.7, 0.0, 0.5, 0.0, 0.4, 0.3};
-    ravac__match_pair m[6];
-    for (uint32_t i = 0; i < 6; ++i) m[i].source = i, m[i].target = 5 - i, m[i].confidence = some[i];
-    REQUIRE(ravac__drop_unvoted(m, 6) == 4);
-    const uint32_t kept[4] = {0, 2, 4, 5};
-    for (uint32_t i = 0; i < 4; ++i) {
-        CHECK(m[i].source == kept[i]);
-        CHECK(m[i].target == 5 - kept[i]);
-        CHECK(m[i].confidence > 0.0);
-    }
-    const double few[4] = {0.7, 0.0, 0.0, 0.5};
-    for (uint32_t i = 0; i < 4; ++i) m[i].source = i, m[i].target = i, m[i].confidence = few[i];
-    CHECK(ravac__drop_unvoted(m, 4) == 4);
-    for (uint32_t i = 0; i < 4; ++i) CHECK(m[i].source == i);
-    for (uint32_t i = 0; i < 3; ++i) m[i].confidence = 0.2;
-    CHECK(ravac__drop_unvoted(m, 3) == 3);
-}
-
 /* ravac__flip_parts: a layout of nine points (a head, two feet, two hands of three
    fingertips each, the hands mirror images of each other) matched onto itself with the two
    hands swapped, and nothing else. Every single move or swap of a fingertip leaves a worse
