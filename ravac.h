@@ -3591,11 +3591,34 @@ typedef struct ravac__disks {
     uint32_t *length;
     float *radius, *dist;   /* dist: INFINITY between runs */
     ravac__run_chunk *chunks; /* the disks' storage */
+    ravac__run_chunk **spare; /* emptied chunks to take first (see ravac__run_room), or NULL */
     size_t count;           /* the entries of every disk computed */
     ravac__pool *pool;
     int failed;             /* an allocation failed (the cover then ran without the cache) */
+    uint32_t late;          /* a vertex gets its disk at its late-th cover (the covers
+                               before are plain runs, counted in length[v]); 0 and 1: the first */
 } ravac__disks;
 #define RAVAC__DISK_SLACK 1.25f /* a disk reaches this much farther, for larger radii later */
+/* The voting's covers are cached too (each task its own disks, source and target): the
+   dense samples of the maps' regions fall on the same vertices again and again (the lowest
+   uncovered vertex in index order), in regions of different radii. A vertex gets its disk at
+   its RAVAC__VOTING_DISK_LATE-th cover, the covers before are plain runs: a disk reaches
+   RAVAC__DISK_SLACK farther than a cover, and on a pair with few maps most vertices are
+   covered once or twice (SCAPE mesh000 -> mesh001: 14902 target covers on 5176 vertices,
+   against 72046 on 4446 on tosca-hires horse0 -> horse5). The emptied chunks go on to the
+   dense stage's disks and fields (fewer page faults there). A disk and a plain run give the
+   same nearest distances (both are the least float path sums, and a vertex nearer to an
+   earlier sample is never entered), so which covers are cached does not change the result:
+   the same bits with and without threads, and as without the cache. Measured
+   (ravac-bench --threads 1 --limit 1, medians of 5-7 alternating runs; voting / whole match
+   seconds): SCAPE mesh000 -> mesh001 0.100 / 0.221 -> 0.107 / 0.219 (disks at the first
+   cover: voting 0.15); tosca-hires horse0 -> horse5 0.508 / 1.120 -> 0.351 / 0.937;
+   ravac-match tosca-hires michael0 -> michael1 voting 4.63 -> 1.93 s. Same bits on the 88
+   pairs (--flags 3, also with --threads 2), the 32 hi-res pairs, the 51 dense-suite pairs,
+   the 17 full -> crop pairs and 24 generated crops. */
+#ifndef RAVAC__VOTING_DISK_LATE
+#define RAVAC__VOTING_DISK_LATE 4u
+#endif
 
 /* Per-task buffers for one shape: a Dijkstra workspace and the arrays of sampling. */
 typedef struct ravac__sampling_work {
@@ -3647,7 +3670,9 @@ static ravac_status ravac__disks_init(ravac__disks *k, uint32_t n, ravac__pool *
     k->radius = RAVAC__ALLOC(pool, float, n);
     k->dist = RAVAC__ALLOC(pool, float, n);
     if (!k->at || !k->length || !k->radius || !k->dist) return RAVAC_ERROR_OUT_OF_MEMORY;
-    for (v = 0; v < n; ++v) k->at[v] = NULL;
+    for (v = 0; v < n; ++v) k->at[v] = NULL, k->length[v] = 0;
+    k->late = 0;
+    k->spare = NULL;
     ravac__fill(k->dist, n, INFINITY);
     return RAVAC_OK;
 }
@@ -3732,18 +3757,23 @@ static double ravac__region(const ravac__side *side, const uint32_t *m,
    -> 0.10 s on SCAPE mesh000 -> mesh001 and 1.34 -> 0.57 s on tosca-hires horse0 ->
    horse5. Of 37 pairs of 13 suites (set D of the notes) 36 gave the same bits;
    tosca-lowres gorilla1 -> gorilla5 got 5 more dense samples (dense D_grd 0.039 -> 0.032,
-   full map 0.0238 -> 0.0240, coverage 0.80 -> 0.89). */
+   full map 0.0238 -> 0.0240, coverage 0.80 -> 0.89). A cache with a late count (the
+   voting's) gives a vertex its disk only at its late-th cover, the ones before plain runs. */
 static void ravac__cover(const ravac_shape *shape, ravac__sampling_work *w, uint32_t v, float radius)
 {
     uint32_t i;
     ravac__dijkstra *d = &w->dijkstra;
     ravac__disks *k = w->disks;
+    if (k && !k->at[v] && k->length[v] + 1 < k->late) {
+        ++k->length[v]; /* a cover before the late-th: the plain run below */
+        k = NULL;
+    }
     if (k && (!k->at[v] || k->radius[v] < radius)) { /* v's disk, once */
         float reach = radius * RAVAC__DISK_SLACK;
         /* a new chunk: as much as all disks so far, at least an eighth of the mesh */
         ravac__reach *r;
         ravac__dijkstra_run(&shape->mesh.graph, d, k->dist, &v, 1, reach, 1, RAVAC_NO_MATCH);
-        r = ravac__run_room(&k->chunks, NULL, d->touched_count,
+        r = ravac__run_room(&k->chunks, k->spare, d->touched_count,
                             k->count + shape->mesh.vertex_count / 8, k->pool);
         if (r) {
             k->at[v] = r;
@@ -3958,6 +3988,7 @@ typedef struct ravac__voting {
     size_t tasks;
     int threaded;
     ravac__sampling_work *source_work, *target_work; /* per task */
+    ravac__disks *disks;                /* per task: the source's and the target's covers */
     uint32_t **target_samples;          /* per task */
     float **costs;                      /* per task: RAVAC__MAX_DENSE^2 */
     ravac__sap *sap;                    /* per task */
@@ -4167,15 +4198,21 @@ static ravac_status ravac__voting_buffers(ravac__voting *V, ravac__pool *pool)
     V->xyz = RAVAC__ALLOC(pool, double *, slots);
     V->region_target = RAVAC__ALLOC(pool, uint32_t, slots);
     V->region_area = RAVAC__ALLOC(pool, double, slots);
-    if (!V->source_work || !V->target_work || !V->target_samples || !V->costs || !V->sap ||
+    V->disks = RAVAC__ALLOC(pool, ravac__disks, 2 * slots);
+    if (!V->disks || !V->source_work || !V->target_work || !V->target_samples || !V->costs || !V->sap ||
         !V->row_to_col || !V->xyz || !V->region_target || !V->region_area)
         return RAVAC_ERROR_OUT_OF_MEMORY;
     memset(V->region_target, 0, slots * sizeof *V->region_target);
     for (t = 0; t < slots; ++t) {
         if (ravac__sampling_work_init(&V->source_work[t], ns, pool) != RAVAC_OK ||
             ravac__sampling_work_init(&V->target_work[t], nt, pool) != RAVAC_OK ||
-            ravac__sap_init(&V->sap[t], RAVAC__MAX_DENSE, RAVAC__MAX_DENSE, pool) != RAVAC_OK)
+            ravac__sap_init(&V->sap[t], RAVAC__MAX_DENSE, RAVAC__MAX_DENSE, pool) != RAVAC_OK ||
+            ravac__disks_init(&V->disks[2 * t], ns, pool) != RAVAC_OK ||
+            ravac__disks_init(&V->disks[2 * t + 1], nt, pool) != RAVAC_OK)
             return RAVAC_ERROR_OUT_OF_MEMORY;
+        V->disks[2 * t].late = V->disks[2 * t + 1].late = RAVAC__VOTING_DISK_LATE;
+        V->source_work[t].disks = &V->disks[2 * t];
+        V->target_work[t].disks = &V->disks[2 * t + 1];
         V->target_samples[t] = RAVAC__ALLOC(pool, uint32_t, RAVAC__MAX_DENSE);
         V->costs[t] = RAVAC__ALLOC(pool, float, (size_t)RAVAC__MAX_DENSE * RAVAC__MAX_DENSE);
         V->row_to_col[t] = RAVAC__ALLOC(pool, uint32_t, RAVAC__MAX_DENSE);
@@ -4291,7 +4328,8 @@ static ravac_status ravac__voting_plan(ravac__voting *V, const ravac__keyset *G3
    RAVAC_VOTE_SUM, the sum) of the votes of pair (i, j). Votes are merged in generator
    order, so the result does not depend on threads. */
 static ravac_status ravac__vote(ravac__voting *V, const ravac__keyset *G3, const ravac_hooks *hooks,
-                                double *gamma, ravac_match_stats *stats, ravac__pool *pool)
+                                double *gamma, ravac_match_stats *stats, ravac__run_chunk **spare,
+                                ravac__pool *pool)
 {
     uint64_t *list = NULL;
     double count[RAVAC__MAX_MATCH * RAVAC__MAX_MATCH];
@@ -4323,6 +4361,12 @@ static ravac_status ravac__vote(ravac__voting *V, const ravac__keyset *G3, const
         if (V->end > V->begin) ravac__parallel_for(hooks, V->tasks, ravac__vote_task, V);
         if (ravac__progress(hooks, (float)(r + 1) / (float)rounds, "voting"))
             return RAVAC_ERROR_CANCELLED;
+    }
+    for (x = 0; x < (V->threaded ? V->tasks : 1); ++x) { /* the disks' chunks: spares */
+        if (V->disks[2 * x].failed || V->disks[2 * x + 1].failed) return RAVAC_ERROR_OUT_OF_MEMORY;
+        ravac__disks_free(&V->disks[2 * x], spare);
+        ravac__disks_free(&V->disks[2 * x + 1], spare);
+        V->source_work[x].disks = V->target_work[x].disks = NULL; /* plain covers from here */
     }
     for (x = 0; x < RAVAC__MAX_MATCH * RAVAC__MAX_MATCH; ++x) gamma[x] = count[x] = 0.0;
     for (g = 0; g < V->generator_count * 6; ++g) {
@@ -6194,6 +6238,7 @@ static ravac_status ravac__dense_regions(ravac__dense *D, ravac__sample_set *ss,
     if (status != RAVAC_OK) return status;
     ws.disks = &disks[0];
     wt.disks = &disks[1];
+    disks[0].spare = disks[1].spare = spare; /* the voting's chunks */
     D->triplet_count = (size_t)n * (n - 1) * (n - 2) / 6;
     D->triplets = RAVAC__ALLOC(pool, ravac__dense_triplet, D->triplet_count + 1);
     if (!D->triplets) return RAVAC_ERROR_OUT_OF_MEMORY;
@@ -7081,7 +7126,8 @@ static ravac_status ravac__dense_normals(ravac__dense *D, ravac__pool *pool)
 static ravac_status ravac__dense_run(const ravac__side *S, const ravac__side *T,
                                      const ravac__match_pair *matches, uint32_t count,
                                      const ravac__match_config *cfg, const ravac_hooks *hooks,
-                                     ravac_correspondence *c, ravac__pool *scratch)
+                                     ravac__run_chunk *spare, ravac_correspondence *c,
+                                     ravac__pool *scratch)
 {
     const ravac__mesh *ms = &S->shape->mesh, *mt = &T->shape->mesh;
     ravac__dense D;
@@ -7092,8 +7138,8 @@ static ravac_status ravac__dense_run(const ravac__side *S, const ravac__side *T,
        arrays are freed before the fields, whose lists take chunks from here as well.
        Measured (page faults of the dense and vertex maps, ravac-bench --limit 1): SCAPE
        mesh000 -> mesh001 2815 -> 2234, tosca-hires horse0 -> horse5 10971 -> 8223, the same
-       bits; a fault costs about 9 us on the machine measured. */
-    ravac__run_chunk *spare = NULL;
+       bits; a fault costs about 9 us on the machine measured. spare starts with the voting's
+       disks' chunks. */
     unsigned char *covered;
     uint32_t *blend, *image = NULL, i, a;
     float *confidence;
@@ -7347,6 +7393,7 @@ static ravac_status ravac__match_run(const ravac_shape *source, const ravac_shap
     double *gamma = RAVAC__ALLOC(scratch, double, RAVAC__MAX_MATCH * RAVAC__MAX_MATCH);
     ravac__match_pair *matches = RAVAC__ALLOC(scratch, ravac__match_pair, RAVAC__MAX_MATCH);
     ravac__voting V;
+    ravac__run_chunk *spare = NULL; /* the voting's cover disks, emptied, for the dense stage */
     uint32_t count = 0, i;
     int k;
     ravac_status status;
@@ -7379,7 +7426,7 @@ static ravac_status ravac__match_run(const ravac_shape *source, const ravac_shap
     V.cfg = cfg;
     V.ranking = rank;
     V.all_maps = (cfg->flags & RAVAC_ABLATE_RANKING) != 0;
-    status = ravac__vote(&V, &rank->generators[3], hooks, gamma, &c->stats, scratch);
+    status = ravac__vote(&V, &rank->generators[3], hooks, gamma, &c->stats, &spare, scratch);
     if (status != RAVAC_OK) return status;
     if (ravac__progress(hooks, 0.0f, "combining")) return RAVAC_ERROR_CANCELLED;
     if (cfg->flags & RAVAC_ABLATE_VOTING) {
@@ -7409,7 +7456,7 @@ static ravac_status ravac__match_run(const ravac_shape *source, const ravac_shap
     c->pair_count = count;
     if (ravac__progress(hooks, 1.0f, "combining")) return RAVAC_ERROR_CANCELLED;
     if (cfg->flags & RAVAC_NO_DENSE) return RAVAC_OK;
-    return ravac__dense_run(S, T, matches, count, cfg, hooks, c, scratch);
+    return ravac__dense_run(S, T, matches, count, cfg, hooks, spare, c, scratch);
 }
 
 RAVAC_API ravac_status ravac_match(const ravac_shape *source, const ravac_shape *target,

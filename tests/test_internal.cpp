@@ -1074,7 +1074,9 @@ TEST_CASE("the central order tells twins swapped alone from a proper map and a w
 /* The dense stage's cover cache (ravac__disks): regions sampled with every sample's disk
    computed once give the samples that the incremental runs give, also when a later region
    asks for a larger radius than a disk holds (it is then computed again), and they leave
-   the work clean (no covered vertex) for the next region. */
+   the work clean (no covered vertex) for the next region. So does a cache whose disks come
+   at a vertex's third cover (the voting's, RAVAC__VOTING_DISK_LATE), which mixes plain runs
+   and disks in one sampling. */
 TEST_CASE("cached covers give the dense samples that fresh covers give")
 {
     ravac_shape *shape = wavy_grid(40);
@@ -1083,18 +1085,22 @@ TEST_CASE("cached covers give the dense samples that fresh covers give")
     std::memset(&none, 0, sizeof none);
     ravac__pool pool;
     ravac__pool_init(&pool, &none);
-    ravac__sampling_work plain, cached;
-    ravac__disks disks;
+    ravac__sampling_work plain, cached, late;
+    ravac__disks disks, late_disks;
     REQUIRE(ravac__sampling_work_init(&plain, n, &pool) == RAVAC_OK);
     REQUIRE(ravac__sampling_work_init(&cached, n, &pool) == RAVAC_OK);
+    REQUIRE(ravac__sampling_work_init(&late, n, &pool) == RAVAC_OK);
     REQUIRE(ravac__disks_init(&disks, n, &pool) == RAVAC_OK);
+    REQUIRE(ravac__disks_init(&late_disks, n, &pool) == RAVAC_OK);
     cached.disks = &disks;
-    std::vector<uint32_t> a(RAVAC__MAX_DENSE), b(RAVAC__MAX_DENSE), first;
+    late_disks.late = 3;
+    late.disks = &late_disks;
+    std::vector<uint32_t> a(RAVAC__MAX_DENSE), b(RAVAC__MAX_DENSE), c(RAVAC__MAX_DENSE), first;
     const float radii[] = {2.0f, 2.0f, 1.5f, 3.5f, 2.0f};
     size_t recomputed = 0, total = 0;
     for (int r = 0; r < 5; ++r) {
         /* a band of the grid, shifted per region, so that regions overlap */
-        for (ravac__sampling_work *w : {&plain, &cached}) {
+        for (ravac__sampling_work *w : {&plain, &cached, &late}) {
             w->region_count = 0;
             for (uint32_t v = 0; v < n; ++v) {
                 w->mask[v] = (v % 40 + 5 * r) % 40 < 24;
@@ -1104,9 +1110,12 @@ TEST_CASE("cached covers give the dense samples that fresh covers give")
         size_t before = disks.count;
         uint32_t ca = ravac__dense_samples(shape, &plain, first.data(), (uint32_t)first.size(), radii[r], a.data());
         uint32_t cb = ravac__dense_samples(shape, &cached, first.data(), (uint32_t)first.size(), radii[r], b.data());
+        uint32_t cc = ravac__dense_samples(shape, &late, first.data(), (uint32_t)first.size(), radii[r], c.data());
         REQUIRE(ca == cb);
+        REQUIRE(ca == cc);
         CHECK(ca > 20);
         CHECK(std::memcmp(a.data(), b.data(), ca * sizeof a[0]) == 0);
+        CHECK(std::memcmp(a.data(), c.data(), ca * sizeof a[0]) == 0);
         if (r == 3) recomputed = disks.count - before; /* a larger radius than the disks hold */
         total += ca;
         /* the next region starts from these samples, as ravac__resample_region does */
@@ -1117,6 +1126,10 @@ TEST_CASE("cached covers give the dense samples that fresh covers give")
     }
     CHECK(recomputed > 0);
     CHECK(total > 100);
+    /* the late cache made disks (the first samples are covered in every region), fewer */
+    CHECK(late_disks.count > 0);
+    CHECK(late_disks.count < disks.count);
+    ravac__disks_free(&late_disks, nullptr);
     ravac__disks_free(&disks, nullptr);
     ravac__pool_release(&pool);
     ravac_shape_destroy(shape);
@@ -1507,7 +1520,9 @@ TEST_CASE("the voting's target order reuses regions and gives every map the vote
     std::vector<double> gamma(RAVAC__MAX_MATCH * RAVAC__MAX_MATCH);
     ravac_match_stats stats;
     std::memset(&stats, 0, sizeof stats);
-    REQUIRE(ravac__vote(&V, &rank.generators[3], &hooks, gamma.data(), &stats, &pool) == RAVAC_OK);
+    ravac__run_chunk *spare = nullptr;
+    REQUIRE(ravac__vote(&V, &rank.generators[3], &hooks, gamma.data(), &stats, &spare, &pool) == RAVAC_OK);
+    ravac__run_chunks_free(&spare, &pool);
     const size_t count = V.generator_count;
     /* the order: every generator once, target triplets ascending, generator order within */
     std::vector<size_t> order(V.order, V.order + count), sorted(order);
