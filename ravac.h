@@ -3597,6 +3597,7 @@ typedef struct ravac__disks {
     int failed;             /* an allocation failed (the cover then ran without the cache) */
     uint32_t late;          /* a vertex gets its disk at its late-th cover (the covers
                                before are plain runs, counted in length[v]); 0 and 1: the first */
+    size_t budget;          /* no new disk once count reaches it (0: no bound) */
 } ravac__disks;
 #define RAVAC__DISK_SLACK 1.25f /* a disk reaches this much farther, for larger radii later */
 /* The voting's covers are cached too (each task its own disks, source and target): the
@@ -3618,6 +3619,9 @@ typedef struct ravac__disks {
    the 17 full -> crop pairs and 24 generated crops. */
 #ifndef RAVAC__VOTING_DISK_LATE
 #define RAVAC__VOTING_DISK_LATE 4u
+#endif
+#ifndef RAVAC__VOTING_DISK_BUDGET
+#define RAVAC__VOTING_DISK_BUDGET 48u
 #endif
 
 /* Per-task buffers for one shape: a Dijkstra workspace and the arrays of sampling. */
@@ -3672,6 +3676,7 @@ static ravac_status ravac__disks_init(ravac__disks *k, uint32_t n, ravac__pool *
     if (!k->at || !k->length || !k->radius || !k->dist) return RAVAC_ERROR_OUT_OF_MEMORY;
     for (v = 0; v < n; ++v) k->at[v] = NULL, k->length[v] = 0;
     k->late = 0;
+    k->budget = 0;
     k->spare = NULL;
     ravac__fill(k->dist, n, INFINITY);
     return RAVAC_OK;
@@ -3750,15 +3755,19 @@ static double ravac__region(const ravac__side *side, const uint32_t *m,
    sample is within radius: the same cover as a ball around every sample, for a fraction
    of the work (each vertex is settled again only when a nearer sample arrives). With a
    cache (w->disks), v's disk (the vertices within RAVAC__DISK_SLACK radius of v alone) is
-   computed once and read at every later cover, without a heap: the same cover up to
-   rounding (where two samples are equally near a vertex at the edge of the radius, the
-   last bit of a path sum can decide it differently). The dense stage covers each sample
+   computed once and read at every later cover, without a heap. It gives the same nearest
+   distances as the plain run: both are the least float path sums from v (sums rounded in
+   one direction only grow along a path), and a vertex nearer to an earlier sample is
+   entered by neither, nor is any vertex beyond it (tests/test_internal.cpp compares them).
+   (When the dense stage's cache came, one pair of 37 changed, see below, for a reason not
+   found then; the voting's cache changed none of 212.) The dense stage covers each sample
    again in every region it lies in; measured (medians of 7 and 3 runs), its time went 0.23
    -> 0.10 s on SCAPE mesh000 -> mesh001 and 1.34 -> 0.57 s on tosca-hires horse0 ->
    horse5. Of 37 pairs of 13 suites (set D of the notes) 36 gave the same bits;
    tosca-lowres gorilla1 -> gorilla5 got 5 more dense samples (dense D_grd 0.039 -> 0.032,
    full map 0.0238 -> 0.0240, coverage 0.80 -> 0.89). A cache with a late count (the
-   voting's) gives a vertex its disk only at its late-th cover, the ones before plain runs. */
+   voting's) gives a vertex its disk only at its late-th cover, the ones before plain runs;
+   one with a budget makes no disk once its disks hold that many entries. */
 static void ravac__cover(const ravac_shape *shape, ravac__sampling_work *w, uint32_t v, float radius)
 {
     uint32_t i;
@@ -3768,6 +3777,8 @@ static void ravac__cover(const ravac_shape *shape, ravac__sampling_work *w, uint
         ++k->length[v]; /* a cover before the late-th: the plain run below */
         k = NULL;
     }
+    if (k && k->budget && k->count >= k->budget && (!k->at[v] || k->radius[v] < radius))
+        k = NULL; /* the budget is spent: no new disk */
     if (k && (!k->at[v] || k->radius[v] < radius)) { /* v's disk, once */
         float reach = radius * RAVAC__DISK_SLACK;
         /* a new chunk: as much as all disks so far, at least an eighth of the mesh */
@@ -4211,6 +4222,8 @@ static ravac_status ravac__voting_buffers(ravac__voting *V, ravac__pool *pool)
             ravac__disks_init(&V->disks[2 * t + 1], nt, pool) != RAVAC_OK)
             return RAVAC_ERROR_OUT_OF_MEMORY;
         V->disks[2 * t].late = V->disks[2 * t + 1].late = RAVAC__VOTING_DISK_LATE;
+        V->disks[2 * t].budget = RAVAC__VOTING_DISK_BUDGET * (size_t)ns / slots;
+        V->disks[2 * t + 1].budget = RAVAC__VOTING_DISK_BUDGET * (size_t)nt / slots;
         V->source_work[t].disks = &V->disks[2 * t];
         V->target_work[t].disks = &V->disks[2 * t + 1];
         V->target_samples[t] = RAVAC__ALLOC(pool, uint32_t, RAVAC__MAX_DENSE);
@@ -7559,6 +7572,9 @@ RAVAC_API size_t ravac_estimate_match_memory(const ravac_shape *source, const ra
     }
     bytes = (1.0 + 2.8 * slots) * 1048576.0 + 64.0 * v * slots +
             (150.0 + 60.0 * (double)n) * v + 24.0 * keys;
+    /* the voting's cover disks: their arrays per task, their entries within the budget
+       (their chunks then go on to the dense stage, which may leave them unused) */
+    bytes += 20.0 * v * slots + 16.0 * RAVAC__VOTING_DISK_BUDGET * v; /* chunks grow 2x */
     bytes += 8.0 * keys / 3.0; /* the voting's order of its generators (of G(3), a third) */
     /* the full map's landmark fields: about 25-45 landmarks per vertex at 3.2 radii (more
        on a fine mesh), 8 bytes each on the source and up to 32 on the target (its lists,
