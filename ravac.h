@@ -490,7 +490,8 @@ RAVAC_API size_t ravac_shape_memory(const ravac_shape *shape);
    extremity_count extremities (unknown before: 16 is typical for a body, 32 a lot), with or
    without a parallel_for. An upper estimate calibrated on meshes of 3K to 60K vertices:
      V = vertex_count, T = triangle_count, N = extremity_count (counted up to 32):
-     bytes = 420 V + 48 T + 4 N V (+ 8 x 8 V with parallel_for)                       */
+     bytes = 420 V + 48 T + 4 N V (+ 8 x 18 V with parallel_for: each of the 8 tasks of mu
+             its field and Dijkstra workspace)                                        */
 RAVAC_API size_t ravac_estimate_shape_memory(size_t vertex_count, size_t triangle_count,
                                              size_t extremity_count, int parallel);
 
@@ -498,12 +499,13 @@ RAVAC_API size_t ravac_estimate_shape_memory(size_t vertex_count, size_t triangl
    (ravac_match_stats.peak_bytes measures it): with S = the parallel tasks (8 with a
    parallel_for, else 1), V = both welded vertex counts added, N = the larger extremity
    count (at most 32),
-     bytes = 1 MiB + 2.8 MiB x S + 64 V x S + (150 + 60 N) V + 24 x 3 x max_generators
+     bytes = 1 MiB + 2.8 MiB x S + 84 V x S + (1635 + 60 N) V + 80 x max_generators
              + 16 C(N, 5)
-   (the fourth term smaller when few extremities bound the generators), plus with
-   RAVAC_HANDEDNESS 12 V + 3 KiB per source extremity triplet. An upper estimate: 1.08 to
-   1.89 times the measured peak on 8 corpus pairs of 3.4K to 60K vertices, with and without
-   a parallel_for (bench-memory). */
+   (the fifth term smaller when few extremities bound the generators; 20 V x S + 768 V are
+   the voting's cover disks at their budget, whose memory the dense stage mostly reuses,
+   717 V the vertex map's landmark fields), plus with RAVAC_HANDEDNESS 12 V + 3 KiB per source extremity triplet. An upper
+   estimate: 1.6 to 4.9 times the measured peak on 4 corpus pairs of 3.4K to 52K vertices,
+   with and without a parallel_for (bench-memory; 1.2 to 3.3 times before the disks). */
 RAVAC_API size_t ravac_estimate_match_memory(const ravac_shape *source, const ravac_shape *target,
                                              const ravac_match_options *options);
 
@@ -7543,7 +7545,8 @@ RAVAC_API size_t ravac_estimate_shape_memory(size_t vertex_count, size_t triangl
         (double)(extremity_count < RAVAC__MAX_MATCH ? extremity_count : RAVAC__MAX_MATCH);
     double v = (double)vertex_count, bytes = 420.0 * v + 48.0 * (double)triangle_count +
                                              4.0 * fields * v;
-    if (parallel) bytes += 64.0 * v;
+    if (parallel) bytes += 144.0 * v; /* 8 x 18 V: 8 x 8 V fell short of the peak with a
+                                          parallel_for on SCAPE (7.6 against 7.3 MB) */
     /* the bucket queues' windows: the workspaces alive at once */
     bytes += (parallel ? RAVAC__MU_TASKS + 1.0 : 2.0) * sizeof(ravac__queue_cell) * RAVAC__BUCKETS;
     return bytes >= (double)((size_t)-1) ? (size_t)-1 : (size_t)bytes;
