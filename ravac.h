@@ -503,9 +503,10 @@ RAVAC_API size_t ravac_estimate_shape_memory(size_t vertex_count, size_t triangl
              + 16 C(N, 5)
    (the fifth term smaller when few extremities bound the generators; 20 V x S + 768 V are
    the voting's cover disks at their budget, whose memory the dense stage mostly reuses,
-   717 V the vertex map's landmark fields), plus with RAVAC_HANDEDNESS 12 V + 3 KiB per source extremity triplet. An upper
-   estimate: 1.6 to 4.9 times the measured peak on 4 corpus pairs of 3.4K to 52K vertices,
-   with and without a parallel_for (bench-memory; 1.2 to 3.3 times before the disks). */
+   717 V the vertex map's landmark fields), plus with RAVAC_HANDEDNESS 12 V + 3 KiB per
+   source extremity triplet. An upper estimate: 1.6 to 4.9 times the measured peak on 4
+   corpus pairs of 3.4K to 52K vertices, with and without a parallel_for (bench-memory; 1.2
+   to 3.3 times before the disks). */
 RAVAC_API size_t ravac_estimate_match_memory(const ravac_shape *source, const ravac_shape *target,
                                              const ravac_match_options *options);
 
@@ -3616,9 +3617,14 @@ typedef struct ravac__disks {
    (ravac-bench --threads 1 --limit 1, medians of 5-7 alternating runs; voting / whole match
    seconds): SCAPE mesh000 -> mesh001 0.100 / 0.221 -> 0.107 / 0.219 (disks at the first
    cover: voting 0.15); tosca-hires horse0 -> horse5 0.508 / 1.120 -> 0.351 / 0.937;
-   ravac-match tosca-hires michael0 -> michael1 voting 4.63 -> 1.93 s. Same bits on the 88
+   ravac-match tosca-hires michael0 -> michael1 voting 4.6 -> 1.9 s. Same bits on the 88
    pairs (--flags 3, also with --threads 2), the 32 hi-res pairs, the 51 dense-suite pairs,
-   the 17 full -> crop pairs and 24 generated crops. */
+   the 17 full -> crop pairs and 24 generated crops.
+   The disks of all tasks together hold at most about RAVAC__VOTING_DISK_BUDGET entries per
+   vertex (each task's share of it): with a parallel_for, eight caches of michael0 ->
+   michael1 raised its peak from 169 to 281 MB without it (169 MB with it); one thread there
+   reaches about 34 and 55 entries per vertex on source and target, so 48 costs it little
+   (voting 1.91 -> 1.94 s; 24: 2.64 s). */
 #ifndef RAVAC__VOTING_DISK_LATE
 #define RAVAC__VOTING_DISK_LATE 4u
 #endif
