@@ -499,14 +499,14 @@ RAVAC_API size_t ravac_estimate_shape_memory(size_t vertex_count, size_t triangl
    (ravac_match_stats.peak_bytes measures it): with S = the parallel tasks (8 with a
    parallel_for, else 1), V = both welded vertex counts added, N = the larger extremity
    count (at most 32),
-     bytes = 1 MiB + 2.8 MiB x S + 84 V x S + (1635 + 60 N) V + 80 x max_generators
+     bytes = 1 MiB + 2.8 MiB x S + 84 V x S + (1251 + 60 N) V + 80 x max_generators
              + 16 C(N, 5)
-   (the fifth term smaller when few extremities bound the generators; 20 V x S + 768 V are
-   the voting's cover disks at their budget, whose memory the dense stage mostly reuses,
-   717 V the vertex map's landmark fields), plus with RAVAC_HANDEDNESS 12 V + 3 KiB per
-   source extremity triplet. An upper estimate: 1.6 to 4.9 times the measured peak on 4
-   corpus pairs of 3.4K to 52K vertices, with and without a parallel_for (bench-memory; 1.2
-   to 3.3 times before the disks). */
+   (the fifth term smaller when few extremities bound the generators; 20 V x S + 384 V are
+   the voting's cover disks, allocated at their budget, whose memory the dense stage then
+   reuses in part; 717 V the vertex map's landmark fields), plus with RAVAC_HANDEDNESS 12 V
+   + 3 KiB per source extremity triplet. An upper estimate: 1.45 to 3.2 times the measured
+   peak on 4 corpus pairs of 3.4K to 52K vertices, with and without a parallel_for
+   (bench-memory; 1.2 to 3.3 times before the disks). */
 RAVAC_API size_t ravac_estimate_match_memory(const ravac_shape *source, const ravac_shape *target,
                                              const ravac_match_options *options);
 
@@ -3600,7 +3600,10 @@ typedef struct ravac__disks {
     int failed;             /* an allocation failed (the cover then ran without the cache) */
     uint32_t late;          /* a vertex gets its disk at its late-th cover (the covers
                                before are plain runs, counted in length[v]); 0 and 1: the first */
-    size_t budget;          /* no new disk once count reaches it (0: no bound) */
+    int fixed;              /* the chunks were given (a task of a parallel_for must not
+                               allocate): a disk that does not fit in them is not kept,
+                               and full is set */
+    int full;               /* no new disk */
 } ravac__disks;
 #define RAVAC__DISK_SLACK 1.25f /* a disk reaches this much farther, for larger radii later */
 /* The voting's covers are cached too (each task its own disks, source and target): the
@@ -3620,11 +3623,12 @@ typedef struct ravac__disks {
    ravac-match tosca-hires michael0 -> michael1 voting 4.6 -> 1.9 s. Same bits on the 88
    pairs (--flags 3, also with --threads 2), the 32 hi-res pairs, the 51 dense-suite pairs,
    the 17 full -> crop pairs and 24 generated crops.
-   The disks of all tasks together hold at most about RAVAC__VOTING_DISK_BUDGET entries per
-   vertex (each task's share of it): with a parallel_for, eight caches of michael0 ->
-   michael1 raised its peak from 169 to 281 MB without it (169 MB with it); one thread there
-   reaches about 34 and 55 entries per vertex on source and target, so 48 costs it little
-   (voting 1.91 -> 1.94 s; 24: 2.64 s). */
+   The disks of all tasks together hold at most RAVAC__VOTING_DISK_BUDGET entries per
+   vertex of each shape: each cache gets its share as one chunk before the tasks run (a task
+   must not allocate: the pool is not shared between threads), and a disk that does not fit
+   is not kept. With a parallel_for, eight unbounded caches of michael0 -> michael1 raised
+   its peak from 169 to 281 MB; one thread there reaches about 34 and 55 entries per vertex
+   on source and target, so 48 costs it little (voting 1.91 -> 1.94 s; 24: 2.64 s). */
 #ifndef RAVAC__VOTING_DISK_LATE
 #define RAVAC__VOTING_DISK_LATE 4u
 #endif
@@ -3684,7 +3688,7 @@ static ravac_status ravac__disks_init(ravac__disks *k, uint32_t n, ravac__pool *
     if (!k->at || !k->length || !k->radius || !k->dist) return RAVAC_ERROR_OUT_OF_MEMORY;
     for (v = 0; v < n; ++v) k->at[v] = NULL, k->length[v] = 0;
     k->late = 0;
-    k->budget = 0;
+    k->fixed = k->full = 0;
     k->spare = NULL;
     ravac__fill(k->dist, n, INFINITY);
     return RAVAC_OK;
@@ -3775,7 +3779,7 @@ static double ravac__region(const ravac__side *side, const uint32_t *m,
    tosca-lowres gorilla1 -> gorilla5 got 5 more dense samples (dense D_grd 0.039 -> 0.032,
    full map 0.0238 -> 0.0240, coverage 0.80 -> 0.89). A cache with a late count (the
    voting's) gives a vertex its disk only at its late-th cover, the ones before plain runs;
-   one with a budget makes no disk once its disks hold that many entries. */
+   one with fixed chunks makes no disk once one does not fit in them. */
 static void ravac__cover(const ravac_shape *shape, ravac__sampling_work *w, uint32_t v, float radius)
 {
     uint32_t i;
@@ -3785,15 +3789,18 @@ static void ravac__cover(const ravac_shape *shape, ravac__sampling_work *w, uint
         ++k->length[v]; /* a cover before the late-th: the plain run below */
         k = NULL;
     }
-    if (k && k->budget && k->count >= k->budget && (!k->at[v] || k->radius[v] < radius))
-        k = NULL; /* the budget is spent: no new disk */
+    if (k && k->full && (!k->at[v] || k->radius[v] < radius)) k = NULL; /* no new disk */
     if (k && (!k->at[v] || k->radius[v] < radius)) { /* v's disk, once */
         float reach = radius * RAVAC__DISK_SLACK;
         /* a new chunk: as much as all disks so far, at least an eighth of the mesh */
         ravac__reach *r;
         ravac__dijkstra_run(&shape->mesh.graph, d, k->dist, &v, 1, reach, 1, RAVAC_NO_MATCH);
-        r = ravac__run_room(&k->chunks, k->spare, d->touched_count,
-                            k->count + shape->mesh.vertex_count / 8, k->pool);
+        if (k->fixed) /* no allocation here: the given chunk or nothing */
+            r = k->chunks && k->chunks->capacity - k->chunks->used >= d->touched_count
+                    ? RAVAC__CHUNK_ITEMS(k->chunks) + k->chunks->used : NULL;
+        else
+            r = ravac__run_room(&k->chunks, k->spare, d->touched_count,
+                                k->count + shape->mesh.vertex_count / 8, k->pool);
         if (r) {
             k->at[v] = r;
             k->length[v] = d->touched_count;
@@ -3801,6 +3808,8 @@ static void ravac__cover(const ravac_shape *shape, ravac__sampling_work *w, uint
             ravac__copy_run(r, d, k->dist);
             k->chunks->used += d->touched_count;
             k->count += d->touched_count;
+        } else if (k->fixed) { /* full: the plain run below, and no disk from now on */
+            k->full = 1;
         } else { /* out of memory: the plain run below (the caller reports it) */
             k->failed = 1;
             k->at[v] = NULL;
@@ -4207,7 +4216,7 @@ static void ravac__vote_task(size_t task, void *context)
 static ravac_status ravac__voting_buffers(ravac__voting *V, ravac__pool *pool)
 {
     size_t t, slots = V->threaded ? V->tasks : 1;
-    uint32_t ns = V->S->shape->mesh.vertex_count, nt = V->T->shape->mesh.vertex_count;
+    uint32_t ns = V->S->shape->mesh.vertex_count, nt = V->T->shape->mesh.vertex_count, k;
     V->source_work = RAVAC__ALLOC(pool, ravac__sampling_work, slots);
     V->target_work = RAVAC__ALLOC(pool, ravac__sampling_work, slots);
     V->target_samples = RAVAC__ALLOC(pool, uint32_t *, slots);
@@ -4230,8 +4239,12 @@ static ravac_status ravac__voting_buffers(ravac__voting *V, ravac__pool *pool)
             ravac__disks_init(&V->disks[2 * t + 1], nt, pool) != RAVAC_OK)
             return RAVAC_ERROR_OUT_OF_MEMORY;
         V->disks[2 * t].late = V->disks[2 * t + 1].late = RAVAC__VOTING_DISK_LATE;
-        V->disks[2 * t].budget = RAVAC__VOTING_DISK_BUDGET * (size_t)ns / slots;
-        V->disks[2 * t + 1].budget = RAVAC__VOTING_DISK_BUDGET * (size_t)nt / slots;
+        for (k = 0; k < 2; ++k) { /* each cache's chunk, given before the tasks run */
+            ravac__disks *d = &V->disks[2 * t + k];
+            size_t room = RAVAC__VOTING_DISK_BUDGET * (size_t)(k ? nt : ns) / slots;
+            if (!ravac__run_room(&d->chunks, NULL, room, room, pool)) return RAVAC_ERROR_OUT_OF_MEMORY;
+            d->fixed = 1;
+        }
         V->source_work[t].disks = &V->disks[2 * t];
         V->target_work[t].disks = &V->disks[2 * t + 1];
         V->target_samples[t] = RAVAC__ALLOC(pool, uint32_t, RAVAC__MAX_DENSE);
@@ -7581,9 +7594,9 @@ RAVAC_API size_t ravac_estimate_match_memory(const ravac_shape *source, const ra
     }
     bytes = (1.0 + 2.8 * slots) * 1048576.0 + 64.0 * v * slots +
             (150.0 + 60.0 * (double)n) * v + 24.0 * keys;
-    /* the voting's cover disks: their arrays per task, their entries within the budget
-       (their chunks then go on to the dense stage, which may leave them unused) */
-    bytes += 20.0 * v * slots + 16.0 * RAVAC__VOTING_DISK_BUDGET * v; /* chunks grow 2x */
+    /* the voting's cover disks: their arrays per task, their chunks at the budget (they
+       then go on to the dense stage, which may leave them unused) */
+    bytes += 20.0 * v * slots + 8.0 * RAVAC__VOTING_DISK_BUDGET * v;
     bytes += 8.0 * keys / 3.0; /* the voting's order of its generators (of G(3), a third) */
     /* the full map's landmark fields: about 25-45 landmarks per vertex at 3.2 radii (more
        on a fine mesh), 8 bytes each on the source and up to 32 on the target (its lists,

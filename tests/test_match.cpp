@@ -1156,10 +1156,9 @@ TEST_CASE("match: the heel and the toe of one foot are not crossed")
 
 /* The match estimate bounds the measured peak on a real pair with many extremities
    (tosca-lowres centaur0 -> horse0: 16 and 10). With N the smaller count, as before, the
-   estimate was 13.6 MB against a peak of 15.5 MB. It stays within 1.75 times the peak: it
-   counts the voting's cover disks at their budget (RAVAC__VOTING_DISK_BUDGET), 26.2 MB
-   against a peak of 16.3 MB, since the dense stage mostly reuses their memory (21.1 MB
-   before the disks, 1.29 times the same peak). */
+   estimate was 13.6 MB against a peak of 15.5 MB. It counts the voting's cover disks at
+   their budget (RAVAC__VOTING_DISK_BUDGET): 23.7 MB against a peak of 16.3 MB (21.1 MB
+   before the disks). */
 TEST_CASE("memory: the match estimate bounds a real pair with many extremities")
 {
     TestMesh a, b;
@@ -1179,7 +1178,7 @@ TEST_CASE("memory: the match estimate bounds a real pair with many extremities")
         REQUIRE(ravac_correspondence_stats(c.c, &st) == RAVAC_OK);
         size_t estimate = ravac_estimate_match_memory(s.shape, t.shape, &o);
         CHECK(st.peak_bytes <= estimate);
-        CHECK((double)estimate <= 1.75 * (double)st.peak_bytes);
+        CHECK((double)estimate <= 1.6 * (double)st.peak_bytes);
     }
 }
 
