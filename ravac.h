@@ -6882,26 +6882,25 @@ static int ravac__reached_by(const ravac__local_fields *ls, uint32_t v, const un
 #ifndef RAVAC__RIM_SLACK
 #define RAVAC__RIM_SLACK 1.0 /* sampling radii: the distances may disagree this much */
 #endif
-/* Near the rim: an image within RAVAC__RIM_NEAR sampling radii (target units) of the
-   target's boundary, from a source vertex farther than kappa times that from its own
-   boundary, gets no match. The map's resolution is about a sampling radius: so near a rim
-   it cannot tell a vertex whose counterpart lies just inside from one whose counterpart was
-   cut away or lies in a hole, and small holes (tens of vertices, narrower than the band
-   above) are all "beside a cut" for the anchors' test. The vertices beside the rim lose
-   their matches with them (coverage). Measured (vertex map D_grd / coverage / false
-   matches; ravac-bench --threads 1, --limit 8 for the dense suites, 17 full -> crop pairs,
-   24 generated crops --limit 4 --crop 1), against 0 (only images on the boundary, below):
-   - 0.5: full -> crop 0.0185 / 0.910 / 0.236 -> 0.0180 / 0.893 / 0.200; crops 0.0935 /
-     0.873 / 0.300 -> 0.0932 / 0.865 / 0.257;
-   - 1: full -> crop 0.0177 / 0.867 / 0.164; crops 0.0927 / 0.848 / 0.219; coverage of
-     shrec16-cuts-cat 0.997 -> 0.909, tosca-hires-part 0.970 -> 0.905, scape-part 0.966 and
-     the complete shapes unchanged but tosca-hires-horse 1.000 -> 0.994 (small holes);
-     bcicp-faust 0.0284 -> 0.0255;
-   - 2: full -> crop 0.0172 / 0.811 / 0.129; crops 0.0927 / 0.823 / 0.164; tosca-hires-part
-     coverage 0.828, shrec16-cuts-cat 0.846.
-   1, the map's own resolution, is the default; 0 turns it off. */
+/* Near the rim: an image nearer the target's boundary than its own uncertainty, from a
+   source vertex farther than kappa times that from its own boundary, gets no match. The
+   uncertainty of v's image w is RAVAC__RIM_NEAR times the fit residual at (v, w) (the mean
+   relative disagreement of the distances to the landmarks) times the landmarks' reach
+   (RAVAC__LOCAL_RADIUS sampling radii), at most the rim band: an exact map (a shape to its
+   own copy with holes) has residuals near 0 and keeps every vertex beside a hole, an
+   approximate one cannot tell a vertex whose counterpart lies just inside the rim from one
+   whose counterpart lies in a hole or was cut away, and small holes (tens of vertices,
+   narrower than the band) are all "beside a cut" for the anchors' test. Measured (17 full
+   -> crop pairs: vertex map coverage / false matches; ravac-bench --threads 1):
+   - off: 0.910 / 0.236 (tosca-hires cat0, cat1 -> holes-of-cat2: 0.854 / 0.95, 0.853 /
+     0.65; centaur1 -> its copy with holes 0.925 / 0);
+   - 1: 0.906 / 0.218; 2: 0.899 / 0.195 (cat0, cat1 0.819 / 0.80, 0.827 / 0.37; centaur1
+     unchanged); 4: 0.883 / 0.161 (cat0, cat1 coverage 0.76);
+   - a fixed band of one sampling radius instead: 0.867 / 0.164, but centaur1 -> its copy
+     with holes 0.925 -> 0.725 (every vertex beside a hole lost, with an exact map).
+   See the README ("Near the rim") for the other suites. */
 #ifndef RAVAC__RIM_NEAR
-#define RAVAC__RIM_NEAR 1.0
+#define RAVAC__RIM_NEAR 2.0
 #endif
 #ifndef RAVAC__RIM_TEST
 #define RAVAC__RIM_TEST 1
@@ -6913,15 +6912,16 @@ static int ravac__reached_by(const ravac__local_fields *ls, uint32_t v, const un
    vertices are the anchors. A source vertex v at the rim keeps its match when its distance to
    the anchors, g_S(v, anchors), is at most kappa g_T(image(v), their images) + slack: so it is
    beside a cut, or between holes. Beyond a cut, g_S grows with the depth of v in the removed
-   part while its image stays at the rim. Such vertices get no match. Then an image within
-   near (at most band) of the boundary, from a source vertex farther than kappa near from
-   its own boundary, gets no match either (RAVAC__RIM_NEAR). Measured (the first test; false
+   part while its image stays at the rim. Such vertices get no match. Then, with near
+   (per source vertex, target units, at most band; NULL: none), an image within near[v] of
+   the boundary, from a source vertex v farther than kappa near[v] from its own boundary,
+   gets no match either (RAVAC__RIM_NEAR). Measured (the first test; false
    matches, ravac-bench --threads 1 --limit 4 --crop 1 / --crop 2, 24 generated crops each;
    see the README, "Beyond the rim"): 0.286 -> 0.266 and 0.357 -> 0.334, coverage within
    0.003; the corpus's 17 full -> crop pairs 0.280 -> 0.279. */
 static ravac_status ravac__beyond_rim(const ravac__mesh *ms, const ravac__mesh *mt, double kappa,
-                                      double band, double slack, double near, uint32_t *image,
-                                      ravac__pool *pool)
+                                      double band, double slack, const float *near,
+                                      uint32_t *image, ravac__pool *pool)
 {
     uint32_t i, count = 0, n = ms->vertex_count, m = mt->vertex_count;
     size_t big = n > m ? n : m;
@@ -6948,18 +6948,19 @@ static ravac_status ravac__beyond_rim(const ravac__mesh *ms, const ravac__mesh *
                     gs[i] > kappa * gt[image[i]] + slack)
                     image[i] = RAVAC_NO_MATCH;
         }
-        if (near > 0.0) { /* an image this near the target's boundary, from a source vertex
-                             not as near its own (RAVAC__RIM_NEAR) */
+        if (near) { /* an image nearer the target's boundary than its uncertainty near[i],
+                       from a source vertex not as near its own (RAVAC__RIM_NEAR) */
             for (i = 0, count = 0; i < n; ++i)
                 if (ms->boundary[i]) list[count++] = i;
             ravac__fill(gs, n, INFINITY);
             if (count) {
-                ravac__dijkstra_run(&ms->graph, &w, gs, list, count, (float)(kappa * near), 1,
+                ravac__dijkstra_run(&ms->graph, &w, gs, list, count, (float)(kappa * band), 1,
                                     RAVAC_NO_MATCH);
                 ravac__dijkstra_clear(&w, NULL);
             }
             for (i = 0; i < n; ++i)
-                if (image[i] != RAVAC_NO_MATCH && rim[image[i]] <= near && gs[i] == INFINITY)
+                if (image[i] != RAVAC_NO_MATCH && rim[image[i]] <= near[i] &&
+                    !(gs[i] <= kappa * near[i]))
                     image[i] = RAVAC_NO_MATCH;
         }
     }
@@ -7070,9 +7071,22 @@ static ravac_status ravac__full_map(const ravac__dense *D, const ravac__sample_s
                                0.5f, 0.45f);
     if (status != RAVAC_OK) return status;
     if (RAVAC__RIM_TEST) {
+        float *near = NULL;
+        if (RAVAC__RIM_NEAR > 0.0) { /* each image's uncertainty, from its residual (see
+                                         RAVAC__RIM_NEAR) */
+            near = RAVAC__ALLOC(pool, float, n);
+            if (!near) return RAVAC_ERROR_OUT_OF_MEMORY;
+            for (i = 0; i < n; ++i) {
+                double u = image[i] == RAVAC_NO_MATCH ? 0.0
+                           : RAVAC__RIM_NEAR * ravac__fit_residual(&F, i, image[i]) *
+                                 RAVAC__LOCAL_RADIUS * radius / D->kappa;
+                double band = RAVAC__RIM_BAND * radius / D->kappa;
+                near[i] = (float)(u < band ? u : band);
+            }
+        }
         status = ravac__beyond_rim(ms, mt, D->kappa, RAVAC__RIM_BAND * radius / D->kappa,
-                                   RAVAC__RIM_SLACK * radius, RAVAC__RIM_NEAR * radius / D->kappa,
-                                   image, pool);
+                                   RAVAC__RIM_SLACK * radius, near, image, pool);
+        ravac__free(pool, near);
         if (status != RAVAC_OK) return status;
     }
     for (i = 0; i < n; ++i) /* no counterpart: see above */
