@@ -1033,6 +1033,30 @@ static void check_full_to_crop(const char *source, const char *target, const cha
     CHECK(f.error < max_error);
 }
 
+/* Near the rim (RAVAC__RIM_NEAR): holes of a few tens of vertices are narrower than the
+   vertex map's error, and their vertices were matched beside the rims. An image nearer the
+   target's boundary than its uncertainty (from the fit residual) now gets no match.
+   tosca-hires cat1 -> holes-of-cat2, measured: false matches 0.65 -> 0.375, coverage 0.853
+   -> 0.827. An exact map keeps the vertices beside the holes: centaur1 -> its own copy with
+   holes, coverage 0.925 -> 0.923 (a fixed band of one sampling radius gave 0.725). */
+TEST_CASE("dense: vertices in small holes get no match, and an exact map keeps the rims" *
+          doctest::test_suite("heavy"))
+{
+    CorpusMapFigures f;
+    if (corpus_map_figures("meshes/tosca-hires/cat1.obj", "meshes/tosca-hires-part/holes-of-cat2.obj",
+                           "truth/tosca-hires--tosca-hires-part/cat1--holes-of-cat2.map", f)) {
+        CHECK(f.false_share < 0.5);
+        CHECK(f.coverage > 0.8);
+        CHECK(f.error < 0.03);
+    }
+    CorpusMapFigures g;
+    if (corpus_map_figures("meshes/tosca-hires/centaur1.obj", "meshes/tosca-hires-part/holes-of-centaur1.obj",
+                           "truth/tosca-hires--tosca-hires-part/centaur1--holes-of-centaur1.map", g)) {
+        CHECK(g.false_share < 0.05);
+        CHECK(g.coverage > 0.9);
+    }
+}
+
 /* The flip resolution also lets an unmatched source extremity take a match's target: SCAPE
    mesh001 -> the crop of mesh000 without its left foot. The full shape's left heel and toe
    had won the crop's right heel and toe (their mirror twins), so the whole left leg was
