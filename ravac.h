@@ -6912,15 +6912,15 @@ static int ravac__reached_by(const ravac__local_fields *ls, uint32_t v, const un
    vertices are the anchors. A source vertex v at the rim keeps its match when its distance to
    the anchors, g_S(v, anchors), is at most kappa g_T(image(v), their images) + slack: so it is
    beside a cut, or between holes. Beyond a cut, g_S grows with the depth of v in the removed
-   part while its image stays at the rim. Such vertices get no match. Then, with near
-   (per source vertex, target units, at most band; NULL: none), an image within near[v] of
-   the boundary, from a source vertex v farther than kappa near[v] from its own boundary,
-   gets no match either (RAVAC__RIM_NEAR). Measured (the first test; false
+   part while its image stays at the rim. Such vertices get no match. Then, with an
+   uncertainty (per source vertex, target units, at most band; NULL: none), an image within
+   uncertainty[v] of the boundary, from a source vertex v farther than kappa uncertainty[v]
+   from its own boundary, gets no match either (RAVAC__RIM_NEAR). Measured (the first test; false
    matches, ravac-bench --threads 1 --limit 4 --crop 1 / --crop 2, 24 generated crops each;
    see the README, "Beyond the rim"): 0.286 -> 0.266 and 0.357 -> 0.334, coverage within
    0.003; the corpus's 17 full -> crop pairs 0.280 -> 0.279. */
 static ravac_status ravac__beyond_rim(const ravac__mesh *ms, const ravac__mesh *mt, double kappa,
-                                      double band, double slack, const float *near,
+                                      double band, double slack, const float *uncertainty,
                                       uint32_t *image, ravac__pool *pool)
 {
     uint32_t i, count = 0, n = ms->vertex_count, m = mt->vertex_count;
@@ -6948,8 +6948,8 @@ static ravac_status ravac__beyond_rim(const ravac__mesh *ms, const ravac__mesh *
                     gs[i] > kappa * gt[image[i]] + slack)
                     image[i] = RAVAC_NO_MATCH;
         }
-        if (near) { /* an image nearer the target's boundary than its uncertainty near[i],
-                       from a source vertex not as near its own (RAVAC__RIM_NEAR) */
+        if (uncertainty) { /* an image nearer the target's boundary than its uncertainty,
+                              from a source vertex not as near its own (RAVAC__RIM_NEAR) */
             for (i = 0, count = 0; i < n; ++i)
                 if (ms->boundary[i]) list[count++] = i;
             ravac__fill(gs, n, INFINITY);
@@ -6959,8 +6959,8 @@ static ravac_status ravac__beyond_rim(const ravac__mesh *ms, const ravac__mesh *
                 ravac__dijkstra_clear(&w, NULL);
             }
             for (i = 0; i < n; ++i)
-                if (image[i] != RAVAC_NO_MATCH && rim[image[i]] <= near[i] &&
-                    !(gs[i] <= kappa * near[i]))
+                if (image[i] != RAVAC_NO_MATCH && rim[image[i]] <= uncertainty[i] &&
+                    !(gs[i] <= kappa * uncertainty[i]))
                     image[i] = RAVAC_NO_MATCH;
         }
     }
@@ -7071,22 +7071,24 @@ static ravac_status ravac__full_map(const ravac__dense *D, const ravac__sample_s
                                0.5f, 0.45f);
     if (status != RAVAC_OK) return status;
     if (RAVAC__RIM_TEST) {
-        float *near = NULL;
-        if (RAVAC__RIM_NEAR > 0.0) { /* each image's uncertainty, from its residual (see
-                                         RAVAC__RIM_NEAR) */
-            near = RAVAC__ALLOC(pool, float, n);
-            if (!near) return RAVAC_ERROR_OUT_OF_MEMORY;
+        float *uncertainty = NULL;
+        int has_rim = 0; /* the target has a boundary */
+        for (i = 0; i < mt->vertex_count && !has_rim; ++i) has_rim = mt->boundary[i];
+        if (RAVAC__RIM_NEAR > 0.0 && has_rim) { /* each image's uncertainty, from its residual
+                                                (see RAVAC__RIM_NEAR) */
+            uncertainty = RAVAC__ALLOC(pool, float, n);
+            if (!uncertainty) return RAVAC_ERROR_OUT_OF_MEMORY;
             for (i = 0; i < n; ++i) {
                 double u = image[i] == RAVAC_NO_MATCH ? 0.0
                            : RAVAC__RIM_NEAR * ravac__fit_residual(&F, i, image[i]) *
                                  RAVAC__LOCAL_RADIUS * radius / D->kappa;
                 double band = RAVAC__RIM_BAND * radius / D->kappa;
-                near[i] = (float)(u < band ? u : band);
+                uncertainty[i] = (float)(u < band ? u : band);
             }
         }
         status = ravac__beyond_rim(ms, mt, D->kappa, RAVAC__RIM_BAND * radius / D->kappa,
-                                   RAVAC__RIM_SLACK * radius, near, image, pool);
-        ravac__free(pool, near);
+                                   RAVAC__RIM_SLACK * radius, uncertainty, image, pool);
+        ravac__free(pool, uncertainty);
         if (status != RAVAC_OK) return status;
     }
     for (i = 0; i < n; ++i) /* no counterpart: see above */
