@@ -111,7 +111,7 @@ $(B)/ravac-bench: examples/ravac_bench.cpp examples/mesh_io.h $(B)/ravac.o
 	$(CXX) -std=c++17 $(WARN) $(CXXFLAGS) -I. -Iexamples examples/ravac_bench.cpp $(B)/ravac.o -lpthread -o $@
 
 # The header as C99/C11 and C++11/C++17 under gcc and clang, once with RAVAC_STATIC,
-# once declarations only.
+# once declarations only, once under the macros of windows.h.
 check-compile: | $(B)
 	@set -e; for cc in "$(CC)" "$(CLANG)"; do for std in c99 c11; do \
 	  echo "compile $$cc -std=$$std"; \
@@ -122,6 +122,9 @@ check-compile: | $(B)
 	  $$cxx -x c++ -std=$$std $(WARN) -I. -c tests/check_declarations.cpp -o $(B)/check.o; done; \
 	  echo "compile $$cxx ravac.hpp -std=c++17"; \
 	  echo "#include \"ravac.hpp\"" | $$cxx -x c++ -std=c++17 $(WARN) -I. -fsyntax-only -; done; \
+	echo "compile with the macros of windows.h (near, far, small, min, max)"; \
+	$(CC) -std=c99 $(WARN) -I. -c tests/check_windows_macros.c -o $(B)/check.o; \
+	$(CXX) -x c++ -std=c++11 $(WARN) -I. -c tests/check_windows_macros.c -o $(B)/check.o; \
 	echo "compile RAVAC_STATIC"; \
 	$(CC) -std=c99 $(WARN) -I. tests/check_static.c -lm -o $(B)/check-static && $(B)/check-static; \
 	echo "plain C (RAVAC__SSE2=0) against the default build: the same fields, extremities and assignments"; \

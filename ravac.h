@@ -1377,8 +1377,8 @@ static ravac_status ravac__component_seeds(ravac__mesh *m, ravac__pool *pool,
 {
     uint32_t v, c, k, *seed = m->seed = RAVAC__ALLOC(pool, uint32_t, m->component_count);
     double *sum = RAVAC__ALLOC(scratch, double, (size_t)m->component_count * 4);
-    float *far = RAVAC__ALLOC(scratch, float, m->component_count);
-    if (!seed || !sum || !far) return RAVAC_ERROR_OUT_OF_MEMORY;
+    float *farthest_d = RAVAC__ALLOC(scratch, float, m->component_count);
+    if (!seed || !sum || !farthest_d) return RAVAC_ERROR_OUT_OF_MEMORY;
     for (c = 0; c < m->component_count * 4; ++c) sum[c] = 0.0;
     for (v = 0; v < m->vertex_count; ++v) {
         double a = m->vertex_areas[v];
@@ -1387,7 +1387,7 @@ static ravac_status ravac__component_seeds(ravac__mesh *m, ravac__pool *pool,
         sum[4 * c + 3] += a;
     }
     for (c = 0; c < m->component_count; ++c) {
-        far[c] = -1.0f;
+        farthest_d[c] = -1.0f;
         seed[c] = RAVAC_NO_MATCH;
     }
     for (v = 0; v < m->vertex_count; ++v) {
@@ -1396,12 +1396,12 @@ static ravac_status ravac__component_seeds(ravac__mesh *m, ravac__pool *pool,
         for (k = 0; k < 3; ++k)
             centre[k] = (float)(sum[4 * c + 3] > 0.0 ? sum[4 * c + k] / sum[4 * c + 3] : 0.0);
         d = ravac__distance3(centre, m->positions + 3 * (size_t)v);
-        if (d > far[c] || seed[c] == RAVAC_NO_MATCH) { /* a NaN distance still gives a seed */
-            far[c] = d > far[c] ? d : far[c];
+        if (d > farthest_d[c] || seed[c] == RAVAC_NO_MATCH) { /* a NaN distance still gives a seed */
+            farthest_d[c] = d > farthest_d[c] ? d : farthest_d[c];
             seed[c] = v;
         }
     }
-    ravac__free(scratch, far);
+    ravac__free(scratch, farthest_d);
     ravac__free(scratch, sum);
     return RAVAC_OK;
 }
@@ -1763,13 +1763,13 @@ static void ravac__geodesic_field(const ravac__graph *g, ravac__dijkstra *w, flo
 static uint32_t ravac__farthest(const float *dist, uint32_t n, float *out_distance)
 {
     uint32_t i, best = 0;
-    float far = -1.0f;
+    float farthest_d = -1.0f;
     for (i = 0; i < n; ++i)
-        if (dist[i] != INFINITY && dist[i] > far) {
-            far = dist[i];
+        if (dist[i] != INFINITY && dist[i] > farthest_d) {
+            farthest_d = dist[i];
             best = i;
         }
-    *out_distance = far;
+    *out_distance = farthest_d;
     return best;
 }
 
@@ -1778,12 +1778,12 @@ static float ravac__diameter(const ravac__mesh *m, ravac__dijkstra *w, float *di
                              int edges_only)
 {
     uint32_t v = m->seed[m->largest_component];
-    float best = 0.0f, far;
+    float best = 0.0f, farthest_d;
     int sweep;
     for (sweep = 0; sweep < 3; ++sweep) {
         ravac__geodesic_field(&m->graph, w, dist, &v, 1, edges_only);
-        v = ravac__farthest(dist, m->vertex_count, &far);
-        if (far > best) best = far;
+        v = ravac__farthest(dist, m->vertex_count, &farthest_d);
+        if (farthest_d > best) best = farthest_d;
     }
     return best;
 }
@@ -1905,7 +1905,7 @@ typedef struct ravac__sap {
     double *rem_v, *rem_shortest; /* v and shortest of remaining[k] at k, during a search */
     size_t *rem_path;
     unsigned char *row_seen, *col_done, *row_free, *col_free;
-    size_t small, large;    /* capacity */
+    size_t n_small, large;    /* capacity */
 } ravac__sap;
 
 #define RAVAC__NONE ((size_t)-1)
@@ -2136,32 +2136,32 @@ static void ravac__sap_costs(ravac__sap *s, const ravac__matrix *cost, int trans
    INVALID_ARGUMENT for a bad forced list. */
 /* Arrays for problems of up to `small` x `large` (either orientation), allocated once so
    that many problems can be solved without allocating (inside parallel_for bodies). */
-static ravac_status ravac__sap_init(ravac__sap *s, size_t small, size_t large, ravac__pool *pool)
+static ravac_status ravac__sap_init(ravac__sap *s, size_t n_small, size_t large, ravac__pool *pool)
 {
-    size_t all = small + large, cells;
+    size_t all = n_small + large, cells;
     memset(s, 0, sizeof *s);
-    if (!ravac__mul(small, large, &cells)) return RAVAC_ERROR_OUT_OF_MEMORY;
+    if (!ravac__mul(n_small, large, &cells)) return RAVAC_ERROR_OUT_OF_MEMORY;
     s->c = RAVAC__ALLOC(pool, float, cells + 1);
-    s->u = RAVAC__ALLOC(pool, double, small + 1);
+    s->u = RAVAC__ALLOC(pool, double, n_small + 1);
     s->v = RAVAC__ALLOC(pool, double, all + 1);
     s->shortest = RAVAC__ALLOC(pool, double, all + 1);
     s->path = RAVAC__ALLOC(pool, size_t, all + 1);
     s->row4col = RAVAC__ALLOC(pool, size_t, all + 1);
     s->remaining = RAVAC__ALLOC(pool, size_t, all + 1);
-    s->dummy_remaining = RAVAC__ALLOC(pool, size_t, small + 1);
+    s->dummy_remaining = RAVAC__ALLOC(pool, size_t, n_small + 1);
     s->rem_v = RAVAC__ALLOC(pool, double, large + 1);
     s->rem_shortest = RAVAC__ALLOC(pool, double, large + 1);
     s->rem_path = RAVAC__ALLOC(pool, size_t, large + 1);
-    s->col4row = RAVAC__ALLOC(pool, size_t, small + 1);
-    s->row_seen = RAVAC__ALLOC(pool, unsigned char, small + 1);
+    s->col4row = RAVAC__ALLOC(pool, size_t, n_small + 1);
+    s->row_seen = RAVAC__ALLOC(pool, unsigned char, n_small + 1);
     s->col_done = RAVAC__ALLOC(pool, unsigned char, all + 1);
-    s->row_free = RAVAC__ALLOC(pool, unsigned char, small + 1);
+    s->row_free = RAVAC__ALLOC(pool, unsigned char, n_small + 1);
     s->col_free = RAVAC__ALLOC(pool, unsigned char, large + 1);
     if (!s->c || !s->u || !s->v || !s->shortest || !s->path || !s->row4col || !s->remaining ||
         !s->dummy_remaining || !s->rem_v || !s->rem_shortest || !s->rem_path || !s->col4row ||
         !s->row_seen || !s->col_done || !s->row_free || !s->col_free)
         return RAVAC_ERROR_OUT_OF_MEMORY;
-    s->small = small;
+    s->n_small = n_small;
     s->large = large;
     return RAVAC_OK;
 }
@@ -2211,7 +2211,7 @@ static ravac_status ravac__sap_solve(ravac__sap *s, const ravac__matrix *cost,
     for (i = 0; i < nr; ++i) row_to_col[i] = RAVAC_NO_MATCH;
     s->rows = transposed ? nc : nr;
     s->cols = transposed ? nr : nc;
-    RAVAC_ASSERT(s->rows <= s->small && s->cols <= s->large);
+    RAVAC_ASSERT(s->rows <= s->n_small && s->cols <= s->large);
     all = s->cols + s->rows;
     memset(s->row_seen, 0, s->rows + 1);
     memset(s->col_done, 0, all + 1);
@@ -2250,11 +2250,11 @@ static ravac_status ravac__assign(const ravac__matrix *cost, const ravac__assign
 {
     ravac__pool scratch;
     ravac__sap s;
-    size_t small = cost->rows < cost->cols ? cost->rows : cost->cols;
+    size_t n_small = cost->rows < cost->cols ? cost->rows : cost->cols;
     size_t large = cost->rows < cost->cols ? cost->cols : cost->rows;
     ravac_status status;
     ravac__pool_init(&scratch, &pool->allocator);
-    status = ravac__sap_init(&s, small, large, &scratch);
+    status = ravac__sap_init(&s, n_small, large, &scratch);
     if (status == RAVAC_OK) status = ravac__sap_solve(&s, cost, forced, forced_count, row_to_col, total);
     ravac__pool_release(&scratch);
     return status;
@@ -2383,10 +2383,10 @@ static ravac_status ravac__reweighted_graph(const ravac__graph *g, const float *
 static uint32_t ravac__farthest_sampled(const ravac__sampler *s, const float *mind)
 {
     uint32_t v, best = RAVAC_NO_MATCH;
-    float far = -1.0f;
+    float farthest_d = -1.0f;
     for (v = 0; v < s->mesh->vertex_count; ++v)
-        if (s->sampled[v] && mind[v] > far) {
-            far = mind[v];
+        if (s->sampled[v] && mind[v] > farthest_d) {
+            farthest_d = mind[v];
             best = v;
         }
     return best;
@@ -2400,7 +2400,7 @@ static ravac_status ravac__base_vertices(ravac__sampler *s, uint32_t wanted,
 {
     const ravac__mesh *m = s->mesh;
     uint32_t n = m->vertex_count, v, b;
-    float far;
+    float farthest_d;
     ravac__dijkstra *w = &s->work[0];
     float *mind = s->fields[0];
     const uint32_t *seed = m->seed;
@@ -2411,7 +2411,7 @@ static ravac_status ravac__base_vertices(ravac__sampler *s, uint32_t wanted,
     /* the first base: the farthest vertex from the largest component's seed */
     v = seed[m->largest_component];
     ravac__geodesic_field(&s->smooth, w, mind, &v, 1, s->edges_only);
-    b = ravac__farthest(mind, n, &far);
+    b = ravac__farthest(mind, n, &farthest_d);
     ravac__fill(mind, n, INFINITY);
     for (v = 0; v < n; ++v) label[v] = RAVAC_NO_MATCH;
     s->base_count = 0;
@@ -3714,12 +3714,12 @@ static void ravac__disks_free(ravac__disks *k, ravac__run_chunk **spare)
 /* Drops from list[0..kept) (and from mask) the vertices within near on field f, keeping the
    order of the rest; returns how many are left. */
 static uint32_t ravac__region_cut(uint32_t *list, uint32_t kept, unsigned char *mask,
-                                  const float *f, double near)
+                                  const float *f, double nearest_d)
 {
     uint32_t i, left = 0;
     for (i = 0; i < kept; ++i) {
         uint32_t v = list[i];
-        if (f[v] <= near) mask[v] = 0;
+        if (f[v] <= nearest_d) mask[v] = 0;
         else list[left++] = v;
     }
     return left;
@@ -3745,14 +3745,14 @@ static double ravac__region(const ravac__side *side, const uint32_t *m,
         if (mask[v]) list[kept++] = v;
     }
     for (e = 0; e < side->n; ++e) {
-        double near = INFINITY;
+        double nearest_d = INFINITY;
         const float *f = side->field[e];
         if (!side->is_max[e] || e == m[0] || e == m[1] || e == m[2] || (only && !only[e]))
             continue;
         for (a = 0; a < 3; ++a)
-            if (ravac__g(side, m[a], e) < near) near = ravac__g(side, m[a], e);
-        if (near == INFINITY) continue;
-        kept = ravac__region_cut(list, kept, mask, f, 0.5 * near);
+            if (ravac__g(side, m[a], e) < nearest_d) nearest_d = ravac__g(side, m[a], e);
+        if (nearest_d == INFINITY) continue;
+        kept = ravac__region_cut(list, kept, mask, f, 0.5 * nearest_d);
     }
     for (e = 0; e < extra_count; ++e)
         if (extra_radius[e] > 0.0)
@@ -6342,11 +6342,11 @@ static ravac_status ravac__dense_regions(ravac__dense *D, ravac__sample_set *ss,
                     const uint32_t *m3 = l ? mt3 : ms3;
                     double k = l ? 1.0 / D->kappa : D->kappa; /* X's units / k: the other's */
                     for (v = 0; v < image_count[l]; ++v) {
-                        double near = INFINITY;
+                        double nearest_d = INFINITY;
                         uint32_t q;
                         for (q = 0; q < 3; ++q)
-                            if (ravac__g(X, m3[q], image_tip[l][v]) < near) near = ravac__g(X, m3[q], image_tip[l][v]);
-                        image_radius[l][v] = near == INFINITY ? 0.0 : (0.5 * near - image_gap[l][v]) / k;
+                            if (ravac__g(X, m3[q], image_tip[l][v]) < nearest_d) nearest_d = ravac__g(X, m3[q], image_tip[l][v]);
+                        image_radius[l][v] = nearest_d == INFINITY ? 0.0 : (0.5 * nearest_d - image_gap[l][v]) / k;
                     }
                 }
                 area_s = ravac__region(D->S, ms3, give_way_s, (const float *const *)image_field[1],
@@ -6411,7 +6411,7 @@ static ravac_status ravac__dense_blend(const ravac__dense *D, const ravac__sampl
             continue;
         }
         if (mean) {
-            double centre[3] = {0.0, 0.0, 0.0}, near = INFINITY;
+            double centre[3] = {0.0, 0.0, 0.0}, nearest_d = INFINITY;
             float fc[3];
             uint32_t v;
             for (k = 0; k < count; ++k)
@@ -6419,7 +6419,7 @@ static ravac_status ravac__dense_blend(const ravac__dense *D, const ravac__sampl
             for (p = 0; p < 3; ++p) fc[p] = (float)(centre[p] / count);
             for (v = 0; v < mt->vertex_count; ++v) {
                 double d = ravac__distance3(mt->positions + (size_t)v * 3, fc);
-                if (d < near && mt->component[v] == mt->component[c[0]]) near = d, best = v;
+                if (d < nearest_d && mt->component[v] == mt->component[c[0]]) nearest_d = d, best = v;
             }
         } else {
             double least = INFINITY;
@@ -6756,12 +6756,12 @@ static void ravac__fit_source_init(const ravac__fit *F, uint32_t v, ravac__fit_s
 static double ravac__fit_energy(const ravac__fit *F, const ravac__fit_source *src, uint32_t w)
 {
     const ravac__dense *D = F->D;
-    double e = 0.0, kappa = D->kappa, far = kappa * D->T->shape->diameter;
+    double e = 0.0, kappa = D->kappa, farthest_d = kappa * D->T->shape->diameter;
     uint32_t l, i, j, v = src->v, ib = F->ls->offsets[v], ie = F->ls->offsets[v + 1];
     uint32_t je = F->lt->offsets[w + 1];
     for (l = 0; l < src->count; ++l) {
         float b = D->T->field[src->target[l]][w];
-        e += (b == INFINITY ? src->a[l] + far : fabs(src->a[l] - kappa * b)) * src->weight[l];
+        e += (b == INFINITY ? src->a[l] + farthest_d : fabs(src->a[l] - kappa * b)) * src->weight[l];
     }
     if (F->local) { /* w's landmarks marked with this call's stamp, then v's terms in order
                        (the same sums as a merge of the two ascending lists, for 5/6 of its
@@ -7184,19 +7184,19 @@ static uint32_t ravac__extend_matches(const ravac__side *S, const ravac__side *T
    RAVAC__DENSE_PAIRS span the matched part instead of a cluster of fingertips. */
 static void ravac__spread_order(const ravac__side *S, ravac__match_pair *m, uint32_t count)
 {
-    double near[RAVAC__MAX_MATCH];
+    double nearest_d[RAVAC__MAX_MATCH];
     uint32_t a, b;
-    for (b = 1; b < count; ++b) near[b] = ravac__g(S, m[0].source, m[b].source);
+    for (b = 1; b < count; ++b) nearest_d[b] = ravac__g(S, m[0].source, m[b].source);
     for (a = 1; a < count; ++a) {
-        uint32_t far = a;
+        uint32_t farthest_d = a;
         ravac__match_pair x;
         double keep;
         for (b = a + 1; b < count; ++b)
-            if (near[b] > near[far]) far = b;
-        x = m[a], m[a] = m[far], m[far] = x;
-        keep = near[a], near[a] = near[far], near[far] = keep;
+            if (nearest_d[b] > nearest_d[farthest_d]) farthest_d = b;
+        x = m[a], m[a] = m[farthest_d], m[farthest_d] = x;
+        keep = nearest_d[a], nearest_d[a] = nearest_d[farthest_d], nearest_d[farthest_d] = keep;
         for (b = a + 1; b < count; ++b)
-            if (ravac__g(S, m[a].source, m[b].source) < near[b]) near[b] = ravac__g(S, m[a].source, m[b].source);
+            if (ravac__g(S, m[a].source, m[b].source) < nearest_d[b]) nearest_d[b] = ravac__g(S, m[a].source, m[b].source);
     }
 }
 
