@@ -124,7 +124,7 @@ check-compile: | $(B)
 	  echo "#include \"ravac.hpp\"" | $$cxx -x c++ -std=c++17 $(WARN) -I. -fsyntax-only -; done; \
 	echo "compile with the macros of windows.h (near, far, small, min, max)"; \
 	$(CC) -std=c99 $(WARN) -I. -c tests/check_windows_macros.c -o $(B)/check.o; \
-	$(CXX) -x c++ -std=c++11 $(WARN) -I. -c tests/check_windows_macros.c -o $(B)/check.o; \
+	$(CXX) -x c++ -std=c++17 $(WARN) -I. -c tests/check_windows_macros.c -o $(B)/check.o; \
 	echo "compile RAVAC_STATIC"; \
 	$(CC) -std=c99 $(WARN) -I. tests/check_static.c -lm -o $(B)/check-static && $(B)/check-static; \
 	echo "plain C (RAVAC__SSE2=0) against the default build: the same fields, extremities and assignments"; \
