@@ -7005,6 +7005,7 @@ static ravac_status ravac__full_map(const ravac__dense *D, const ravac__sample_s
     unsigned char *move = RAVAC__ALLOC(pool, unsigned char, (size_t)ss->count + 1);
     ravac__local_fields lt, previous;
     ravac__fit F;
+    double *residual;
     ravac_status status;
     if (!queue || !from || !targets || !move) return RAVAC_ERROR_OUT_OF_MEMORY;
     memset(&previous, 0, sizeof previous);
@@ -7070,19 +7071,19 @@ static ravac_status ravac__full_map(const ravac__dense *D, const ravac__sample_s
     status = ravac__fit_spread(&F, covered, ss->index, 0, tail, queue, from, image, hooks,
                                0.5f, 0.45f);
     if (status != RAVAC_OK) return status;
+    residual = RAVAC__ALLOC(pool, double, n); /* of each match, read by the tests below */
+    if (!residual) return RAVAC_ERROR_OUT_OF_MEMORY;
+    for (i = 0; i < n; ++i)
+        residual[i] = image[i] == RAVAC_NO_MATCH ? 0.0 : ravac__fit_residual(&F, i, image[i]);
     if (RAVAC__RIM_TEST) {
         float *uncertainty = NULL;
-        int has_rim = 0; /* the target has a boundary */
-        for (i = 0; i < mt->vertex_count && !has_rim; ++i) has_rim = mt->boundary[i];
-        if (RAVAC__RIM_NEAR > 0.0 && has_rim) { /* each image's uncertainty, from its residual
-                                                (see RAVAC__RIM_NEAR) */
+        if (RAVAC__RIM_NEAR > 0.0) { /* each image's uncertainty, from its residual (see
+                                        RAVAC__RIM_NEAR) */
+            double band = RAVAC__RIM_BAND * radius / D->kappa;
             uncertainty = RAVAC__ALLOC(pool, float, n);
             if (!uncertainty) return RAVAC_ERROR_OUT_OF_MEMORY;
             for (i = 0; i < n; ++i) {
-                double u = image[i] == RAVAC_NO_MATCH ? 0.0
-                           : RAVAC__RIM_NEAR * ravac__fit_residual(&F, i, image[i]) *
-                                 RAVAC__LOCAL_RADIUS * radius / D->kappa;
-                double band = RAVAC__RIM_BAND * radius / D->kappa;
+                double u = RAVAC__RIM_NEAR * residual[i] * RAVAC__LOCAL_RADIUS * radius / D->kappa;
                 uncertainty[i] = (float)(u < band ? u : band);
             }
         }
@@ -7093,9 +7094,9 @@ static ravac_status ravac__full_map(const ravac__dense *D, const ravac__sample_s
     }
     for (i = 0; i < n; ++i) /* no counterpart: see above */
         if (image[i] != RAVAC_NO_MATCH &&
-            ((mt->boundary[image[i]] && !ms->boundary[i]) ||
-             ravac__fit_residual(&F, i, image[i]) > RAVAC__FIT_TOLERANCE))
+            ((mt->boundary[image[i]] && !ms->boundary[i]) || residual[i] > RAVAC__FIT_TOLERANCE))
             image[i] = RAVAC_NO_MATCH;
+    ravac__free(pool, residual);
     for (i = 0; i < n; ++i) from[i] = RAVAC_NO_MATCH; /* keep what is connected to a landmark */
     head = tail = 0;
     for (i = 0; i < D->pair_count; ++i) {
