@@ -1075,8 +1075,8 @@ TEST_CASE("the central order tells twins swapped alone from a proper map and a w
    computed once give the samples that the incremental runs give, also when a later region
    asks for a larger radius than a disk holds (it is then computed again), and they leave
    the work clean (no covered vertex) for the next region. So does a cache whose disks come
-   at a vertex's third cover (the voting's, RAVAC__VOTING_DISK_LATE), which mixes plain runs
-   and disks in one sampling. */
+   at a vertex's third cover (as the voting's come at its RAVAC__VOTING_DISK_LATE-th), which
+   mixes plain runs and disks in one sampling. */
 TEST_CASE("cached covers give the dense samples that fresh covers give")
 {
     ravac_shape *shape = wavy_grid(40);
