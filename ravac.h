@@ -5999,10 +5999,11 @@ struct ravac_correspondence {
 
 
 /* Section 7: the dense map. Every 3-subset of the final extremity map (of its
-   RAVAC__DENSE_PAIRS most confident pairs) has its regions resampled, starting from the
-   samples earlier regions placed inside it, and matched with the three extremity pairs
-   forced, so that a source sample collects one candidate target per region it lies in.
-   The candidates are blended into one target vertex.
+   RAVAC__DENSE_PAIRS most confident pairs; see RAVAC__DENSE_USES for those left out) has
+   its regions resampled, starting from the samples earlier regions placed inside it, and
+   matched with the three extremity pairs forced, so that a source sample collects one
+   candidate target per region it lies in. The candidates are blended into one target
+   vertex.
 
    Then the full vertex map: every source vertex in the union of those regions gets the
    target vertex w that minimises the disagreement of geodesic distances,
@@ -6014,6 +6015,28 @@ struct ravac_correspondence {
    precisely there (the far extremities alone hardly tell apart the sides of a limb). */
 
 #define RAVAC__DENSE_PAIRS 12u    /* extremity pairs whose triplets are resampled, at most */
+/* Beyond the paper: not every 3-subset. The triplets are taken in order (the pairs in
+   ravac__spread_order, the triplets lexicographic), and one whose three pairs are each in
+   RAVAC__DENSE_USES triplets already is left out. Every pair still anchors
+   min(RAVAC__DENSE_USES, C(n - 1, 2)) regions (none changes up to 7 pairs), but the
+   triplets grow as n rather than n^3: 10 pairs keep 64 of 120, 12 keep 90 of 220. The
+   regions overlap so much that a source sample had ~60 candidates on tosca-hires horse0 ->
+   horse5 (491 samples in 120 regions of ~240). Measured (ravac-bench --threads 1 --limit 8;
+   dense and vertex-map seconds, full map D_grd and coverage; all -> 15):
+   - the 51 pairs of the issue-5 suites: dense + vertex map 14.5 -> 6.9 s; full map 0.0178
+     -> 0.0177; tosca-hires-horse 0.0053 -> 0.0048, tosca-hires-centaur 0.0130 -> 0.0129
+     (coverage 0.984 -> 0.979), tosca-hires-part 0.0110 -> 0.0109 (0.960 -> 0.957), scape,
+     scape-part and shrec16-cuts-cat the same bits; dense map D_grd tosca-hires-horse
+     0.0128 -> 0.0146, faust 0.0166 -> 0.0202 (fewer samples: 484 -> 458 and 531 -> 386);
+   - the 17 full -> crop pairs: false matches 0.194 -> 0.193, coverage 0.899 -> 0.898; 24
+     generated crops (--limit 4 --crop 1): full map 0.0929 -> 0.0934, coverage 0.860 -> 0.853;
+   - other caps: 21: the 51 pairs 0.0176, centaur coverage 0.977, crops 0.0921 / 0.856; 12:
+     0.0174, centaur 0.959; 10: 0.0175, 0.963 and crops 0.0933 / 0.852.
+   Time: horse0 -> horse5 (ravac-bench --limit 1, medians of 5) dense 0.284 -> 0.136 s,
+   vertex map 0.149 -> 0.127 s (21: 0.186 and 0.130; 12: 0.086 and 0.067). */
+#ifndef RAVAC__DENSE_USES
+#define RAVAC__DENSE_USES 15u
+#endif
 /* The dense map samples more densely than the voting: its radius is RAVAC__DENSE_MAP_RADIUS
    times the voting's (dense_radius_factor), which gives 195-265 samples on a SCAPE pair,
    as the paper's Table 2 (~250), instead of 130-175. The samples are the full map's
@@ -6228,7 +6251,29 @@ static int ravac__has_counterpart(const ravac__dense *D, int source_side, uint32
 #define RAVAC__REGION_IMAGES 1
 #endif
 
-/* The triplets of the first min(pair_count, RAVAC__DENSE_PAIRS) pairs, their regions and
+/* The triplets of pairs 0 .. n - 1 (n at most RAVAC__MAX_MATCH) that the dense map
+   resamples, in lexicographic order into out[].pair: every 3-subset but those whose three
+   pairs are each in uses kept triplets already (see RAVAC__DENSE_USES). Returns their
+   number. */
+static size_t ravac__dense_plan(uint32_t n, uint32_t uses, ravac__dense_triplet *out)
+{
+    uint32_t in[RAVAC__MAX_MATCH], a, b, c;
+    size_t t = 0;
+    memset(in, 0, sizeof in);
+    for (a = 0; a < n; ++a)
+        for (b = a + 1; b < n; ++b)
+            for (c = b + 1; c < n; ++c) {
+                if (in[a] >= uses && in[b] >= uses && in[c] >= uses) continue;
+                ++in[a], ++in[b], ++in[c];
+                out[t].pair[0] = a;
+                out[t].pair[1] = b;
+                out[t++].pair[2] = c;
+            }
+    return t;
+}
+
+/* The triplets of the first min(pair_count, RAVAC__DENSE_PAIRS) pairs (ravac__dense_plan),
+   their regions and
    samples (sequential: each region starts from the samples of the earlier ones), and the
    union of the source regions in covered. *radius gets the mean source sampling radius.
    The cover disks' chunks end in *spare (spare NULL: freed).
@@ -6250,8 +6295,8 @@ static ravac_status ravac__dense_regions(ravac__dense *D, ravac__sample_set *ss,
 {
     const ravac__mesh *ms = &D->S->shape->mesh, *mt = &D->T->shape->mesh;
     uint32_t n = D->pair_count < RAVAC__DENSE_PAIRS ? D->pair_count : RAVAC__DENSE_PAIRS;
-    uint32_t a, b, c, v, l;
-    size_t t = 0;
+    uint32_t a, v, l;
+    size_t t;
     double radius_sum = 0.0;
     unsigned char give_way_s[RAVAC__MAX_MATCH], give_way_t[RAVAC__MAX_MATCH];
     /* per side X (0: source, 1: target): for each unmatched maximum of X, the vertex of the
@@ -6273,9 +6318,9 @@ static ravac_status ravac__dense_regions(ravac__dense *D, ravac__sample_set *ss,
     ws.disks = &disks[0];
     wt.disks = &disks[1];
     disks[0].spare = disks[1].spare = spare; /* the voting's chunks */
-    D->triplet_count = (size_t)n * (n - 1) * (n - 2) / 6;
-    D->triplets = RAVAC__ALLOC(pool, ravac__dense_triplet, D->triplet_count + 1);
+    D->triplets = RAVAC__ALLOC(pool, ravac__dense_triplet, (size_t)n * (n - 1) * (n - 2) / 6 + 1);
     if (!D->triplets) return RAVAC_ERROR_OUT_OF_MEMORY;
+    D->triplet_count = ravac__dense_plan(n, RAVAC__DENSE_USES, D->triplets);
     memset(give_way_s, 0, sizeof give_way_s);
     memset(give_way_t, 0, sizeof give_way_t);
     for (a = 0; a < D->pair_count; ++a) { /* every matched extremity is a sample, and a tip
@@ -6311,57 +6356,52 @@ static ravac_status ravac__dense_regions(ravac__dense *D, ravac__sample_set *ss,
             image_gap[l][image_count[l]++] = disagreement[l][a];
         }
     }
-    for (a = 0; a < n; ++a)
-        for (b = a + 1; b < n; ++b)
-            for (c = b + 1; c < n; ++c, ++t) {
-                ravac__dense_triplet *R = &D->triplets[t];
-                uint32_t ms3[3], mt3[3], fs[3], ft[3];
-                double area_s, g_s, g_t, r;
-                R->pair[0] = a;
-                R->pair[1] = b;
-                R->pair[2] = c;
-                for (l = 0; l < 3; ++l) {
-                    ms3[l] = D->pairs[R->pair[l]].source;
-                    mt3[l] = D->pairs[R->pair[l]].target;
-                    fs[l] = D->S->vertex[ms3[l]];
-                    ft[l] = D->T->vertex[mt3[l]];
-                }
-                R->kappa = 0.0;
-                for (l = 0; l < 3; ++l) {
-                    double gt = ravac__g(D->T, mt3[l], mt3[(l + 1) % 3]);
-                    R->kappa += gt > 0.0 ? ravac__g(D->S, ms3[l], ms3[(l + 1) % 3]) / gt : D->kappa;
-                }
-                R->kappa /= 3.0;
-                if (!(R->kappa > 0.0) || R->kappa == INFINITY) R->kappa = D->kappa;
-                R->source = RAVAC__ALLOC(pool, uint32_t, RAVAC__MAX_DENSE);
-                R->target = RAVAC__ALLOC(pool, uint32_t, RAVAC__MAX_DENSE);
-                R->match = RAVAC__ALLOC(pool, uint32_t, RAVAC__MAX_DENSE);
-                if (!R->source || !R->target || !R->match) return RAVAC_ERROR_OUT_OF_MEMORY;
-                for (l = 0; l < 2; ++l) { /* the other side's cut around the image of X's tip */
-                    const ravac__side *X = l ? D->T : D->S;
-                    const uint32_t *m3 = l ? mt3 : ms3;
-                    double k = l ? 1.0 / D->kappa : D->kappa; /* X's units / k: the other's */
-                    for (v = 0; v < image_count[l]; ++v) {
-                        double nearest_d = INFINITY;
-                        uint32_t q;
-                        for (q = 0; q < 3; ++q)
-                            if (ravac__g(X, m3[q], image_tip[l][v]) < nearest_d) nearest_d = ravac__g(X, m3[q], image_tip[l][v]);
-                        image_radius[l][v] = nearest_d == INFINITY ? 0.0 : (0.5 * nearest_d - image_gap[l][v]) / k;
-                    }
-                }
-                area_s = ravac__region(D->S, ms3, give_way_s, (const float *const *)image_field[1],
-                                       image_radius[1], image_count[1], &ws, &g_s);
-                ravac__region(D->T, mt3, give_way_t, (const float *const *)image_field[0],
-                              image_radius[0], image_count[0], &wt, &g_t);
-                for (v = 0; v < ms->vertex_count; ++v) covered[v] |= ws.mask[v];
-                r = dense_radius_factor * sqrt(area_s / 3.14159265358979323846);
-                radius_sum += r;
-                R->ns = ravac__resample_region(D->S->shape, &ws, ss, fs, (float)r, R->source);
-                R->nt = ravac__resample_region(D->T->shape, &wt, ts, ft, (float)(r / R->kappa), R->target);
-                if (disks[0].failed || disks[1].failed) return RAVAC_ERROR_OUT_OF_MEMORY;
-                if (ravac__progress(hooks, 0.5f * (float)(t + 1) / (float)D->triplet_count, "dense"))
-                    return RAVAC_ERROR_CANCELLED;
+    for (t = 0; t < D->triplet_count; ++t) {
+        ravac__dense_triplet *R = &D->triplets[t];
+        uint32_t ms3[3], mt3[3], fs[3], ft[3];
+        double area_s, g_s, g_t, r;
+        for (l = 0; l < 3; ++l) {
+            ms3[l] = D->pairs[R->pair[l]].source;
+            mt3[l] = D->pairs[R->pair[l]].target;
+            fs[l] = D->S->vertex[ms3[l]];
+            ft[l] = D->T->vertex[mt3[l]];
+        }
+        R->kappa = 0.0;
+        for (l = 0; l < 3; ++l) {
+            double gt = ravac__g(D->T, mt3[l], mt3[(l + 1) % 3]);
+            R->kappa += gt > 0.0 ? ravac__g(D->S, ms3[l], ms3[(l + 1) % 3]) / gt : D->kappa;
+        }
+        R->kappa /= 3.0;
+        if (!(R->kappa > 0.0) || R->kappa == INFINITY) R->kappa = D->kappa;
+        R->source = RAVAC__ALLOC(pool, uint32_t, RAVAC__MAX_DENSE);
+        R->target = RAVAC__ALLOC(pool, uint32_t, RAVAC__MAX_DENSE);
+        R->match = RAVAC__ALLOC(pool, uint32_t, RAVAC__MAX_DENSE);
+        if (!R->source || !R->target || !R->match) return RAVAC_ERROR_OUT_OF_MEMORY;
+        for (l = 0; l < 2; ++l) { /* the other side's cut around the image of X's tip */
+            const ravac__side *X = l ? D->T : D->S;
+            const uint32_t *m3 = l ? mt3 : ms3;
+            double k = l ? 1.0 / D->kappa : D->kappa; /* X's units / k: the other's */
+            for (v = 0; v < image_count[l]; ++v) {
+                double nearest_d = INFINITY;
+                uint32_t q;
+                for (q = 0; q < 3; ++q)
+                    if (ravac__g(X, m3[q], image_tip[l][v]) < nearest_d) nearest_d = ravac__g(X, m3[q], image_tip[l][v]);
+                image_radius[l][v] = nearest_d == INFINITY ? 0.0 : (0.5 * nearest_d - image_gap[l][v]) / k;
             }
+        }
+        area_s = ravac__region(D->S, ms3, give_way_s, (const float *const *)image_field[1],
+                               image_radius[1], image_count[1], &ws, &g_s);
+        ravac__region(D->T, mt3, give_way_t, (const float *const *)image_field[0],
+                      image_radius[0], image_count[0], &wt, &g_t);
+        for (v = 0; v < ms->vertex_count; ++v) covered[v] |= ws.mask[v];
+        r = dense_radius_factor * sqrt(area_s / 3.14159265358979323846);
+        radius_sum += r;
+        R->ns = ravac__resample_region(D->S->shape, &ws, ss, fs, (float)r, R->source);
+        R->nt = ravac__resample_region(D->T->shape, &wt, ts, ft, (float)(r / R->kappa), R->target);
+        if (disks[0].failed || disks[1].failed) return RAVAC_ERROR_OUT_OF_MEMORY;
+        if (ravac__progress(hooks, 0.5f * (float)(t + 1) / (float)D->triplet_count, "dense"))
+            return RAVAC_ERROR_CANCELLED;
+    }
     *radius = t ? radius_sum / (double)t : 0.0;
     for (l = 0; l < 2; ++l)
         for (v = image_count[l]; v > 0; --v) ravac__free(pool, image_field[l][v - 1]);

@@ -1631,3 +1631,34 @@ TEST_CASE("the vertex map's energy equals the merge of the two landmark lists, a
     ravac_shape_destroy(source);
     ravac_shape_destroy(target);
 }
+
+TEST_CASE("the dense map's triplets: every 3-subset up to the cap, and each pair in enough of them")
+{
+    std::vector<ravac__dense_triplet> t(RAVAC__DENSE_PAIRS * RAVAC__DENSE_PAIRS * RAVAC__DENSE_PAIRS);
+    for (uint32_t n = 3; n <= RAVAC__DENSE_PAIRS; ++n) {
+        const size_t all = (size_t)n * (n - 1) * (n - 2) / 6, with = (size_t)(n - 1) * (n - 2) / 2;
+        CHECK(ravac__dense_plan(n, 1000u, t.data()) == all); /* no cap: the paper's */
+        for (uint32_t uses : {1u, 6u, 15u}) {
+            size_t kept = ravac__dense_plan(n, uses, t.data());
+            std::vector<size_t> in(n, 0);
+            CHECK(kept <= all);
+            for (size_t k = 0; k < kept; ++k) {
+                REQUIRE(t[k].pair[0] < t[k].pair[1]);
+                REQUIRE(t[k].pair[1] < t[k].pair[2]);
+                REQUIRE(t[k].pair[2] < n);
+                if (k) { /* lexicographic, no repeats */
+                    const uint32_t *p = t[k - 1].pair, *q = t[k].pair;
+                    CHECK((p[0] < q[0] || (p[0] == q[0] && (p[1] < q[1] || (p[1] == q[1] && p[2] < q[2])))));
+                }
+                for (int l = 0; l < 3; ++l) ++in[t[k].pair[l]];
+            }
+            for (uint32_t a = 0; a < n; ++a) CHECK(in[a] >= std::min<size_t>(uses, with));
+            if (with <= uses) CHECK(kept == all); /* nothing left out up to the cap */
+        }
+    }
+    CHECK(ravac__dense_plan(7, 15u, t.data()) == 35); /* 7 pairs: all */
+    CHECK(ravac__dense_plan(10, 15u, t.data()) == 64); /* of 120 */
+    CHECK(ravac__dense_plan(12, 15u, t.data()) == 90); /* of 220 */
+    CHECK(ravac__dense_plan(RAVAC__DENSE_PAIRS, RAVAC__DENSE_USES, t.data()) <
+          (size_t)RAVAC__DENSE_PAIRS * (RAVAC__DENSE_PAIRS - 1) * (RAVAC__DENSE_PAIRS - 2) / 6);
+}
