@@ -6251,6 +6251,63 @@ static int ravac__has_counterpart(const ravac__dense *D, int source_side, uint32
 #define RAVAC__REGION_IMAGES 1
 #endif
 
+/* Beyond the paper: a part the other shape lost to a cut, a hand beyond a crop's wrist, has
+   its tips pass the counterpart test: the test is relative (RAVAC__EXTEND_TOLERANCE of the
+   tip's mean geodesic to the pairs), and a hand is short beside the geodesics to the feet. The
+   vertex that agrees best is then on the rim (every path from the tip crosses it), and the
+   mean disagreement there is about the depth of the part beyond the rim. So a tip not on a
+   boundary of its own, whose best vertex lies within that disagreement of the other shape's
+   boundary, gives way too, when the disagreement is at least RAVAC__TIP_RIM_DEPTH of the
+   other shape's diameter (a tip whose counterpart is merely near a cut stays: SCAPE mesh000
+   -> a crop of mesh010 (--crop 3) had one 0.02 diameters from the rim, and its false
+   matches went 0.179 -> 0.454 without this bound). Measured (ravac-bench --threads 1
+   --limit 4 --crop 1, 24 pairs): false matches 0.246 -> 0.223, coverage 0.853 -> 0.850
+   (FAUST tr_reg_007 -> the crop of tr_reg_024 without its left hand 0.759 -> 0.287;
+   tr_reg_007 -> tr_reg_000, a wrong map, 0.195 -> 0.111); --crop 2 and 3 and the 17 full
+   -> crop pairs: the same bits; of the 51 pairs of the issue-5 suites one changed (BCICP
+   FAUST tr_reg_011 -> tr_reg_013, a remeshed target with holes: vertex map D_grd 0.0172 ->
+   0.0174). */
+#ifndef RAVAC__TIP_RIM_DEPTH
+#define RAVAC__TIP_RIM_DEPTH 0.04
+#endif
+
+/* Per side X: the unmatched tips that RAVAC__TIP_RIM_DEPTH lets give way, into gives_way
+   (X's, on X's tips), from pointed and disagreement (ravac__has_counterpart's, in X's
+   units); k: X's units per the other side's. w: work arrays of the other side. */
+static ravac_status ravac__tips_beyond_rim(const ravac__side *X, const ravac__side *Y, double k,
+                                           const uint32_t *pointed, const double *disagreement,
+                                           unsigned char *gives_way, ravac__dijkstra *w,
+                                           ravac__pool *pool)
+{
+    const ravac__mesh *my = &Y->shape->mesh;
+    uint32_t a, v, count = 0, *list;
+    double reach = 0.0;
+    float *rim;
+    for (a = 0; a < X->n; ++a)
+        if (!gives_way[a] && !X->shape->mesh.boundary[X->vertex[a]] &&
+            disagreement[a] / k > reach)
+            reach = disagreement[a] / k;
+    for (v = 0; v < my->vertex_count; ++v) count += my->boundary[v];
+    if (!(reach >= RAVAC__TIP_RIM_DEPTH * Y->shape->diameter) || !count) return RAVAC_OK;
+    list = RAVAC__ALLOC(pool, uint32_t, count);
+    rim = RAVAC__ALLOC(pool, float, my->vertex_count);
+    if (!list || !rim) return RAVAC_ERROR_OUT_OF_MEMORY;
+    for (v = 0, count = 0; v < my->vertex_count; ++v)
+        if (my->boundary[v]) list[count++] = v;
+    ravac__fill(rim, my->vertex_count, INFINITY);
+    ravac__dijkstra_run(&my->graph, w, rim, list, count, (float)reach, 1, RAVAC_NO_MATCH);
+    ravac__dijkstra_clear(w, NULL);
+    for (a = 0; a < X->n; ++a) {
+        double gap = disagreement[a] / k; /* Y's units */
+        if (!gives_way[a] && !X->shape->mesh.boundary[X->vertex[a]] &&
+            gap >= RAVAC__TIP_RIM_DEPTH * Y->shape->diameter && rim[pointed[a]] <= gap)
+            gives_way[a] = 1;
+    }
+    ravac__free(pool, rim);
+    ravac__free(pool, list);
+    return RAVAC_OK;
+}
+
 /* The triplets of pairs 0 .. n - 1 (n at most RAVAC__MAX_MATCH) that the dense map
    resamples, in lexicographic order into out[].pair: every 3-subset but those whose three
    pairs are each in uses kept triplets already (see RAVAC__DENSE_USES). Returns their
@@ -6338,6 +6395,13 @@ static ravac_status ravac__dense_regions(ravac__dense *D, ravac__sample_set *ss,
             gives_way[a] = gives_way[a] || !X->is_max[a] ||
                            !ravac__has_counterpart(D, !l, a, &pointed[l][a], &disagreement[l][a]);
         }
+    }
+    for (l = 0; RAVAC__TIP_RIM_DEPTH > 0.0 && l < 2; ++l) {
+        status = ravac__tips_beyond_rim(l ? D->T : D->S, l ? D->S : D->T,
+                                        l ? 1.0 / D->kappa : D->kappa, pointed[l],
+                                        disagreement[l], l ? give_way_t : give_way_s,
+                                        l ? &ws.dijkstra : &wt.dijkstra, pool);
+        if (status != RAVAC_OK) return status;
     }
     for (l = 0; RAVAC__REGION_IMAGES && l < 2; ++l) {
         const ravac__side *X = l ? D->T : D->S, *Y = l ? D->S : D->T;

@@ -1165,6 +1165,41 @@ TEST_CASE("dense: a horse to a crop without its face leaves the face unmatched")
     CHECK(f.error < 0.09);
 }
 
+/* A hand beyond a crop's wrist: FAUST tr_reg_007 -> tr_reg_024 without the vertices within
+   0.105 g_max of vertex 2445 (a fingertip of its left hand, an extremity): the hand, cut at
+   the wrist (the cut of ravac-bench --crop 1 on this target). The removed hand's tips passed
+   the counterpart test against the rim, so the dense regions took the hand in and the full
+   map pressed it into the forearm: false matches 0.76. Now those tips give way
+   (RAVAC__TIP_RIM_DEPTH); measured: false matches 0.27, coverage 0.98, D_grd 0.047. */
+TEST_CASE("dense: a body to a crop without its hand leaves most of the hand unmatched")
+{
+    TestMesh a, b;
+    if (!load_corpus_pair("meshes/faust/tr_reg_007.obj", "meshes/faust/tr_reg_024.obj", a, b,
+                          "full map of a body to a crop without its hand"))
+        return;
+    ShapeHolder s(create_shape(a)), whole(create_shape(b));
+    REQUIRE(s.shape);
+    REQUIRE(whole.shape);
+    const ravac_extremity *e = ravac_shape_extremities(whole.shape);
+    bool tip_is_extremity = false;
+    for (size_t k = 0; k < ravac_shape_extremity_count(whole.shape); ++k)
+        tip_is_extremity = tip_is_extremity || e[k].vertex == 2445;
+    REQUIRE(tip_is_extremity);
+    std::vector<uint32_t> index;
+    TestMesh crop = without_ball(b, whole.shape, 2445, 0.105f * ravac_shape_diameter(whole.shape), index);
+    ShapeHolder t(create_shape(crop));
+    REQUIRE(t.shape);
+    std::vector<uint32_t> truth(index); /* one template: the identity, through the cut */
+    size_t removed = 0;
+    for (uint32_t x : truth) removed += x == RAVAC_NO_MATCH;
+    CHECK(removed > 600);
+    CorpusMapFigures f;
+    map_figures(s.shape, t.shape, truth, f);
+    CHECK(f.false_share < 0.5);
+    CHECK(f.coverage > 0.9);
+    CHECK(f.error < 0.08);
+}
+
 /* Two tips of one part with crossed partners: SCAPE mesh001 -> mesh012 matched one foot's
    heel to that foot's toe and the toe to the heel (extremity D_grd
    0.042; the true pairs had no vote, and the mirror-twin search does not look at tips that
