@@ -5124,12 +5124,29 @@ static void ravac__flip_exhaustive(ravac__flip_search *f, uint32_t i, unsigned c
    (FAUST tr_reg_000 -> 007: 0.003 -> 0.074). Measured (extremity D_grd, --flags 3): 88
    pairs of 16 suites 0.0858 -> 0.0831 (two matches at a time only: 0.0887); 32 hi-res pairs
    0.1386 -> 0.1375; 8 full -> crop pairs 0.062 -> 0.017, their vertex maps' false matches
-   0.50 -> 0.38. */
+   0.50 -> 0.38.
+   The votes are compared with the match's vote now when that is itself within tolerance of
+   the combining's (top), else with top: the target moves can give a match a new target
+   whose vote is lower, and its true source may be near that vote without reaching top's
+   tolerance (tosca-lowres centaur0 -> the crop of centaur1 without its tail's end, --crop
+   1: the removed tail tip held a back hoof at 0.52, top 0.65, the true hoof voting 0.46; the
+   objective prefers the hoof, 0.340 against 0.369, and the vertex map's false matches go
+   0.896 -> 0). A match whose vote fell far (a hand moved by the sides to a target with no
+   vote at all) keeps top: with its own vote the gate opened to every source, and SCAPE
+   mesh002 -> mesh020 lost a hand (0.003 -> 0.147). Measured (ravac-bench --threads 1): the
+   88 pairs (--flags 3 --limit 8) in file order and --renumber 1 the same bits, --renumber 2
+   two pairs moved (0.0406 -> 0.0406); the 32 hi-res pairs, 72 pairs of 20 other suites,
+   the 17 full -> crop pairs and the 51 dense-suite pairs the same bits; generated crops
+   (--limit 4) --crop 1 false matches 0.223 -> 0.185 (with --renumber 1: 0.241 -> 0.201),
+   --crop 2 the same bits, --crop 3 one pair moved (michael1 -> its crop: extremity D_grd
+   0.047 -> 0.062, coverage 0.741 -> 0.709). */
 static int ravac__flip_source_ok(const ravac__flip_search *f, const unsigned char *used,
                                  double tolerance, uint32_t i, uint32_t s)
 {
+    double now = f->gamma[f->source[i] * RAVAC__MAX_MATCH + f->target[i]];
+    double reference = now >= f->top[i] * (1.0 - tolerance) ? now : f->top[i];
     return !used[s] && f->S->is_max[s] == f->S->is_max[f->source[i]] &&
-           f->gamma[s * RAVAC__MAX_MATCH + f->target[i]] >= f->top[i] * (1.0 - tolerance);
+           f->gamma[s * RAVAC__MAX_MATCH + f->target[i]] >= reference * (1.0 - tolerance);
 }
 
 static void ravac__flip_set_source(ravac__flip_search *f, uint32_t i, uint32_t s)

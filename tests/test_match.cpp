@@ -1200,6 +1200,46 @@ TEST_CASE("dense: a body to a crop without its hand leaves most of the hand unma
     CHECK(f.error < 0.08);
 }
 
+/* A removed tip holding a hoof: tosca-lowres centaur0 -> centaur1 without the vertices within
+   0.11 g_max of vertex 3258 (the tip of its tail, an extremity): the tail's end (like the
+   cut of ravac-bench --crop 1 on this target). The removed tail tip took a back hoof after
+   the target moves, and its true hoof was kept out by the vote tolerance, read against the
+   combining's vote of the tail tip's first match; it is now read against the match's own
+   vote (ravac__flip_source_ok). Measured: false matches 0.82 -> 0. (Other radii from 0.10
+   to 0.15 give 0 to 1.0 alike before and after: where the objective itself prefers the
+   tail tip on the hoof, the search is not the cause.) */
+TEST_CASE("match: a crop without its tail's end gives the hoof back to the hoof")
+{
+    TestMesh a, b;
+    if (!load_corpus_pair("meshes/tosca-lowres/centaur0.obj", "meshes/tosca-lowres/centaur1.obj", a, b,
+                          "a centaur to a crop without its tail's end"))
+        return;
+    std::vector<uint32_t> truth, index;
+    REQUIRE(read_truth("truth/tosca-lowres/centaur0--centaur1.map", truth));
+    ShapeHolder s(create_shape(a)), whole(create_shape(b));
+    REQUIRE(s.shape);
+    REQUIRE(whole.shape);
+    const ravac_extremity *e = ravac_shape_extremities(whole.shape);
+    bool tip_is_extremity = false;
+    for (size_t k = 0; k < ravac_shape_extremity_count(whole.shape); ++k)
+        tip_is_extremity = tip_is_extremity || e[k].vertex == 3258;
+    REQUIRE(tip_is_extremity);
+    TestMesh crop = without_ball(b, whole.shape, 3258, 0.11f * ravac_shape_diameter(whole.shape), index);
+    ShapeHolder t(create_shape(crop));
+    REQUIRE(t.shape);
+    size_t removed = 0;
+    for (uint32_t &x : truth) {
+        if (x != RAVAC_NO_MATCH) x = index[x];
+        removed += x == RAVAC_NO_MATCH;
+    }
+    CHECK(removed > 50);
+    CorpusMapFigures f;
+    map_figures(s.shape, t.shape, truth, f);
+    CHECK(f.false_share < 0.3);
+    CHECK(f.coverage > 0.85);
+    CHECK(f.error < 0.05);
+}
+
 /* Two tips of one part with crossed partners: SCAPE mesh001 -> mesh012 matched one foot's
    heel to that foot's toe and the toe to the heel (extremity D_grd
    0.042; the true pairs had no vote, and the mirror-twin search does not look at tips that
