@@ -1127,6 +1127,46 @@ static TestMesh without_ball(const TestMesh &m, const ravac_shape *shape, uint32
     return out;
 }
 
+/* The vertex map's figures of source -> target cut by without_ball around target vertex tip
+   (RAVAC_NO_MATCH: its extremity of least y), radius times g_max; the truth (truth_file, or
+   NULL: one template, the identity) carried through the cut, *removed its vertices without a
+   counterpart. A given tip must be an extremity of the target. False without the corpus. */
+static bool cut_figures(const char *source, const char *target, const char *truth_file,
+                        const char *what, uint32_t tip, float radius, CorpusMapFigures &f,
+                        size_t &removed)
+{
+    TestMesh a, b;
+    if (!load_corpus_pair(source, target, a, b, what)) return false;
+    std::vector<uint32_t> truth, index;
+    if (truth_file) REQUIRE(read_truth(truth_file, truth));
+    ShapeHolder s(create_shape(a)), whole(create_shape(b));
+    REQUIRE(s.shape);
+    REQUIRE(whole.shape);
+    const ravac_extremity *e = ravac_shape_extremities(whole.shape);
+    const size_t n = ravac_shape_extremity_count(whole.shape);
+    REQUIRE(n > 0);
+    if (tip == RAVAC_NO_MATCH) {
+        tip = e[0].vertex;
+        for (size_t k = 1; k < n; ++k)
+            if (b.positions[3 * e[k].vertex + 1] < b.positions[3 * tip + 1]) tip = e[k].vertex;
+    } else {
+        bool is_extremity = false;
+        for (size_t k = 0; k < n; ++k) is_extremity = is_extremity || e[k].vertex == tip;
+        REQUIRE(is_extremity);
+    }
+    TestMesh crop = without_ball(b, whole.shape, tip, radius * ravac_shape_diameter(whole.shape), index);
+    ShapeHolder t(create_shape(crop));
+    REQUIRE(t.shape);
+    if (!truth_file) truth = index; /* one template: the identity, through the cut */
+    else
+        for (uint32_t &x : truth)
+            if (x != RAVAC_NO_MATCH) x = index[x];
+    removed = 0;
+    for (uint32_t x : truth) removed += x == RAVAC_NO_MATCH;
+    map_figures(s.shape, t.shape, truth, f);
+    return true;
+}
+
 /* A crop cut across a broad part, not at a narrow wrist: tosca-lowres horse5 -> horse0
    without the 563 vertices within 0.19 g_max of the tip of its muzzle (the extremity of
    least y): the face and the ears. The full map pressed the removed head against the cut,
@@ -1136,30 +1176,14 @@ static TestMesh without_ball(const TestMesh &m, const ravac_shape *shape, uint32
    0.923, D_grd 0.071 (a wrong extremity pair near the cut). */
 TEST_CASE("dense: a horse to a crop without its face leaves the face unmatched")
 {
-    TestMesh a, b;
-    if (!load_corpus_pair("meshes/tosca-lowres/horse5.obj", "meshes/tosca-lowres/horse0.obj", a, b,
-                          "full map of a horse to a crop without its face"))
-        return;
-    std::vector<uint32_t> truth, index;
-    REQUIRE(read_truth("truth/tosca-lowres/horse5--horse0.map", truth));
-    ShapeHolder s(create_shape(a)), whole(create_shape(b));
-    REQUIRE(s.shape);
-    REQUIRE(whole.shape);
-    const ravac_extremity *e = ravac_shape_extremities(whole.shape);
-    uint32_t tip = e[0].vertex;
-    for (size_t k = 1; k < ravac_shape_extremity_count(whole.shape); ++k)
-        if (b.positions[3 * e[k].vertex + 1] < b.positions[3 * tip + 1]) tip = e[k].vertex;
-    TestMesh crop = without_ball(b, whole.shape, tip, 0.19f * ravac_shape_diameter(whole.shape), index);
-    ShapeHolder t(create_shape(crop));
-    REQUIRE(t.shape);
-    size_t removed = 0;
-    for (uint32_t &x : truth) {
-        if (x != RAVAC_NO_MATCH) x = index[x];
-        removed += x == RAVAC_NO_MATCH;
-    }
-    CHECK(removed > 500);
     CorpusMapFigures f;
-    map_figures(s.shape, t.shape, truth, f);
+    size_t removed = 0;
+    if (!cut_figures("meshes/tosca-lowres/horse5.obj", "meshes/tosca-lowres/horse0.obj",
+                     "truth/tosca-lowres/horse5--horse0.map",
+                     "full map of a horse to a crop without its face", RAVAC_NO_MATCH, 0.19f, f,
+                     removed))
+        return;
+    CHECK(removed > 500);
     CHECK(f.false_share < 0.15);
     CHECK(f.coverage > 0.9);
     CHECK(f.error < 0.09);
@@ -1173,28 +1197,12 @@ TEST_CASE("dense: a horse to a crop without its face leaves the face unmatched")
    (RAVAC__TIP_RIM_DEPTH); measured: false matches 0.27, coverage 0.98, D_grd 0.047. */
 TEST_CASE("dense: a body to a crop without its hand leaves most of the hand unmatched")
 {
-    TestMesh a, b;
-    if (!load_corpus_pair("meshes/faust/tr_reg_007.obj", "meshes/faust/tr_reg_024.obj", a, b,
-                          "full map of a body to a crop without its hand"))
-        return;
-    ShapeHolder s(create_shape(a)), whole(create_shape(b));
-    REQUIRE(s.shape);
-    REQUIRE(whole.shape);
-    const ravac_extremity *e = ravac_shape_extremities(whole.shape);
-    bool tip_is_extremity = false;
-    for (size_t k = 0; k < ravac_shape_extremity_count(whole.shape); ++k)
-        tip_is_extremity = tip_is_extremity || e[k].vertex == 2445;
-    REQUIRE(tip_is_extremity);
-    std::vector<uint32_t> index;
-    TestMesh crop = without_ball(b, whole.shape, 2445, 0.105f * ravac_shape_diameter(whole.shape), index);
-    ShapeHolder t(create_shape(crop));
-    REQUIRE(t.shape);
-    std::vector<uint32_t> truth(index); /* one template: the identity, through the cut */
-    size_t removed = 0;
-    for (uint32_t x : truth) removed += x == RAVAC_NO_MATCH;
-    CHECK(removed > 600);
     CorpusMapFigures f;
-    map_figures(s.shape, t.shape, truth, f);
+    size_t removed = 0;
+    if (!cut_figures("meshes/faust/tr_reg_007.obj", "meshes/faust/tr_reg_024.obj", nullptr,
+                     "full map of a body to a crop without its hand", 2445, 0.105f, f, removed))
+        return;
+    CHECK(removed > 600);
     CHECK(f.false_share < 0.5);
     CHECK(f.coverage > 0.9);
     CHECK(f.error < 0.08);
@@ -1210,31 +1218,13 @@ TEST_CASE("dense: a body to a crop without its hand leaves most of the hand unma
    tail tip on the hoof, the search is not the cause.) */
 TEST_CASE("match: a crop without its tail's end gives the hoof back to the hoof")
 {
-    TestMesh a, b;
-    if (!load_corpus_pair("meshes/tosca-lowres/centaur0.obj", "meshes/tosca-lowres/centaur1.obj", a, b,
-                          "a centaur to a crop without its tail's end"))
-        return;
-    std::vector<uint32_t> truth, index;
-    REQUIRE(read_truth("truth/tosca-lowres/centaur0--centaur1.map", truth));
-    ShapeHolder s(create_shape(a)), whole(create_shape(b));
-    REQUIRE(s.shape);
-    REQUIRE(whole.shape);
-    const ravac_extremity *e = ravac_shape_extremities(whole.shape);
-    bool tip_is_extremity = false;
-    for (size_t k = 0; k < ravac_shape_extremity_count(whole.shape); ++k)
-        tip_is_extremity = tip_is_extremity || e[k].vertex == 3258;
-    REQUIRE(tip_is_extremity);
-    TestMesh crop = without_ball(b, whole.shape, 3258, 0.11f * ravac_shape_diameter(whole.shape), index);
-    ShapeHolder t(create_shape(crop));
-    REQUIRE(t.shape);
-    size_t removed = 0;
-    for (uint32_t &x : truth) {
-        if (x != RAVAC_NO_MATCH) x = index[x];
-        removed += x == RAVAC_NO_MATCH;
-    }
-    CHECK(removed > 50);
     CorpusMapFigures f;
-    map_figures(s.shape, t.shape, truth, f);
+    size_t removed = 0;
+    if (!cut_figures("meshes/tosca-lowres/centaur0.obj", "meshes/tosca-lowres/centaur1.obj",
+                     "truth/tosca-lowres/centaur0--centaur1.map",
+                     "a centaur to a crop without its tail's end", 3258, 0.11f, f, removed))
+        return;
+    CHECK(removed > 50);
     CHECK(f.false_share < 0.3);
     CHECK(f.coverage > 0.85);
     CHECK(f.error < 0.05);
