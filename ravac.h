@@ -6348,8 +6348,8 @@ static size_t ravac__dense_plan(uint32_t n, uint32_t uses, ravac__dense_triplet 
 
 /* The triplets of the first min(pair_count, RAVAC__DENSE_PAIRS) pairs (ravac__dense_plan),
    their regions and samples (sequential: each region starts from the samples of the earlier
-   ones), and the union of the source regions in covered. *radius gets the mean source sampling radius.
-   The cover disks' chunks end in *spare (spare NULL: freed).
+   ones), and the union of the source regions in covered. *radius gets the mean source
+   sampling radius. The cover disks' chunks end in *spare (spare NULL: freed).
    Unlike the voting's, these regions do not give way to an unmatched tip that has a
    counterpart (ravac__has_counterpart): a common part the combining dropped (a horse's
    tail) still needs samples, while a part with no counterpart stays out. Measured against
