@@ -465,9 +465,10 @@ RAVAC_API size_t ravac_correspondence_extremity_count(const ravac_correspondence
 RAVAC_API const ravac_pair *ravac_correspondence_extremities(const ravac_correspondence *c);
 
 /* The dense map of section 7: one pair per dense source sample (the matched extremities
-   first, then the samples of the regions of every triplet of the extremity map), its
-   target the blend of the sample's candidate targets, its confidence the share of the
-   candidates that agree with the blend. Count 0 / NULL for NULL or with RAVAC_NO_DENSE. */
+   first, then the samples of the regions of the triplets of the extremity map: all of them
+   up to 7 pairs, beyond that the first ones until each pair is in 15), its target the
+   blend of the sample's candidate targets, its confidence the share of the candidates that
+   agree with the blend. Count 0 / NULL for NULL or with RAVAC_NO_DENSE. */
 RAVAC_API size_t ravac_correspondence_dense_count(const ravac_correspondence *c);
 RAVAC_API const ravac_pair *ravac_correspondence_dense(const ravac_correspondence *c);
 
