@@ -1760,6 +1760,23 @@ static void ravac__geodesic_field(const ravac__graph *g, ravac__dijkstra *w, flo
     ravac__dijkstra_clear(w, NULL);
 }
 
+/* The distances from m's boundary vertices (holes, cuts) up to reach into out, INFINITY
+   beyond, along the mesh edges; list: room for vertex_count entries. Returns how many
+   boundary vertices there are (0: out is all INFINITY). */
+static uint32_t ravac__boundary_field(const ravac__mesh *m, ravac__dijkstra *w, uint32_t *list,
+                                      float *out, float reach)
+{
+    uint32_t v, count = 0;
+    for (v = 0; v < m->vertex_count; ++v)
+        if (m->boundary[v]) list[count++] = v;
+    ravac__fill(out, m->vertex_count, INFINITY);
+    if (count) {
+        ravac__dijkstra_run(&m->graph, w, out, list, count, reach, 1, RAVAC_NO_MATCH);
+        ravac__dijkstra_clear(w, NULL);
+    }
+    return count;
+}
+
 /* The farthest reached vertex of a field (lowest index on ties) and its distance. */
 static uint32_t ravac__farthest(const float *dist, uint32_t n, float *out_distance)
 {
@@ -6298,23 +6315,18 @@ static ravac_status ravac__tips_beyond_rim(const ravac__side *X, const ravac__si
                                            ravac__pool *pool)
 {
     const ravac__mesh *my = &Y->shape->mesh;
-    uint32_t a, v, count = 0, *list;
+    uint32_t a, *list;
     double reach = 0.0;
     float *rim;
     for (a = 0; a < X->n; ++a)
         if (!gives_way[a] && !X->shape->mesh.boundary[X->vertex[a]] &&
             disagreement[a] / k > reach)
             reach = disagreement[a] / k;
-    for (v = 0; v < my->vertex_count; ++v) count += my->boundary[v];
-    if (!(reach >= RAVAC__TIP_RIM_DEPTH * Y->shape->diameter) || !count) return RAVAC_OK;
-    list = RAVAC__ALLOC(pool, uint32_t, count);
+    if (!(reach >= RAVAC__TIP_RIM_DEPTH * Y->shape->diameter)) return RAVAC_OK;
+    list = RAVAC__ALLOC(pool, uint32_t, my->vertex_count);
     rim = RAVAC__ALLOC(pool, float, my->vertex_count);
     if (!list || !rim) return RAVAC_ERROR_OUT_OF_MEMORY;
-    for (v = 0, count = 0; v < my->vertex_count; ++v)
-        if (my->boundary[v]) list[count++] = v;
-    ravac__fill(rim, my->vertex_count, INFINITY);
-    ravac__dijkstra_run(&my->graph, w, rim, list, count, (float)reach, 1, RAVAC_NO_MATCH);
-    ravac__dijkstra_clear(w, NULL);
+    ravac__boundary_field(my, w, list, rim, (float)reach); /* none: rim all INFINITY */
     for (a = 0; a < X->n; ++a) {
         double gap = disagreement[a] / k; /* Y's units */
         if (!gives_way[a] && !X->shape->mesh.boundary[X->vertex[a]] &&
@@ -7052,12 +7064,7 @@ static ravac_status ravac__beyond_rim(const ravac__mesh *ms, const ravac__mesh *
     ravac__dijkstra w;
     ravac_status status = ravac__dijkstra_init(&w, (uint32_t)big, pool);
     if (!rim || !gs || !gt || !list || status != RAVAC_OK) return RAVAC_ERROR_OUT_OF_MEMORY;
-    for (i = 0; i < m; ++i)
-        if (mt->boundary[i]) list[count++] = i;
-    if (count) {
-        ravac__fill(rim, m, INFINITY);
-        ravac__dijkstra_run(&mt->graph, &w, rim, list, count, (float)band, 1, RAVAC_NO_MATCH);
-        ravac__dijkstra_clear(&w, NULL);
+    if (ravac__boundary_field(mt, &w, list, rim, (float)band)) {
         for (i = 0, count = 0; i < n; ++i) /* the anchors */
             if (image[i] != RAVAC_NO_MATCH && rim[image[i]] == INFINITY) list[count++] = i;
         if (count) {
@@ -7071,14 +7078,7 @@ static ravac_status ravac__beyond_rim(const ravac__mesh *ms, const ravac__mesh *
         }
         if (uncertainty) { /* an image nearer the target's boundary than its uncertainty,
                               from a source vertex not as near its own (RAVAC__RIM_NEAR) */
-            for (i = 0, count = 0; i < n; ++i)
-                if (ms->boundary[i]) list[count++] = i;
-            ravac__fill(gs, n, INFINITY);
-            if (count) {
-                ravac__dijkstra_run(&ms->graph, &w, gs, list, count, (float)(kappa * band), 1,
-                                    RAVAC_NO_MATCH);
-                ravac__dijkstra_clear(&w, NULL);
-            }
+            ravac__boundary_field(ms, &w, list, gs, (float)(kappa * band));
             for (i = 0; i < n; ++i)
                 if (image[i] != RAVAC_NO_MATCH && rim[image[i]] <= uncertainty[i] &&
                     !(gs[i] <= kappa * uncertainty[i]))
