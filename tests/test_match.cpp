@@ -1127,16 +1127,24 @@ static TestMesh without_ball(const TestMesh &m, const ravac_shape *shape, uint32
     return out;
 }
 
-/* The vertex map's figures of source -> target cut by without_ball around target vertex tip
-   (RAVAC_NO_MATCH: its extremity of least y), radius times g_max; the truth (truth_file, or
-   NULL: one template, the identity) carried through the cut, *removed its vertices without a
-   counterpart. A given tip must be an extremity of the target. False without the corpus. */
-static bool cut_figures(const char *source, const char *target, const char *truth_file,
-                        const char *what, uint32_t tip, float radius, CorpusMapFigures &f,
-                        size_t &removed)
+/* What a cut case must show: more than removed source vertices without a counterpart, false
+   matches below false_share, coverage above coverage, vertex map D_grd below error. */
+struct CutBounds {
+    size_t removed;
+    double false_share, coverage, error;
+};
+
+/* Checks the vertex map of source -> target cut by without_ball around target vertex tip
+   (RAVAC_NO_MATCH: its extremity of least y), radius times g_max, against bounds; the truth
+   (truth_file, or NULL: one template, the identity) carried through the cut. A given tip
+   must be an extremity of the target. Nothing checked without the corpus. */
+static void check_cut(const char *source, const char *target, const char *truth_file,
+                      const char *what, uint32_t tip, float radius, const CutBounds &bounds)
 {
+    CorpusMapFigures f;
+    size_t removed = 0;
     TestMesh a, b;
-    if (!load_corpus_pair(source, target, a, b, what)) return false;
+    if (!load_corpus_pair(source, target, a, b, what)) return;
     std::vector<uint32_t> truth, index;
     if (truth_file) REQUIRE(read_truth(truth_file, truth));
     ShapeHolder s(create_shape(a)), whole(create_shape(b));
@@ -1161,10 +1169,12 @@ static bool cut_figures(const char *source, const char *target, const char *trut
     else
         for (uint32_t &x : truth)
             if (x != RAVAC_NO_MATCH) x = index[x];
-    removed = 0;
     for (uint32_t x : truth) removed += x == RAVAC_NO_MATCH;
     map_figures(s.shape, t.shape, truth, f);
-    return true;
+    CHECK(removed > bounds.removed);
+    CHECK(f.false_share < bounds.false_share);
+    CHECK(f.coverage > bounds.coverage);
+    CHECK(f.error < bounds.error);
 }
 
 /* A crop cut across a broad part, not at a narrow wrist: tosca-lowres horse5 -> horse0
@@ -1176,17 +1186,9 @@ static bool cut_figures(const char *source, const char *target, const char *trut
    0.923, D_grd 0.071 (a wrong extremity pair near the cut). */
 TEST_CASE("dense: a horse to a crop without its face leaves the face unmatched")
 {
-    CorpusMapFigures f;
-    size_t removed = 0;
-    if (!cut_figures("meshes/tosca-lowres/horse5.obj", "meshes/tosca-lowres/horse0.obj",
-                     "truth/tosca-lowres/horse5--horse0.map",
-                     "full map of a horse to a crop without its face", RAVAC_NO_MATCH, 0.19f, f,
-                     removed))
-        return;
-    CHECK(removed > 500);
-    CHECK(f.false_share < 0.15);
-    CHECK(f.coverage > 0.9);
-    CHECK(f.error < 0.09);
+    check_cut("meshes/tosca-lowres/horse5.obj", "meshes/tosca-lowres/horse0.obj",
+              "truth/tosca-lowres/horse5--horse0.map", "full map of a horse to a crop without its face",
+              RAVAC_NO_MATCH, 0.19f, CutBounds{500, 0.15, 0.9, 0.09});
 }
 
 /* A hand beyond a crop's wrist: FAUST tr_reg_007 -> tr_reg_024 without the vertices within
@@ -1197,15 +1199,9 @@ TEST_CASE("dense: a horse to a crop without its face leaves the face unmatched")
    (RAVAC__TIP_RIM_DEPTH); measured: false matches 0.27, coverage 0.98, D_grd 0.047. */
 TEST_CASE("dense: a body to a crop without its hand leaves most of the hand unmatched")
 {
-    CorpusMapFigures f;
-    size_t removed = 0;
-    if (!cut_figures("meshes/faust/tr_reg_007.obj", "meshes/faust/tr_reg_024.obj", nullptr,
-                     "full map of a body to a crop without its hand", 2445, 0.105f, f, removed))
-        return;
-    CHECK(removed > 600);
-    CHECK(f.false_share < 0.5);
-    CHECK(f.coverage > 0.9);
-    CHECK(f.error < 0.08);
+    check_cut("meshes/faust/tr_reg_007.obj", "meshes/faust/tr_reg_024.obj", nullptr,
+              "full map of a body to a crop without its hand", 2445, 0.105f,
+              CutBounds{600, 0.5, 0.9, 0.08});
 }
 
 /* A removed tip holding a hoof: tosca-lowres centaur0 -> centaur1 without the vertices within
@@ -1218,16 +1214,9 @@ TEST_CASE("dense: a body to a crop without its hand leaves most of the hand unma
    tail tip on the hoof, the search is not the cause.) */
 TEST_CASE("match: a crop without its tail's end gives the hoof back to the hoof")
 {
-    CorpusMapFigures f;
-    size_t removed = 0;
-    if (!cut_figures("meshes/tosca-lowres/centaur0.obj", "meshes/tosca-lowres/centaur1.obj",
-                     "truth/tosca-lowres/centaur0--centaur1.map",
-                     "a centaur to a crop without its tail's end", 3258, 0.11f, f, removed))
-        return;
-    CHECK(removed > 50);
-    CHECK(f.false_share < 0.3);
-    CHECK(f.coverage > 0.85);
-    CHECK(f.error < 0.05);
+    check_cut("meshes/tosca-lowres/centaur0.obj", "meshes/tosca-lowres/centaur1.obj",
+              "truth/tosca-lowres/centaur0--centaur1.map", "a centaur to a crop without its tail's end",
+              3258, 0.11f, CutBounds{50, 0.3, 0.85, 0.05});
 }
 
 /* Two tips of one part with crossed partners: SCAPE mesh001 -> mesh012 matched one foot's
