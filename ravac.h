@@ -505,9 +505,10 @@ RAVAC_API size_t ravac_estimate_shape_memory(size_t vertex_count, size_t triangl
    (the fifth term smaller when few extremities bound the generators; 20 V x S + 384 V are
    the voting's cover disks, allocated at their budget, whose memory the dense stage then
    reuses in part; 717 V the vertex map's landmark fields), plus with RAVAC_HANDEDNESS 12 V
-   + 3 KiB per source extremity triplet. An upper estimate: 1.45 to 3.2 times the measured
+   + 3 KiB per source extremity triplet. An upper estimate: 1.45 to 3.4 times the measured
    peak on 4 corpus pairs of 3.4K to 52K vertices, with and without a parallel_for
-   (bench-memory; 1.2 to 3.3 times before the disks). */
+   (bench-memory; 1.2 to 3.3 times before the disks, 1.45 to 3.2 before the dense map's
+   fewer triplets lowered the peaks). */
 RAVAC_API size_t ravac_estimate_match_memory(const ravac_shape *source, const ravac_shape *target,
                                              const ravac_match_options *options);
 
