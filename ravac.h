@@ -395,8 +395,9 @@ typedef struct ravac_match_options {
                                   this times the mean difference (6); 1.5 */
     float outlier_jump;        /* matches are dropped while their sorted confidences show a
                                   jump larger than this times the mean difference (6), and
-                                  than 0.02 (not in the paper: a tight spread has no
-                                  outlier); 3 */
+                                  than 0.02, with fewer matches below it than above (not in
+                                  the paper: a tight spread has no outlier, and outliers
+                                  are few); 3 */
     size_t max_generators;     /* cap per G(k): past it the level is rebuilt with a tighter
                                   threshold; 65536 (reached past ~12 extremities) */
     size_t max_maps_per_triplet; /* of the qualified maps of a source triplet, this many with
@@ -4456,8 +4457,8 @@ static ravac_status ravac__vote(ravac__voting *V, const ravac__keyset *G3, const
    confidence_jump times the mean consecutive difference are high-confidence; a largest
    one-to-one matching of those at cost 1 - gamma; then, while the sorted confidences of
    the matches show a jump larger than outlier_jump times their mean difference (and than
-   RAVAC__OUTLIER_FLOOR), the least confident match is forbidden and the matching solved
-   again. */
+   RAVAC__OUTLIER_FLOOR, with fewer matches below it than above: RAVAC__OUTLIERS_FEW), the
+   least confident match is forbidden and the matching solved again. */
 
 static void ravac__high_confidence(const double *gamma, uint32_t ns, uint32_t nt, double jump,
                                    float *cost)
@@ -4520,9 +4521,26 @@ static void ravac__sort_matches(ravac__match_pair *m, uint32_t n)
 #ifndef RAVAC__OUTLIER_FLOOR
 #define RAVAC__OUTLIER_FLOOR 0.02
 #endif
+/* Beyond the paper: a jump marks outliers only when fewer matches lie below it than above
+   it. The paper removes the least confident match while a jump is left, "since an outlier
+   match is expected to have small confidence": the few below a jump are the suspects. But a
+   jump near the top says that a few matches are unusually sure, not that the rest are
+   wrong, and the rule then ate the body of the map one match per round: TOSCA low-res
+   horse0 -> horse5, after its one outlier (0.170) went, had nine right matches at
+   0.649-0.758 with a gap of 0.053 below the second, and three of them were removed in turn
+   (the same pair scaled by 1e-4 kept all nine: the votes moved by 0.01). Measured
+   (extremity D_grd / pairs, ravac-bench --threads 1 --limit 8 --flags 3; see the README,
+   "Outliers are few"): the 88 pairs of sets (1) and (2) 0.0427 / 815 -> 0.0428 / 828, with
+   --renumber 1 0.0428 / 795 -> 0.0429 / 825; the 32 hi-res pairs 0.0659 / 367 -> 0.0659 /
+   372, with --renumber 1 0.0603 / 361 -> 0.0566 / 384; 69 pairs of 20 other suites
+   (--limit 4) 0.1107 / 663 -> 0.1102 / 700 (bcicp-faust-reg faust-tr_reg_001 -> tr_reg_000
+   0.226 / 8 -> 0.083 / 14). 0 restores the paper's rule. */
+#ifndef RAVAC__OUTLIERS_FEW
+#define RAVAC__OUTLIERS_FEW 1
+#endif
 
 /* Is there a consecutive difference larger than jump times the mean difference (and than
-   RAVAC__OUTLIER_FLOOR)? */
+   RAVAC__OUTLIER_FLOOR), with fewer matches below it than above it (RAVAC__OUTLIERS_FEW)? */
 static int ravac__has_outlier(const ravac__match_pair *m, uint32_t n, double jump)
 {
     uint32_t a;
@@ -4531,6 +4549,7 @@ static int ravac__has_outlier(const ravac__match_pair *m, uint32_t n, double jum
     zeta = (m[0].confidence - m[n - 1].confidence) / (n - 1);
     for (a = 0; a + 1 < n; ++a) {
         double gap = m[a].confidence - m[a + 1].confidence;
+        if (RAVAC__OUTLIERS_FEW && n - 1 - a >= a + 1) continue; /* a + 1 above, n - 1 - a below */
         if (gap > jump * zeta && gap > RAVAC__OUTLIER_FLOOR) return 1;
     }
     return 0;

@@ -1218,6 +1218,45 @@ TEST_CASE("near tips with crossed partners swap back; far ones are left alone")
     ravac__pool_release(&pool);
 }
 
+/* ravac__combine's outlier removal (section 6, RAVAC__OUTLIERS_FEW): a jump removes the few
+   matches below it, not the many. The votes are those of TOSCA low-res horse0 -> horse5: ten
+   one-to-one pairs on the diagonal, 0.758 ... 0.649 and one outlier at 0.170. After the
+   outlier, the nine left have a gap of 0.053 below the second one (more than 3 times their
+   mean gap of 0.0136); the paper's rule alone went on removing the least confident of them
+   (five were left). */
+TEST_CASE("combining removes the few below a jump of the confidences, not the many")
+{
+    const double top[10] = {0.758, 0.744, 0.691, 0.687, 0.675, 0.671, 0.661, 0.650, 0.649, 0.170};
+    std::vector<double> gamma(RAVAC__MAX_MATCH * RAVAC__MAX_MATCH, 0.0);
+    for (uint32_t i = 0; i < 10; ++i) gamma[i * RAVAC__MAX_MATCH + i] = top[i];
+    ravac__match_config cfg;
+    std::memset(&cfg, 0, sizeof cfg);
+    cfg.confidence_jump = RAVAC_DEFAULT_CONFIDENCE_JUMP;
+    cfg.outlier_jump = RAVAC_DEFAULT_OUTLIER_JUMP;
+    ravac_allocator none;
+    std::memset(&none, 0, sizeof none);
+    ravac__pool pool;
+    ravac__pool_init(&pool, &none);
+    ravac__match_pair m[RAVAC__MAX_MATCH];
+    uint32_t count = 0;
+    size_t rounds = 0;
+    REQUIRE(ravac__combine(gamma.data(), 10, 10, &cfg, m, &count, &rounds, &pool) == RAVAC_OK);
+    CHECK(count == 9);
+    CHECK(rounds == 2);
+    for (uint32_t i = 0; i < count; ++i) {
+        CAPTURE(i);
+        CHECK(m[i].source == i);
+        CHECK(m[i].target == i);
+    }
+    /* a jump with few below it still counts: 8 tight matches and two far below */
+    for (uint32_t i = 0; i < 10; ++i) m[i].confidence = i < 8 ? 0.70 - 0.002 * i : 0.30 - 0.01 * i;
+    CHECK(ravac__has_outlier(m, 10, RAVAC_DEFAULT_OUTLIER_JUMP));
+    /* and with many below it, not: 2 far above 8 tight ones */
+    for (uint32_t i = 0; i < 10; ++i) m[i].confidence = i < 2 ? 0.90 - 0.01 * i : 0.60 - 0.002 * i;
+    CHECK(!ravac__has_outlier(m, 10, RAVAC_DEFAULT_OUTLIER_JUMP));
+    ravac__pool_release(&pool);
+}
+
 /* ravac__flip_parts: a layout of nine points (a head, two feet, two hands of three
    fingertips each, the hands mirror images of each other) matched onto itself with the two
    hands swapped, and nothing else. Every single move or swap of a fingertip leaves a worse

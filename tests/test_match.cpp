@@ -725,6 +725,14 @@ static void check_template_pair(const char *source, const char *target, size_t m
     CHECK(r.error < 0.05);
 }
 
+/* Combining removes the few matches below a jump of the confidences, not the many
+   (RAVAC__OUTLIERS_FEW): on TOSCA hi-res horse0 -> horse5 the paper's rule removed two right
+   matches of ten, one per round, below a gap near the top (8 pairs were left). */
+TEST_CASE("match: combining keeps the body of a tight map on a real horse pair")
+{
+    check_template_pair("meshes/tosca-hires/horse0.obj", "meshes/tosca-hires/horse5.obj", 10);
+}
+
 /* The flip resolution weighs the geodesic distortion of its choice: on SCAPE mesh010 ->
    mesh012 the layout of the extremity positions alone prefers the two hands swapped (a
    raised arm sits where the other one was) and nothing else. Measured: extremity D_grd
