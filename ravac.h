@@ -5992,6 +5992,50 @@ static ravac_status ravac__cut_filter(const ravac__side *S, const ravac__side *T
     return RAVAC_OK;
 }
 
+/* Beyond the paper: when the cut filter drops a match that the flip resolution had moved
+   away from its combining target, the source takes that target back if no match holds it
+   (the combining's choice, by the votes). On a crop of TOSCA low-res horse5 (ravac-bench
+   --crop 2), the search moved the front left hoof's match (vote 0.61) onto a stump of the
+   cut (vote 0, an alternative by its estimate), the filter dropped it, and the hoof's leg
+   was left without a landmark: vertex map false matches 0.16 -> 0.87. Measured (ravac-bench
+   --threads 1 --limit 4 --crop 1 / 2 / 3): false matches 0.188 / 0.235 / 0.240 -> 0.178 /
+   0.198 / 0.240 (that pair 0.87 -> 0, tosca-lowres cat1 -> its crop 0.84 -> 0.61, nothing
+   worse); the 88, 32 and 69 pairs of the README's sets, the 35 partial and the 51
+   dense-suite pairs the same bits. combined: the combining's matches (count_combined); the
+   restored pairs pass the filter again. */
+#ifndef RAVAC__CUT_FALLBACK
+#define RAVAC__CUT_FALLBACK 1
+#endif
+static ravac_status ravac__cut_fallback(const ravac__side *S, const ravac__side *T, const double *gamma,
+                                        const ravac__match_pair *combined, uint32_t count_combined,
+                                        ravac__match_pair *m, uint32_t *count, ravac__pool *pool)
+{
+    uint32_t before = *count, i, j, added = 0;
+    ravac__match_pair kept[RAVAC__MAX_MATCH];
+    ravac_status status;
+    memcpy(kept, m, before * sizeof *m);
+    status = ravac__cut_filter(S, T, m, count, pool);
+    if (status != RAVAC_OK || *count == before) return status;
+    for (i = 0; i < before; ++i) {
+        uint32_t s = kept[i].source, t0 = RAVAC_NO_MATCH;
+        for (j = 0; j < *count && m[j].source != s; ++j) {}
+        if (j < *count) continue; /* still matched */
+        for (j = 0; j < count_combined; ++j)
+            if (combined[j].source == s) t0 = combined[j].target;
+        if (t0 == RAVAC_NO_MATCH || t0 == kept[i].target) continue;
+        for (j = 0; j < *count && m[j].target != t0; ++j) {}
+        if (j < *count) continue; /* taken */
+        m[*count].source = s;
+        m[*count].target = t0;
+        m[*count].confidence = gamma[(size_t)s * RAVAC__MAX_MATCH + t0];
+        ++*count;
+        ++added;
+    }
+    if (!added) return RAVAC_OK;
+    ravac__sort_matches(m, *count);
+    return ravac__cut_filter(S, T, m, count, pool);
+}
+
 #ifndef RAVAC__NEAR_SWAPS
 #define RAVAC__NEAR_SWAPS 1
 #endif
@@ -7621,7 +7665,9 @@ static ravac_status ravac__match_run(const ravac_shape *source, const ravac_shap
     ravac__side *S = RAVAC__ALLOC(scratch, ravac__side, 2), *T;
     ravac__ranking *rank = RAVAC__ALLOC(scratch, ravac__ranking, 1);
     double *gamma = RAVAC__ALLOC(scratch, double, RAVAC__MAX_MATCH * RAVAC__MAX_MATCH);
-    ravac__match_pair *matches = RAVAC__ALLOC(scratch, ravac__match_pair, RAVAC__MAX_MATCH);
+    ravac__match_pair *matches = RAVAC__ALLOC(scratch, ravac__match_pair, 2 * RAVAC__MAX_MATCH);
+    ravac__match_pair *combined = matches + RAVAC__MAX_MATCH; /* the combining's, before the flips */
+    uint32_t count_combined = 0;
     ravac__voting V;
     ravac__run_chunk *spare = NULL; /* the voting's cover disks, emptied, for the dense stage */
     uint32_t count = 0, i;
@@ -7665,6 +7711,8 @@ static ravac_status ravac__match_run(const ravac_shape *source, const ravac_shap
         status = ravac__combine(gamma, S->n, T->n, cfg, matches, &count, &c->stats.combining_rounds, scratch);
         if (status != RAVAC_OK) return status;
     }
+    memcpy(combined, matches, count * sizeof *matches);
+    count_combined = count;
     if (!(cfg->flags & (RAVAC_INTRINSIC_ONLY | RAVAC_ABLATE_VOTING)))
         /* the sides term's normals, when computed, are kept for the dense stage (the voting is
            done: S->normal no longer means RAVAC_HANDEDNESS) */
@@ -7674,7 +7722,10 @@ static ravac_status ravac__match_run(const ravac_shape *source, const ravac_shap
     if (status != RAVAC_OK) return status;
     if (RAVAC__NEAR_SWAPS) ravac__near_swaps(S, T, gamma, matches, count);
     count = ravac__reachability_filter(S, T, matches, count);
-    if (RAVAC__CUT_FILTER) status = ravac__cut_filter(S, T, matches, &count, scratch);
+    if (RAVAC__CUT_FILTER && RAVAC__CUT_FALLBACK)
+        status = ravac__cut_fallback(S, T, gamma, combined, count_combined, matches, &count, scratch);
+    else if (RAVAC__CUT_FILTER)
+        status = ravac__cut_filter(S, T, matches, &count, scratch);
     if (status != RAVAC_OK) return status;
     c->pairs = RAVAC__ALLOC(&c->pool, ravac_pair, count ? count : 1);
     if (!c->pairs) return RAVAC_ERROR_OUT_OF_MEMORY;

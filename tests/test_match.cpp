@@ -1143,11 +1143,13 @@ struct CutBounds {
 };
 
 /* Checks the vertex map of source -> target cut by without_ball around target vertex tip
-   (RAVAC_NO_MATCH: its extremity of least y), radius times g_max, against bounds; the truth
-   (truth_file, or NULL: one template, the identity) carried through the cut. A given tip
-   must be an extremity of the target. Nothing checked without the corpus. */
+   (RAVAC_NO_MATCH: its extremity of least y), radius times g_max, and scaled by scale,
+   against bounds; the truth (truth_file, or NULL: one template, the identity) carried
+   through the cut. A given tip must be an extremity of the target. Nothing checked without
+   the corpus. */
 static void check_cut(const char *source, const char *target, const char *truth_file,
-                      const char *what, uint32_t tip, float radius, const CutBounds &bounds)
+                      const char *what, uint32_t tip, float radius, const CutBounds &bounds,
+                      float scale = 1.0f)
 {
     CorpusMapFigures f;
     size_t removed = 0;
@@ -1171,6 +1173,7 @@ static void check_cut(const char *source, const char *target, const char *truth_
         REQUIRE(is_extremity);
     }
     TestMesh crop = without_ball(b, whole.shape, tip, radius * ravac_shape_diameter(whole.shape), index);
+    for (float &x : crop.positions) x *= scale;
     ShapeHolder t(create_shape(crop));
     REQUIRE(t.shape);
     if (!truth_file) truth = index; /* one template: the identity, through the cut */
@@ -1225,6 +1228,20 @@ TEST_CASE("match: a crop without its tail's end gives the hoof back to the hoof"
     check_cut("meshes/tosca-lowres/centaur0.obj", "meshes/tosca-lowres/centaur1.obj",
               "truth/tosca-lowres/centaur0--centaur1.map", "a centaur to a crop without its tail's end",
               3258, 0.11f, CutBounds{50, 0.3, 0.85, 0.05});
+}
+
+/* The cut filter's fallback (ravac__cut_fallback): tosca-lowres horse0 -> horse5 without
+   0.10 g_max around its front right hoof (the stump keeps an extremity), scaled by 2.5. The
+   flip resolution moved the front left hoof's match (vote 0.59) onto the stump (vote 0, an
+   alternative by its estimate), the cut filter dropped that pair, and the left front leg was
+   left without a landmark: the vertex map laid the removed hoof's vertices on the crop
+   (false matches 1.0, coverage 0.90, D_grd 0.028). The hoof now takes its combining target
+   back: false matches 0, coverage 0.94, D_grd 0.011. */
+TEST_CASE("match: a dropped stump pair gives the hoof its voted target back")
+{
+    check_cut("meshes/tosca-lowres/horse0.obj", "meshes/tosca-lowres/horse5.obj",
+              "truth/tosca-lowres/horse0--horse5.map", "a horse to a crop without its front right hoof",
+              2688, 0.10f, CutBounds{40, 0.3, 0.92, 0.02}, 2.5f);
 }
 
 /* Two tips of one part with crossed partners: SCAPE mesh001 -> mesh012 matched one foot's
