@@ -6,6 +6,7 @@
 
 #include "test_util.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -557,6 +558,45 @@ TEST_CASE("match: scaling a real shape by a power of two changes no bit of the r
         CorrespondenceHolder c;
         REQUIRE(ravac_match(s2.shape, t.shape, nullptr, &c.c) == RAVAC_OK);
         check_same_bits(base.c, c.c, a.vertex_count());
+    }
+}
+
+/* Scales that are not powers of two, and large offsets, round every length differently, and
+   the votes move by about 0.01. The extremity pairs must not move with them: on tosca-lowres
+   horse0 -> horse5, combining's outlier removal, when a jump near the top of the
+   confidences could count (before RAVAC__OUTLIERS_FEW), kept 6, 9, 6, 8 and 6 of the 9
+   right pairs for the source as it is, scaled by 1e-4 and by 1e4, and moved by 1e4 and by
+   1e5 (ravac-match on OBJ copies; here too the build before fails). */
+TEST_CASE("match: a real pair scaled or moved keeps its extremity pairs")
+{
+    TestMesh a, b;
+    ShapeHolder s, t;
+    if (!corpus_shapes("meshes/tosca-lowres/horse0.obj", "meshes/tosca-lowres/horse5.obj",
+                       "scales and offsets on horse0 -> horse5", a, b, s, t))
+        return;
+    ravac_match_options o;
+    std::memset(&o, 0, sizeof o);
+    o.flags = RAVAC_NO_DENSE;
+    auto pairs_of = [&](const ravac_shape *source) {
+        CorrespondenceHolder c;
+        REQUIRE(ravac_match(source, t.shape, &o, &c.c) == RAVAC_OK);
+        std::vector<std::pair<uint32_t, uint32_t>> p;
+        const ravac_pair *e = ravac_correspondence_extremities(c.c);
+        for (size_t i = 0; i < ravac_correspondence_extremity_count(c.c); ++i) p.push_back({e[i].source, e[i].target});
+        std::sort(p.begin(), p.end());
+        return p;
+    };
+    const std::vector<std::pair<uint32_t, uint32_t>> base = pairs_of(s.shape);
+    CHECK(base.size() >= 9);
+    const float factors[] = {1e-4f, 1e4f, 1.0f, 1.0f}, offsets[] = {0.0f, 0.0f, 1e4f, 1e5f};
+    for (int k = 0; k < 4; ++k) {
+        CAPTURE(factors[k]);
+        CAPTURE(offsets[k]);
+        TestMesh moved = scaled(a, factors[k]);
+        for (float &x : moved.positions) x += offsets[k];
+        ShapeHolder s2(create_shape(moved));
+        REQUIRE(s2.shape);
+        CHECK(pairs_of(s2.shape) == base);
     }
 }
 
