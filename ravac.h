@@ -4540,16 +4540,16 @@ static void ravac__sort_matches(ravac__match_pair *m, uint32_t n)
 #endif
 
 /* Is there a consecutive difference larger than jump times the mean difference (and than
-   RAVAC__OUTLIER_FLOOR), with fewer matches below it than above it (RAVAC__OUTLIERS_FEW)? */
+   RAVAC__OUTLIER_FLOOR), with fewer matches below it than above it (RAVAC__OUTLIERS_FEW:
+   the gaps after match a = n / 2 on, a + 1 above and n - 1 - a below)? */
 static int ravac__has_outlier(const ravac__match_pair *m, uint32_t n, double jump)
 {
     uint32_t a;
     double zeta;
     if (n < 3) return 0;
     zeta = (m[0].confidence - m[n - 1].confidence) / (n - 1);
-    for (a = 0; a + 1 < n; ++a) {
+    for (a = RAVAC__OUTLIERS_FEW ? n / 2 : 0; a + 1 < n; ++a) {
         double gap = m[a].confidence - m[a + 1].confidence;
-        if (RAVAC__OUTLIERS_FEW && n - 1 - a >= a + 1) continue; /* a + 1 above, n - 1 - a below */
         if (gap > jump * zeta && gap > RAVAC__OUTLIER_FLOOR) return 1;
     }
     return 0;
@@ -6002,7 +6002,7 @@ static ravac_status ravac__cut_filter(const ravac__side *S, const ravac__side *T
    0.198 / 0.240 (that pair 0.87 -> 0, tosca-lowres cat1 -> its crop 0.84 -> 0.61, nothing
    worse); the 88, 32 and 69 pairs of the README's sets, the 35 partial and the 51
    dense-suite pairs the same bits. combined: the combining's matches (count_combined); the
-   restored pairs pass the filter again. */
+   restored pairs pass the filter again. With RAVAC__CUT_FALLBACK 0, the cut filter alone. */
 #ifndef RAVAC__CUT_FALLBACK
 #define RAVAC__CUT_FALLBACK 1
 #endif
@@ -6015,7 +6015,7 @@ static ravac_status ravac__cut_fallback(const ravac__side *S, const ravac__side 
     ravac_status status;
     memcpy(kept, m, before * sizeof *m);
     status = ravac__cut_filter(S, T, m, count, pool);
-    if (status != RAVAC_OK || *count == before) return status;
+    if (!RAVAC__CUT_FALLBACK || status != RAVAC_OK || *count == before) return status;
     for (i = 0; i < before; ++i) {
         uint32_t s = kept[i].source, t0 = RAVAC_NO_MATCH;
         for (j = 0; j < *count && m[j].source != s; ++j) {}
@@ -6380,23 +6380,20 @@ static ravac_status ravac__tips_beyond_rim(const ravac__side *X, const ravac__si
 {
     const ravac__mesh *my = &Y->shape->mesh;
     uint32_t a, *list;
-    double reach = 0.0;
+    double reach = 0.0, gap[RAVAC__MAX_MATCH]; /* per tip that may give way, in Y's units; else 0 */
     float *rim;
-    for (a = 0; a < X->n; ++a)
-        if (!gives_way[a] && !X->shape->mesh.boundary[X->vertex[a]] &&
-            disagreement[a] / k > reach)
-            reach = disagreement[a] / k;
-    if (!(reach >= RAVAC__TIP_RIM_DEPTH * Y->shape->diameter)) return RAVAC_OK;
+    for (a = 0; a < X->n; ++a) {
+        gap[a] = gives_way[a] || X->shape->mesh.boundary[X->vertex[a]] ? 0.0 : disagreement[a] / k;
+        if (!(gap[a] >= RAVAC__TIP_RIM_DEPTH * Y->shape->diameter)) gap[a] = 0.0;
+        if (gap[a] > reach) reach = gap[a];
+    }
+    if (!(reach > 0.0)) return RAVAC_OK;
     list = RAVAC__ALLOC(pool, uint32_t, my->vertex_count);
     rim = RAVAC__ALLOC(pool, float, my->vertex_count);
     if (!list || !rim) return RAVAC_ERROR_OUT_OF_MEMORY;
     ravac__boundary_field(my, w, list, rim, (float)reach); /* none: rim all INFINITY */
-    for (a = 0; a < X->n; ++a) {
-        double gap = disagreement[a] / k; /* Y's units */
-        if (!gives_way[a] && !X->shape->mesh.boundary[X->vertex[a]] &&
-            gap >= RAVAC__TIP_RIM_DEPTH * Y->shape->diameter && rim[pointed[a]] <= gap)
-            gives_way[a] = 1;
-    }
+    for (a = 0; a < X->n; ++a)
+        if (gap[a] > 0.0 && rim[pointed[a]] <= gap[a]) gives_way[a] = 1;
     ravac__free(pool, rim);
     ravac__free(pool, list);
     return RAVAC_OK;
@@ -7722,10 +7719,8 @@ static ravac_status ravac__match_run(const ravac_shape *source, const ravac_shap
     if (status != RAVAC_OK) return status;
     if (RAVAC__NEAR_SWAPS) ravac__near_swaps(S, T, gamma, matches, count);
     count = ravac__reachability_filter(S, T, matches, count);
-    if (RAVAC__CUT_FILTER && RAVAC__CUT_FALLBACK)
+    if (RAVAC__CUT_FILTER)
         status = ravac__cut_fallback(S, T, gamma, combined, count_combined, matches, &count, scratch);
-    else if (RAVAC__CUT_FILTER)
-        status = ravac__cut_filter(S, T, matches, &count, scratch);
     if (status != RAVAC_OK) return status;
     c->pairs = RAVAC__ALLOC(&c->pool, ravac_pair, count ? count : 1);
     if (!c->pairs) return RAVAC_ERROR_OUT_OF_MEMORY;
