@@ -369,6 +369,12 @@ RAVAC_API ravac_status ravac_geodesic_errors(const ravac_shape *target, const ra
                                       triangles are), each component turned outward.
                                       Helps shapes whose fine parts are not mirror-symmetric
                                       (hands with thumbs); hurts where they are (see README) */
+#define RAVAC_NUMBERING_FREE 0x200u /* not in the paper: the voting's dense samples in the
+                                      order of their summed distances to the triplet instead
+                                      of by index (each next one the lowest-numbered uncovered
+                                      region vertex), so that the extremity map does not
+                                      depend on the vertex numbering (but through ties). Better
+                                      on whole shapes, worse on parts and crops (see README) */
 
 #define RAVAC_DEFAULT_GENERATOR_THRESHOLD 0.15f
 #define RAVAC_DEFAULT_MAX_TUPLE 5
@@ -3664,6 +3670,8 @@ typedef struct ravac__sampling_work {
     uint32_t *dirty, dirty_count; /* vertices whose nearest is finite */
     unsigned char *mask;    /* region */
     uint32_t *region, region_count; /* the region's vertices, in index order */
+    uint64_t *keys;         /* n, or NULL: the region's vertices stay in index order (see
+                               ravac__region_order) */
 } ravac__sampling_work;
 
 static ravac_status ravac__sampling_work_init(ravac__sampling_work *w, uint32_t n,
@@ -3675,6 +3683,7 @@ static ravac_status ravac__sampling_work_init(ravac__sampling_work *w, uint32_t 
     w->mask = RAVAC__ALLOC(pool, unsigned char, n);
     w->region = RAVAC__ALLOC(pool, uint32_t, n);
     w->disks = NULL;
+    w->keys = NULL;
     if (status != RAVAC_OK || !w->nearest || !w->dirty || !w->mask || !w->region)
         return RAVAC_ERROR_OUT_OF_MEMORY;
     w->region_count = 0;
@@ -3685,6 +3694,7 @@ static ravac_status ravac__sampling_work_init(ravac__sampling_work *w, uint32_t 
 
 static void ravac__sampling_work_free(ravac__sampling_work *w, ravac__pool *pool)
 {
+    ravac__free(pool, w->keys);
     ravac__free(pool, w->region);
     ravac__free(pool, w->mask);
     ravac__free(pool, w->dirty);
@@ -3745,6 +3755,51 @@ static uint32_t ravac__region_cut(uint32_t *list, uint32_t kept, unsigned char *
     return left;
 }
 
+static void ravac__sift(uint64_t *h, size_t i, size_t n)
+{
+    uint64_t x = h[i];
+    for (;;) {
+        size_t c = 2 * i + 1;
+        if (c >= n) break;
+        if (c + 1 < n && h[c + 1] > h[c]) ++c;
+        if (h[c] <= x) break;
+        h[i] = h[c];
+        i = c;
+    }
+    h[i] = x;
+}
+
+/* With RAVAC_NUMBERING_FREE, the region's vertices by (f0 + f1 + f2, index): the voting's
+   dense sampling then starts at the region's middle and goes outwards, in an order that
+   does not depend on the vertex numbering but through ties. The paper takes the next dense
+   sample "arbitrarily" among the uncovered region vertices; in index order (the default),
+   two meshes of one template in file order get their samples at corresponding vertices,
+   any other numbering other samples, and a pair's votes, at times its whole map, move with
+   the numbering. Measured in the README ("Vertex order"); not the default, being worse on
+   the partial suites and the generated crops. Keys: a distance's float bits order as
+   unsigned integers (non-negative), above the index. Heapsort: no allocation (a voting task
+   must not allocate). */
+static void ravac__region_order(ravac__sampling_work *w, const float *f0, const float *f1,
+                                const float *f2)
+{
+    size_t i, n = w->region_count;
+    uint64_t *h = w->keys;
+    for (i = 0; i < n; ++i) {
+        uint32_t v = w->region[i], bits;
+        float key = f0[v] + f1[v] + f2[v];
+        memcpy(&bits, &key, sizeof bits);
+        h[i] = (uint64_t)bits << 32 | v;
+    }
+    for (i = n / 2; i-- > 0;) ravac__sift(h, i, n);
+    for (i = n; i-- > 1;) {
+        uint64_t t = h[0];
+        h[0] = h[i];
+        h[i] = t;
+        ravac__sift(h, 0, i);
+    }
+    for (i = 0; i < n; ++i) w->region[i] = (uint32_t)h[i];
+}
+
 static double ravac__region(const ravac__side *side, const uint32_t *m,
                             const unsigned char *only, const float *const *extra_field,
                             const double *extra_radius, uint32_t extra_count,
@@ -3779,6 +3834,7 @@ static double ravac__region(const ravac__side *side, const uint32_t *m,
             kept = ravac__region_cut(list, kept, mask, extra_field[e], extra_radius[e]);
     w->region_count = kept;
     for (i = 0; i < kept; ++i) area += mesh->vertex_areas[list[i]];
+    if (w->keys) ravac__region_order(w, f0, f1, f2);
     return area;
 }
 
@@ -4259,6 +4315,11 @@ static ravac_status ravac__voting_buffers(ravac__voting *V, ravac__pool *pool)
             ravac__disks_init(&V->disks[2 * t + 1], nt, pool) != RAVAC_OK)
             return RAVAC_ERROR_OUT_OF_MEMORY;
         V->disks[2 * t].late = V->disks[2 * t + 1].late = RAVAC__VOTING_DISK_LATE;
+        if (V->cfg->flags & RAVAC_NUMBERING_FREE) { /* see ravac__region_order */
+            V->source_work[t].keys = RAVAC__ALLOC(pool, uint64_t, ns);
+            V->target_work[t].keys = RAVAC__ALLOC(pool, uint64_t, nt);
+            if (!V->source_work[t].keys || !V->target_work[t].keys) return RAVAC_ERROR_OUT_OF_MEMORY;
+        }
         for (k = 0; k < 2; ++k) { /* each cache's chunk, given before the tasks run */
             ravac__disks *d = &V->disks[2 * t + k];
             size_t room = RAVAC__VOTING_DISK_BUDGET * (size_t)(k ? nt : ns) / slots;

@@ -56,6 +56,8 @@ static const char kUsage[] =
     "  --threads N       worker threads (default 1); the result does not depend on N\n"
     "  --handedness      tell left from right by the surface's handedness\n"
     "                    (RAVAC_HANDEDNESS; see the README)\n"
+    "  --numbering-free  an extremity map that does not depend on the vertex numbering\n"
+    "                    (RAVAC_NUMBERING_FREE; see the README)\n"
     "  --quiet           no progress line (the one-line summary is still printed)\n"
     "  --help            this text\n";
 
@@ -193,6 +195,7 @@ static int parse_option(int argc, char **argv, int *i, cli_args *a)
         if (strcmp(name, "help") == 0) return PARSE_HELP;
         if (strcmp(name, "quiet") == 0) a->quiet = 1;
         else if (strcmp(name, "handedness") == 0) a->flags |= RAVAC_HANDEDNESS;
+        else if (strcmp(name, "numbering-free") == 0) a->flags |= RAVAC_NUMBERING_FREE;
         else return bad_usage("unknown option", argv[*i]);
         return PARSE_OK;
     }

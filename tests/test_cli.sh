@@ -132,6 +132,10 @@ corpus_checks() {
     if [ "$rc" -ne 0 ]; then fail "--handedness" "exit status $rc ($(first_err))"
     else check_tsv "--handedness" "$tmp/out"
     fi
+    run "$horses/horse0.obj" "$horses/horse5.obj" --numbering-free --quiet
+    if [ "$rc" -ne 0 ]; then fail "--numbering-free" "exit status $rc ($(first_err))"
+    else check_tsv "--numbering-free" "$tmp/out"
+    fi
 }
 
 # make_files: small meshes for the error cases.

@@ -600,6 +600,45 @@ TEST_CASE("match: a real pair scaled or moved keeps its extremity pairs")
     }
 }
 
+/* RAVAC_NUMBERING_FREE, the voting's dense samples in an order that does not depend on the
+   numbering (ravac__region_order): tosca-lowres gorilla5 -> michael1 with the target's
+   vertices renumbered gives the same extremity pairs (carried through the renumbering). In
+   index order (the default) the numbering moves the votes: with ravac-bench's --renumber 1
+   the pair's extremity D_grd went 0.012 -> 0.477, and here seeds 1, 2 and 3 each change
+   the pairs (checked: this test fails without the flag). */
+TEST_CASE("match: RAVAC_NUMBERING_FREE keeps the extremity pairs of a real pair renumbered")
+{
+    TestMesh a, b;
+    ShapeHolder s, t;
+    if (!corpus_shapes("meshes/tosca-lowres/gorilla5.obj", "meshes/tosca-lowres/michael1.obj",
+                       "renumbered gorilla5 -> michael1", a, b, s, t))
+        return;
+    ravac_match_options o;
+    std::memset(&o, 0, sizeof o);
+    o.flags = RAVAC_NO_DENSE | RAVAC_NUMBERING_FREE;
+    auto pairs_of = [&](const ravac_shape *target, const std::vector<uint32_t> *new_of_old) {
+        CorrespondenceHolder c;
+        REQUIRE(ravac_match(s.shape, target, &o, &c.c) == RAVAC_OK);
+        std::vector<uint32_t> old_of_new(new_of_old ? new_of_old->size() : 0);
+        for (size_t v = 0; new_of_old && v < new_of_old->size(); ++v) old_of_new[(*new_of_old)[v]] = (uint32_t)v;
+        std::vector<std::pair<uint32_t, uint32_t>> p;
+        const ravac_pair *e = ravac_correspondence_extremities(c.c);
+        for (size_t i = 0; i < ravac_correspondence_extremity_count(c.c); ++i)
+            p.push_back({e[i].source, new_of_old ? old_of_new[e[i].target] : e[i].target});
+        std::sort(p.begin(), p.end());
+        return p;
+    };
+    const std::vector<std::pair<uint32_t, uint32_t>> base = pairs_of(t.shape, nullptr);
+    CHECK(base.size() >= 9);
+    for (unsigned seed : {1u, 2u, 3u}) {
+        CAPTURE(seed);
+        std::vector<uint32_t> new_of_old;
+        ShapeHolder r(create_shape(renumber(b, seed, new_of_old)));
+        REQUIRE(r.shape);
+        CHECK(pairs_of(r.shape, &new_of_old) == base);
+    }
+}
+
 /* Combining drops outliers while the sorted confidences show a jump; a tight spread has
    none. FAUST tr_reg_000 rotated (faust-lps) against tr_reg_000 itself: the 14 extremity
    pairs are all right, with confidences 0.868-0.931, and the paper's relative rule alone
