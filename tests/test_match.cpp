@@ -536,6 +536,24 @@ static bool horse_patches(size_t limit, float h, ShapeHolder &sa, ShapeHolder &s
     return true;
 }
 
+/* The extremity pairs of source -> target under o, sorted; with new_of_old (target renumbered
+   from an original by it), the targets carried back to the original's numbering. */
+static std::vector<std::pair<uint32_t, uint32_t>> extremity_pairs(const ravac_shape *source, const ravac_shape *target,
+                                                                  const ravac_match_options &o,
+                                                                  const std::vector<uint32_t> *new_of_old = nullptr)
+{
+    CorrespondenceHolder c;
+    REQUIRE(ravac_match(source, target, &o, &c.c) == RAVAC_OK);
+    std::vector<uint32_t> old_of_new(new_of_old ? new_of_old->size() : 0);
+    for (size_t v = 0; new_of_old && v < new_of_old->size(); ++v) old_of_new[(*new_of_old)[v]] = (uint32_t)v;
+    std::vector<std::pair<uint32_t, uint32_t>> p;
+    const ravac_pair *e = ravac_correspondence_extremities(c.c);
+    for (size_t i = 0; i < ravac_correspondence_extremity_count(c.c); ++i)
+        p.push_back({e[i].source, new_of_old ? old_of_new[e[i].target] : e[i].target});
+    std::sort(p.begin(), p.end());
+    return p;
+}
+
 /* The power-of-two scale test on a real pair (tosca-lowres wolf0 -> wolf1: 11 and 10
    extremities, whose matching exercises the flip search and every dense stage), the source
    scaled by 16 and by 2^-44 (coordinates about 1e-11). The eigenvalue solver of the
@@ -577,15 +595,7 @@ TEST_CASE("match: a real pair scaled or moved keeps its extremity pairs")
     ravac_match_options o;
     std::memset(&o, 0, sizeof o);
     o.flags = RAVAC_NO_DENSE;
-    auto pairs_of = [&](const ravac_shape *source) {
-        CorrespondenceHolder c;
-        REQUIRE(ravac_match(source, t.shape, &o, &c.c) == RAVAC_OK);
-        std::vector<std::pair<uint32_t, uint32_t>> p;
-        const ravac_pair *e = ravac_correspondence_extremities(c.c);
-        for (size_t i = 0; i < ravac_correspondence_extremity_count(c.c); ++i) p.push_back({e[i].source, e[i].target});
-        std::sort(p.begin(), p.end());
-        return p;
-    };
+    auto pairs_of = [&](const ravac_shape *source) { return extremity_pairs(source, t.shape, o); };
     const std::vector<std::pair<uint32_t, uint32_t>> base = pairs_of(s.shape);
     CHECK(base.size() >= 9);
     const float factors[] = {1e-4f, 1e4f, 1.0f, 1.0f}, offsets[] = {0.0f, 0.0f, 1e4f, 1e5f};
@@ -616,26 +626,14 @@ TEST_CASE("match: RAVAC_NUMBERING_FREE keeps the extremity pairs of a real pair 
     ravac_match_options o;
     std::memset(&o, 0, sizeof o);
     o.flags = RAVAC_NO_DENSE | RAVAC_NUMBERING_FREE;
-    auto pairs_of = [&](const ravac_shape *target, const std::vector<uint32_t> *new_of_old) {
-        CorrespondenceHolder c;
-        REQUIRE(ravac_match(s.shape, target, &o, &c.c) == RAVAC_OK);
-        std::vector<uint32_t> old_of_new(new_of_old ? new_of_old->size() : 0);
-        for (size_t v = 0; new_of_old && v < new_of_old->size(); ++v) old_of_new[(*new_of_old)[v]] = (uint32_t)v;
-        std::vector<std::pair<uint32_t, uint32_t>> p;
-        const ravac_pair *e = ravac_correspondence_extremities(c.c);
-        for (size_t i = 0; i < ravac_correspondence_extremity_count(c.c); ++i)
-            p.push_back({e[i].source, new_of_old ? old_of_new[e[i].target] : e[i].target});
-        std::sort(p.begin(), p.end());
-        return p;
-    };
-    const std::vector<std::pair<uint32_t, uint32_t>> base = pairs_of(t.shape, nullptr);
+    const std::vector<std::pair<uint32_t, uint32_t>> base = extremity_pairs(s.shape, t.shape, o);
     CHECK(base.size() >= 9);
     for (unsigned seed : {1u, 2u, 3u}) {
         CAPTURE(seed);
         std::vector<uint32_t> new_of_old;
         ShapeHolder r(create_shape(renumber(b, seed, new_of_old)));
         REQUIRE(r.shape);
-        CHECK(pairs_of(r.shape, &new_of_old) == base);
+        CHECK(extremity_pairs(s.shape, r.shape, o, &new_of_old) == base);
     }
 }
 
