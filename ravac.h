@@ -512,7 +512,7 @@ RAVAC_API size_t ravac_estimate_shape_memory(size_t vertex_count, size_t triangl
    (the fifth term smaller when few extremities bound the generators; 20 V x S + 384 V are
    the voting's cover disks, allocated at their budget, whose memory the dense stage then
    reuses in part; 717 V the vertex map's landmark fields), plus with RAVAC_HANDEDNESS 12 V
-   + 3 KiB per source extremity triplet. An upper estimate: 1.45 to 3.4 times the measured
+   + 3 KiB per source extremity triplet, and with RAVAC_NUMBERING_FREE 8 V x S. An upper estimate: 1.45 to 3.4 times the measured
    peak on 4 corpus pairs of 3.4K to 52K vertices, with and without a parallel_for
    (bench-memory; 1.2 to 3.3 times before the disks, 1.45 to 3.2 before the dense map's
    fewer triplets lowered the peaks). */
@@ -3669,7 +3669,7 @@ typedef struct ravac__sampling_work {
     float *nearest;         /* distance to the nearest sample within the radius, else INFINITY */
     uint32_t *dirty, dirty_count; /* vertices whose nearest is finite */
     unsigned char *mask;    /* region */
-    uint32_t *region, region_count; /* the region's vertices, in index order */
+    uint32_t *region, region_count; /* the region's vertices, in index order (or see keys) */
     uint64_t *keys;         /* n, or NULL: the region's vertices stay in index order (see
                                ravac__region_order) */
 } ravac__sampling_work;
@@ -7913,6 +7913,7 @@ RAVAC_API size_t ravac_estimate_match_memory(const ravac_shape *source, const ra
                                                                          : RAVAC__MAX_MATCH);
         bytes += 12.0 * v + 8.0 * RAVAC__MAX_DENSE * ns * (ns - 1.0) * (ns - 2.0) / 6.0;
     }
+    if (options && (options->flags & RAVAC_NUMBERING_FREE)) bytes += 8.0 * v * slots; /* sort keys */
     return bytes >= (double)((size_t)-1) ? (size_t)-1 : (size_t)bytes;
 }
 

@@ -114,14 +114,18 @@ static void check_same_bits(const ravac_correspondence *a, const ravac_correspon
 TEST_CASE("match: the same bits with and without a threaded parallel_for")
 {
     KnownPair k;
-    ravac_match_options o;
-    std::memset(&o, 0, sizeof o);
-    CorrespondenceHolder a, b;
-    REQUIRE(ravac_match(k.s.shape, k.t.shape, &o, &a.c) == RAVAC_OK);
-    o.hooks.parallel_for = thread_parallel_for;
-    o.hooks.user = (void *)(intptr_t)4;
-    REQUIRE(ravac_match(k.s.shape, k.t.shape, &o, &b.c) == RAVAC_OK);
-    check_same_bits(a.c, b.c, k.source.vertex_count());
+    for (unsigned flags : {0u, RAVAC_NUMBERING_FREE}) { /* each task sorts with its own keys */
+        CAPTURE(flags);
+        ravac_match_options o;
+        std::memset(&o, 0, sizeof o);
+        o.flags = flags;
+        CorrespondenceHolder a, b;
+        REQUIRE(ravac_match(k.s.shape, k.t.shape, &o, &a.c) == RAVAC_OK);
+        o.hooks.parallel_for = thread_parallel_for;
+        o.hooks.user = (void *)(intptr_t)4;
+        REQUIRE(ravac_match(k.s.shape, k.t.shape, &o, &b.c) == RAVAC_OK);
+        check_same_bits(a.c, b.c, k.source.vertex_count());
+    }
 }
 
 static TestMesh scaled(const TestMesh &m, float factor)
@@ -673,22 +677,26 @@ TEST_CASE("match: allocation failure at every allocation of a whole match on a s
        (about 250) is failed once, the whole pipeline each time */
     ShapeHolder sa, sb;
     if (!horse_patches(150, 8.0f, sa, sb, "allocation failure through a match of corpus patches")) return;
-    check_every_allocation_failure(
-        [&](ravac_allocator allocator) {
-            ravac_match_options o;
-            std::memset(&o, 0, sizeof o);
-            o.hooks.allocator = allocator;
-            ravac_correspondence *c = nullptr;
-            ravac_status st = ravac_match(sa.shape, sb.shape, &o, &c);
-            bool has = c != nullptr;
-            if (st == RAVAC_OK) {
-                CHECK(ravac_correspondence_dense_count(c) > 0);
-                CHECK(ravac_correspondence_vertex_map(c) != nullptr);
-                ravac_correspondence_destroy(c);
-            }
-            return RunResult{st, has};
-        },
-        100);
+    for (unsigned flags : {0u, RAVAC_NUMBERING_FREE}) { /* the flag's sort keys too */
+        CAPTURE(flags);
+        check_every_allocation_failure(
+            [&](ravac_allocator allocator) {
+                ravac_match_options o;
+                std::memset(&o, 0, sizeof o);
+                o.flags = flags;
+                o.hooks.allocator = allocator;
+                ravac_correspondence *c = nullptr;
+                ravac_status st = ravac_match(sa.shape, sb.shape, &o, &c);
+                bool has = c != nullptr;
+                if (st == RAVAC_OK) {
+                    CHECK(ravac_correspondence_dense_count(c) > 0);
+                    CHECK(ravac_correspondence_vertex_map(c) != nullptr);
+                    ravac_correspondence_destroy(c);
+                }
+                return RunResult{st, has};
+            },
+            100);
+    }
 }
 
 TEST_CASE("match: cancellation at every progress call of a match on a small real pair")
