@@ -512,10 +512,10 @@ RAVAC_API size_t ravac_estimate_shape_memory(size_t vertex_count, size_t triangl
    (the fifth term smaller when few extremities bound the generators; 20 V x S + 384 V are
    the voting's cover disks, allocated at their budget, whose memory the dense stage then
    reuses in part; 717 V the vertex map's landmark fields), plus with RAVAC_HANDEDNESS 12 V
-   + 3 KiB per source extremity triplet, and with RAVAC_NUMBERING_FREE 8 V x S. An upper estimate: 1.45 to 3.4 times the measured
-   peak on 4 corpus pairs of 3.4K to 52K vertices, with and without a parallel_for
-   (bench-memory; 1.2 to 3.3 times before the disks, 1.45 to 3.2 before the dense map's
-   fewer triplets lowered the peaks). */
+   + 3 KiB per source extremity triplet, and with RAVAC_NUMBERING_FREE 16 V x S. An upper
+   estimate: 1.45 to 3.4 times the measured peak on 4 corpus pairs of 3.4K to 52K vertices,
+   with and without a parallel_for (bench-memory; 1.2 to 3.3 times before the disks, 1.45
+   to 3.2 before the dense map's fewer triplets lowered the peaks). */
 RAVAC_API size_t ravac_estimate_match_memory(const ravac_shape *source, const ravac_shape *target,
                                              const ravac_match_options *options);
 
@@ -712,11 +712,11 @@ static void ravac__copy_item(void *to, const void *from, size_t size)
 }
 
 /* Sorts n items of size bytes (at most 64) by cmp, stably: insertion sort of runs of 16,
-   then merges of runs through a buffer of n items from pool. Every comparator given is a
-   total order, so the result is the one any sort gives. libc's qsort is not used: glibc's
-   takes its buffer from malloc, past the allocator hook. */
-static ravac_status ravac__sort(void *base, size_t n, size_t size, ravac__compare_fn cmp,
-                                ravac__pool *pool)
+   then merges of runs through buffer (n items; NULL: from pool, or RAVAC_ERROR_OUT_OF_MEMORY).
+   Every comparator given is a total order, so the result is the one any sort gives. libc's
+   qsort is not used: glibc's takes its buffer from malloc, past the allocator hook. */
+static ravac_status ravac__sort_into(void *base, size_t n, size_t size, ravac__compare_fn cmp,
+                                     void *buffer, ravac__pool *pool)
 {
     unsigned char *a = (unsigned char *)base, *b, *from, *to, x[64];
     size_t i, j, width, run = 16;
@@ -731,7 +731,7 @@ static ravac_status ravac__sort(void *base, size_t n, size_t size, ravac__compar
         }
     }
     if (n <= run) return RAVAC_OK;
-    b = (unsigned char *)ravac__alloc(pool, n, size);
+    b = buffer ? (unsigned char *)buffer : (unsigned char *)ravac__alloc(pool, n, size);
     if (!b) return RAVAC_ERROR_OUT_OF_MEMORY;
     for (from = a, to = b, width = run; width < n; width *= 2) { /* merges, from -> to */
         unsigned char *t;
@@ -750,8 +750,14 @@ static ravac_status ravac__sort(void *base, size_t n, size_t size, ravac__compar
         t = from, from = to, to = t;
     }
     if (from != a) memcpy(a, from, n * size);
-    ravac__free(pool, b);
+    if (!buffer) ravac__free(pool, b);
     return RAVAC_OK;
+}
+
+static ravac_status ravac__sort(void *base, size_t n, size_t size, ravac__compare_fn cmp,
+                                ravac__pool *pool)
+{
+    return ravac__sort_into(base, n, size, cmp, NULL, pool);
 }
 
 /* >>mesh =============================================================================== */
@@ -3670,7 +3676,7 @@ typedef struct ravac__sampling_work {
     uint32_t *dirty, dirty_count; /* vertices whose nearest is finite */
     unsigned char *mask;    /* region */
     uint32_t *region, region_count; /* the region's vertices, in index order (or see keys) */
-    uint64_t *keys;         /* n, or NULL: the region's vertices stay in index order (see
+    uint64_t *keys;         /* 2 n, or NULL: the region's vertices stay in index order (see
                                ravac__region_order) */
 } ravac__sampling_work;
 
@@ -3755,18 +3761,10 @@ static uint32_t ravac__region_cut(uint32_t *list, uint32_t kept, unsigned char *
     return left;
 }
 
-static void ravac__sift(uint64_t *h, size_t i, size_t n)
+static int ravac__key_compare(const void *pa, const void *pb)
 {
-    uint64_t x = h[i];
-    for (;;) {
-        size_t c = 2 * i + 1;
-        if (c >= n) break;
-        if (c + 1 < n && h[c + 1] > h[c]) ++c;
-        if (h[c] <= x) break;
-        h[i] = h[c];
-        i = c;
-    }
-    h[i] = x;
+    uint64_t a = *(const uint64_t *)pa, b = *(const uint64_t *)pb;
+    return a < b ? -1 : a > b;
 }
 
 /* With RAVAC_NUMBERING_FREE, the region's vertices by (f0 + f1 + f2, index): the voting's
@@ -3777,8 +3775,8 @@ static void ravac__sift(uint64_t *h, size_t i, size_t n)
    any other numbering other samples, and a pair's votes, at times its whole map, move with
    the numbering. Measured in the README ("Vertex order"); not the default, being worse on
    the partial suites and the generated crops. Keys: a distance's float bits order as
-   unsigned integers (non-negative), above the index. Heapsort: no allocation (a voting task
-   must not allocate). */
+   unsigned integers (non-negative), above the index; sorted through the second half of
+   w->keys (a voting task must not allocate). */
 static void ravac__region_order(ravac__sampling_work *w, const float *f0, const float *f1,
                                 const float *f2)
 {
@@ -3790,13 +3788,7 @@ static void ravac__region_order(ravac__sampling_work *w, const float *f0, const 
         memcpy(&bits, &key, sizeof bits);
         h[i] = (uint64_t)bits << 32 | v;
     }
-    for (i = n / 2; i-- > 0;) ravac__sift(h, i, n);
-    for (i = n; i-- > 1;) {
-        uint64_t t = h[0];
-        h[0] = h[i];
-        h[i] = t;
-        ravac__sift(h, 0, i);
-    }
+    ravac__sort_into(h, n, sizeof *h, ravac__key_compare, h + n, NULL); /* cannot fail */
     for (i = 0; i < n; ++i) w->region[i] = (uint32_t)h[i];
 }
 
@@ -4316,8 +4308,8 @@ static ravac_status ravac__voting_buffers(ravac__voting *V, ravac__pool *pool)
             return RAVAC_ERROR_OUT_OF_MEMORY;
         V->disks[2 * t].late = V->disks[2 * t + 1].late = RAVAC__VOTING_DISK_LATE;
         if (V->cfg->flags & RAVAC_NUMBERING_FREE) { /* see ravac__region_order */
-            V->source_work[t].keys = RAVAC__ALLOC(pool, uint64_t, ns);
-            V->target_work[t].keys = RAVAC__ALLOC(pool, uint64_t, nt);
+            V->source_work[t].keys = RAVAC__ALLOC(pool, uint64_t, 2 * (size_t)ns);
+            V->target_work[t].keys = RAVAC__ALLOC(pool, uint64_t, 2 * (size_t)nt);
             if (!V->source_work[t].keys || !V->target_work[t].keys) return RAVAC_ERROR_OUT_OF_MEMORY;
         }
         for (k = 0; k < 2; ++k) { /* each cache's chunk, given before the tasks run */
@@ -7913,7 +7905,7 @@ RAVAC_API size_t ravac_estimate_match_memory(const ravac_shape *source, const ra
                                                                          : RAVAC__MAX_MATCH);
         bytes += 12.0 * v + 8.0 * RAVAC__MAX_DENSE * ns * (ns - 1.0) * (ns - 2.0) / 6.0;
     }
-    if (options && (options->flags & RAVAC_NUMBERING_FREE)) bytes += 8.0 * v * slots; /* sort keys */
+    if (options && (options->flags & RAVAC_NUMBERING_FREE)) bytes += 16.0 * v * slots; /* sort keys */
     return bytes >= (double)((size_t)-1) ? (size_t)-1 : (size_t)bytes;
 }
 
