@@ -599,8 +599,7 @@ TEST_CASE("match: a real pair scaled or moved keeps its extremity pairs")
     ravac_match_options o;
     std::memset(&o, 0, sizeof o);
     o.flags = RAVAC_NO_DENSE;
-    auto pairs_of = [&](const ravac_shape *source) { return extremity_pairs(source, t.shape, o); };
-    const std::vector<std::pair<uint32_t, uint32_t>> base = pairs_of(s.shape);
+    const std::vector<std::pair<uint32_t, uint32_t>> base = extremity_pairs(s.shape, t.shape, o);
     CHECK(base.size() >= 9);
     const float factors[] = {1e-4f, 1e4f, 1.0f, 1.0f}, offsets[] = {0.0f, 0.0f, 1e4f, 1e5f};
     for (int k = 0; k < 4; ++k) {
@@ -610,7 +609,7 @@ TEST_CASE("match: a real pair scaled or moved keeps its extremity pairs")
         for (float &x : moved.positions) x += offsets[k];
         ShapeHolder s2(create_shape(moved));
         REQUIRE(s2.shape);
-        CHECK(pairs_of(s2.shape) == base);
+        CHECK(extremity_pairs(s2.shape, t.shape, o) == base);
     }
 }
 
