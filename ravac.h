@@ -375,6 +375,15 @@ RAVAC_API ravac_status ravac_geodesic_errors(const ravac_shape *target, const ra
                                       region vertex), so that the extremity map does not
                                       depend on the vertex numbering (but through ties). Better
                                       on whole shapes, worse on parts and crops (see README) */
+#define RAVAC_NO_CUT_TIPS    0x400u /* not in the paper: the extremities on the rim of a cut (a
+                                      crop's; the boundary reaching 0.05 of the diameter from
+                                      the tip) take no part in the extremity map, when the rim
+                                      holds fewer than half of the shape's extremities (else it
+                                      is the shape's outline, as a patch's rim is). mu is about
+                                      level along a rim, so its maxima lie all along it, and
+                                      they take the other shape's tips. Better on crops cut
+                                      across a part, worse where a removed part has a mirror
+                                      twin that then takes its place (see README) */
 
 #define RAVAC_DEFAULT_GENERATOR_THRESHOLD 0.15f
 #define RAVAC_DEFAULT_MAX_TUPLE 5
@@ -2970,6 +2979,9 @@ RAVAC_API ravac_status ravac_shape_geodesics(const ravac_shape *shape, const uin
 typedef struct ravac__side {
     const ravac_shape *shape;
     uint32_t n;                                  /* extremities taking part */
+    uint32_t all;                                /* with those left out (ravac__rim_mates),
+                                                    which follow them: the dense stage's */
+    uint32_t index[RAVAC__MAX_MATCH];            /* the shape's extremity of each */
     uint32_t vertex[RAVAC__MAX_MATCH];           /* welded */
     int is_max[RAVAC__MAX_MATCH];
     const float *field[RAVAC__MAX_MATCH];        /* g(extremity, welded vertex) */
@@ -2979,21 +2991,89 @@ typedef struct ravac__side {
                                                     resolution when it needs them; or NULL */
 } ravac__side;
 
-static void ravac__side_init(ravac__side *side, const ravac_shape *s)
+/* The side of shape s, its extremities in the order of order[0 .. count) (shape extremity
+   indices; NULL: the shape's own order, count ignored), all of them taking part. */
+static void ravac__side_init(ravac__side *side, const ravac_shape *s, const uint32_t *order,
+                             uint32_t count)
 {
     uint32_t i, j, n = s->extremity_count < RAVAC__MAX_MATCH ? (uint32_t)s->extremity_count
                                                              : RAVAC__MAX_MATCH;
     size_t v = s->mesh.vertex_count;
+    if (order) n = count;
     side->shape = s;
-    side->n = n;
+    side->n = side->all = n;
     side->normal = NULL;
     for (i = 0; i < n; ++i) {
-        side->vertex[i] = s->extremity_welded[i];
-        side->is_max[i] = s->extremities[i].is_maximum;
-        side->field[i] = s->fields + (size_t)i * v;
+        uint32_t e = order ? order[i] : i;
+        side->index[i] = e;
+        side->vertex[i] = s->extremity_welded[e];
+        side->is_max[i] = s->extremities[e].is_maximum;
+        side->field[i] = s->fields + (size_t)e * v;
     }
     for (i = 0; i < n; ++i)
         for (j = 0; j < n; ++j) side->g[i * RAVAC__MAX_MATCH + j] = side->field[i][side->vertex[j]];
+}
+
+#ifndef RAVAC__CUT_RIM
+#define RAVAC__CUT_RIM 0.05 /* a rim reaching this share of the diameter from its tip: a cut */
+#endif
+
+/* RAVAC_NO_CUT_TIPS (not in the paper): the extremities of a cut leave the match. An
+   extremity on the mesh boundary whose rim (the boundary vertices linked to it through
+   graph links between boundary vertices) reaches RAVAC__CUT_RIM times the diameter from it
+   (a cut, not one of the small holes of the corpus meshes) starts a rim; the later
+   extremities of its kind within that distance of the rim are its mates. When the rim and
+   its mates are fewer than half of the side's extremities, they all leave the ranking, the
+   voting and the combining; else the rim is the shape's outline (a patch's) and they stay.
+   The side's extremities are reordered, those taking part first (side->n of side->all),
+   each part in the shape's order; the dense stage, whose tests of the cut read every tip on
+   the boundary, takes them all. rim and seen: scratch of the shape's vertex count, seen all
+   0 and left so. Measured: see the README ("Cuts"). */
+static void ravac__leave_cut_tips(ravac__side *side, uint32_t *rim, unsigned char *seen)
+{
+    const ravac__mesh *m = &side->shape->mesh;
+    const ravac__graph *g = &m->graph;
+    const float reach = (float)RAVAC__CUT_RIM * side->shape->diameter;
+    uint32_t n = side->n, e, f, i, j, count, kept = 0, mates, order[RAVAC__MAX_MATCH];
+    unsigned char out[RAVAC__MAX_MATCH], done[RAVAC__MAX_MATCH];
+    memset(out, 0, sizeof out);
+    memset(done, 0, sizeof done);
+    for (e = 0; e < n; ++e) {
+        float far = 0.0f;
+        if (done[e] || !m->boundary[side->vertex[e]]) continue;
+        count = 0;
+        seen[side->vertex[e]] = 1;
+        rim[count++] = side->vertex[e];
+        for (i = 0; i < count; ++i) /* breadth first: rim is the queue */
+            for (j = g->offsets[rim[i]]; j < g->edge_end[rim[i]]; ++j) {
+                uint32_t u = g->targets[j];
+                if (!m->boundary[u] || seen[u]) continue;
+                seen[u] = 1;
+                rim[count++] = u;
+            }
+        for (i = 0; i < count; ++i) {
+            seen[rim[i]] = 0;
+            if (side->field[e][rim[i]] > far) far = side->field[e][rim[i]];
+        }
+        if (!(far >= reach)) continue; /* a hole */
+        for (f = e + 1, mates = 0; f < n; ++f) {
+            if (done[f] || side->is_max[f] != side->is_max[e]) continue;
+            for (i = 0; i < count && !done[f]; ++i) done[f] = side->field[f][rim[i]] <= reach;
+            mates += done[f];
+        }
+        if (2 * (mates + 1) < n) { /* a cut holds the fewer; else the rim is the outline */
+            out[e] = 1;
+            for (f = e + 1; f < n; ++f) out[f] |= done[f] == 1;
+        }
+        for (f = e + 1; f < n; ++f) done[f] += done[f] == 1; /* 2: of an earlier rim */
+    }
+    for (e = 0; e < n; ++e)
+        if (!out[e]) order[kept++] = side->index[e];
+    if (kept == n || kept < 3) return; /* fewer than 3 could not be matched: all stay */
+    for (e = 0, i = kept; e < n; ++e)
+        if (out[e]) order[i++] = side->index[e];
+    ravac__side_init(side, side->shape, order, n);
+    side->n = kept;
 }
 
 static double ravac__g(const ravac__side *s, uint32_t a, uint32_t b)
@@ -5970,10 +6050,6 @@ static uint32_t ravac__agreeing_vertex(const ravac__side *S, const ravac__side *
 #ifndef RAVAC__CUT_FILTER
 #define RAVAC__CUT_FILTER 1
 #endif
-#ifndef RAVAC__CUT_RIM
-#define RAVAC__CUT_RIM 0.05 /* a rim reaching this share of the diameter from its tip: a cut */
-#endif
-
 /* Does extremity e lie on a cut: on the mesh boundary, with boundary vertices connected to
    it (through graph links between boundary vertices) as far as RAVAC__CUT_RIM times the
    shape's diameter from it? A crop's cut limb has a rim of about the limb's width (SCAPE
@@ -7725,8 +7801,20 @@ static ravac_status ravac__match_run(const ravac_shape *source, const ravac_shap
     ravac_status status;
     if (!S || !rank || !gamma || !matches) return RAVAC_ERROR_OUT_OF_MEMORY;
     T = S + 1;
-    ravac__side_init(S, source);
-    ravac__side_init(T, target);
+    ravac__side_init(S, source, NULL, 0);
+    ravac__side_init(T, target, NULL, 0);
+    if (cfg->flags & RAVAC_NO_CUT_TIPS) {
+        size_t most = source->mesh.vertex_count > target->mesh.vertex_count ? source->mesh.vertex_count
+                                                                            : target->mesh.vertex_count;
+        uint32_t *rim = RAVAC__ALLOC(scratch, uint32_t, most);
+        unsigned char *seen = RAVAC__ALLOC(scratch, unsigned char, most);
+        if (!rim || !seen) return RAVAC_ERROR_OUT_OF_MEMORY;
+        memset(seen, 0, most);
+        ravac__leave_cut_tips(S, rim, seen);
+        ravac__leave_cut_tips(T, rim, seen);
+        ravac__free(scratch, seen);
+        ravac__free(scratch, rim);
+    }
     if (S->n < 3 || T->n < 3) return RAVAC_ERROR_TOO_FEW_EXTREMITIES;
     if (cfg->flags & RAVAC_HANDEDNESS) {
         S->normal = ravac__outward_normals(&S->shape->mesh, scratch);
@@ -7778,13 +7866,15 @@ static ravac_status ravac__match_run(const ravac_shape *source, const ravac_shap
     c->pairs = RAVAC__ALLOC(&c->pool, ravac_pair, count ? count : 1);
     if (!c->pairs) return RAVAC_ERROR_OUT_OF_MEMORY;
     for (i = 0; i < count; ++i) {
-        c->pairs[i].source = source->extremities[matches[i].source].vertex;
-        c->pairs[i].target = target->extremities[matches[i].target].vertex;
+        c->pairs[i].source = source->extremities[S->index[matches[i].source]].vertex;
+        c->pairs[i].target = target->extremities[T->index[matches[i].target]].vertex;
         c->pairs[i].confidence = (float)matches[i].confidence;
     }
     c->pair_count = count;
     if (ravac__progress(hooks, 1.0f, "combining")) return RAVAC_ERROR_CANCELLED;
     if (cfg->flags & RAVAC_NO_DENSE) return RAVAC_OK;
+    S->n = S->all; /* the tips of cuts too (RAVAC_NO_CUT_TIPS) */
+    T->n = T->all;
     return ravac__dense_run(S, T, matches, count, cfg, hooks, spare, c, scratch);
 }
 

@@ -136,6 +136,10 @@ corpus_checks() {
     if [ "$rc" -ne 0 ]; then fail "--numbering-free" "exit status $rc ($(first_err))"
     else check_tsv "--numbering-free" "$tmp/out"
     fi
+    run "$horses/horse0.obj" "$horses/horse5.obj" --no-cut-tips --quiet
+    if [ "$rc" -ne 0 ]; then fail "--no-cut-tips" "exit status $rc ($(first_err))"
+    else check_tsv "--no-cut-tips" "$tmp/out"
+    fi
 }
 
 # make_files: small meshes for the error cases.

@@ -625,7 +625,7 @@ TEST_CASE("the orientation filter drops the dense pairs of a reflected patch, an
     ravac__pool pool;
     ravac__pool_init(&pool, &none);
     ravac__side side;
-    ravac__side_init(&side, shape);
+    ravac__side_init(&side, shape, nullptr, 0);
     ravac__dense D;
     std::memset(&D, 0, sizeof D);
     D.S = D.T = &side;
@@ -1183,6 +1183,64 @@ TEST_CASE("a triplet's region also gives way within the radius of an extra field
     ravac__pool_release(&pool);
 }
 
+/* A tube (radius 1, length 6) open at both ends, each a cut whose rim is a crown of points
+   1.5 high: `top` points above, `bottom` below. mu peaks at every point of both crowns. */
+static ravac_shape *crowned_tube(int top, int bottom)
+{
+    const double pi = 3.14159265358979323846;
+    const int around = 60, rings = 50;
+    std::vector<float> p;
+    std::vector<uint32_t> t;
+    for (int i = 0; i < rings; ++i)
+        for (int a = 0; a < around; ++a) {
+            const double theta = 2.0 * pi * a / around, u = (double)i / (rings - 1);
+            const double z = 6.0 * u + 1.5 * std::pow(u, 4.0) * (0.5 + 0.5 * std::cos(top * theta)) -
+                             1.5 * std::pow(1.0 - u, 4.0) * (0.5 + 0.5 * std::cos(bottom * theta));
+            p.insert(p.end(), {(float)std::cos(theta), (float)std::sin(theta), (float)z});
+        }
+    for (int i = 0; i + 1 < rings; ++i)
+        for (int a = 0; a < around; ++a) {
+            uint32_t v = (uint32_t)(i * around + a), w = (uint32_t)(i * around + (a + 1) % around);
+            t.insert(t.end(), {v, w, w + (uint32_t)around, v, w + (uint32_t)around, v + (uint32_t)around});
+        }
+    return shape_of(p, t);
+}
+
+/* ravac__rim_mates on a tube with 3 points above and 5 below: the upper cut holds fewer than
+   half of the 8 extremities, so its extremities leave the match; the lower rim holds more
+   than half (it is the shape's outline, as a patch's rim is: every extremity of a patch
+   lies on it) and its extremities stay. Those left out follow the others, in the shape's
+   order, with their fields and geodesics, for the dense stage. */
+TEST_CASE("the extremities of a cut's rim leave the match, those of a shape's outline stay")
+{
+    ravac_shape *shape = crowned_tube(3, 5);
+    const uint32_t n = (uint32_t)shape->extremity_count, vn = shape->mesh.vertex_count;
+    uint32_t up = 0;
+    for (uint32_t e = 0; e < n; ++e) {
+        REQUIRE(shape->mesh.boundary[shape->extremity_welded[e]]);
+        up += shape->mesh.positions[3 * (size_t)shape->extremity_welded[e] + 2] > 3.0f;
+    }
+    REQUIRE(up == 3);
+    REQUIRE(n == 8);
+    ravac__side side;
+    ravac__side_init(&side, shape, nullptr, 0);
+    std::vector<uint32_t> rim(vn);
+    std::vector<unsigned char> seen(vn, 0);
+    ravac__leave_cut_tips(&side, rim.data(), seen.data());
+    CHECK(side.all == n);
+    CHECK(side.n == n - up);
+    CHECK(std::count(seen.begin(), seen.end(), 0) == (long)vn);
+    for (uint32_t i = 0; i < side.all; ++i) {
+        const uint32_t e = side.index[i];
+        CHECK((shape->mesh.positions[3 * (size_t)side.vertex[i] + 2] > 3.0f) == (i >= side.n));
+        if (i + 1 < side.n || (i >= side.n && i + 1 < side.all)) CHECK(side.index[i + 1] > e);
+        CHECK(side.vertex[i] == shape->extremity_welded[e]);
+        CHECK(side.field[i] == shape->fields + (size_t)e * vn);
+        for (uint32_t j = 0; j < side.all; ++j) CHECK(ravac__g(&side, i, j) == side.field[i][side.vertex[j]]);
+    }
+    ravac_shape_destroy(shape);
+}
+
 /* ravac__near_swaps: on a wavy grid matched onto itself (the identity is an exact isometry),
    two tips 3 apart (0.07 of the diameter) with crossed targets are uncrossed; two far corners
    crossed are not its business (the mirror-twin search decides those) and stay crossed. */
@@ -1539,8 +1597,8 @@ TEST_CASE("the voting's target order reuses regions and gives every map the vote
     ravac__match_config cfg;
     REQUIRE(ravac__resolve_match_options(nullptr, &o, &cfg) == RAVAC_OK);
     ravac__side sides[2];
-    ravac__side_init(&sides[0], a);
-    ravac__side_init(&sides[1], b);
+    ravac__side_init(&sides[0], a, nullptr, 0);
+    ravac__side_init(&sides[1], b, nullptr, 0);
     REQUIRE(sides[0].n >= 6);
     REQUIRE(sides[1].n >= 6);
     ravac__ranking rank;

@@ -676,7 +676,7 @@ TEST_CASE("match: allocation failure at every allocation of a whole match on a s
        (about 250) is failed once, the whole pipeline each time */
     ShapeHolder sa, sb;
     if (!horse_patches(150, 8.0f, sa, sb, "allocation failure through a match of corpus patches")) return;
-    for (unsigned flags : {0u, RAVAC_NUMBERING_FREE}) { /* the flag's sort keys too */
+    for (unsigned flags : {0u, RAVAC_NUMBERING_FREE, RAVAC_NO_CUT_TIPS}) { /* the flags' work memory too */
         CAPTURE(flags);
         check_every_allocation_failure(
             [&](ravac_allocator allocator) {
@@ -1005,13 +1005,17 @@ struct CorpusMapFigures {
     size_t dense_count = 0;
 };
 
-/* The figures of the default match of s -> t against truth (per source vertex). */
+/* The figures of the match of s -> t (default options but flags) against truth (per
+   source vertex). */
 static void map_figures(const ravac_shape *s, const ravac_shape *t,
-                        const std::vector<uint32_t> &truth, CorpusMapFigures &f)
+                        const std::vector<uint32_t> &truth, CorpusMapFigures &f, unsigned flags = 0)
 {
     REQUIRE(truth.size() == ravac_shape_vertex_count(s));
     CorrespondenceHolder c;
-    REQUIRE(ravac_match(s, t, nullptr, &c.c) == RAVAC_OK);
+    ravac_match_options o;
+    std::memset(&o, 0, sizeof o);
+    o.flags = flags;
+    REQUIRE(ravac_match(s, t, &o, &c.c) == RAVAC_OK);
     const uint32_t *map = ravac_correspondence_vertex_map(c.c);
     REQUIRE(map);
     std::vector<ravac_pair> pairs;
@@ -1231,14 +1235,16 @@ struct CutBounds {
    against bounds; the truth (truth_file, or NULL: one template, the identity) carried
    through the cut. A given tip must be an extremity of the target. Nothing checked without
    the corpus. */
-static void check_cut(const char *source, const char *target, const char *truth_file,
-                      const char *what, uint32_t tip, float radius, const CutBounds &bounds,
-                      float scale = 1.0f)
+/* The figures of check_cut's match (flags: of the match options) into f, and the number
+   of source vertices the cut left without a counterpart into removed; false without the
+   corpus. */
+static bool cut_figures(const char *source, const char *target, const char *truth_file,
+                        const char *what, uint32_t tip, float radius, float scale, unsigned flags,
+                        CorpusMapFigures &f, size_t &removed)
 {
-    CorpusMapFigures f;
-    size_t removed = 0;
+    removed = 0;
     TestMesh a, b;
-    if (!load_corpus_pair(source, target, a, b, what)) return;
+    if (!load_corpus_pair(source, target, a, b, what)) return false;
     std::vector<uint32_t> truth, index;
     if (truth_file) REQUIRE(read_truth(truth_file, truth));
     ShapeHolder s(create_shape(a)), whole(create_shape(b));
@@ -1265,11 +1271,43 @@ static void check_cut(const char *source, const char *target, const char *truth_
         for (uint32_t &x : truth)
             if (x != RAVAC_NO_MATCH) x = index[x];
     for (uint32_t x : truth) removed += x == RAVAC_NO_MATCH;
-    map_figures(s.shape, t.shape, truth, f);
+    map_figures(s.shape, t.shape, truth, f, flags);
+    return true;
+}
+
+static void check_cut(const char *source, const char *target, const char *truth_file,
+                      const char *what, uint32_t tip, float radius, const CutBounds &bounds,
+                      float scale = 1.0f)
+{
+    CorpusMapFigures f;
+    size_t removed = 0;
+    if (!cut_figures(source, target, truth_file, what, tip, radius, scale, 0, f, removed)) return;
     CHECK(removed > bounds.removed);
     CHECK(f.false_share < bounds.false_share);
     CHECK(f.coverage > bounds.coverage);
     CHECK(f.error < bounds.error);
+}
+
+/* RAVAC_NO_CUT_TIPS: tosca-lowres cat0 -> cat2 without the vertices within 0.35 g_max of
+   the tip of its tail (vertex 3397), scaled by 2.5: the tail cut off, its rim on the back.
+   mu lies level along the rim, and its maxima there took the cat's tips. Measured: without
+   the flag vertex map D_grd 0.141, coverage 0.913; with it 0.056 and 0.948 (false matches
+   0.06 -> 0.25: the tail's end is mapped onto the stump). */
+TEST_CASE("match: RAVAC_NO_CUT_TIPS keeps a crop's rim off the other shape's tips")
+{
+    CorpusMapFigures plain, flag;
+    size_t removed = 0;
+    const char *what = "a cat to a crop without its tail";
+    if (!cut_figures("meshes/tosca-lowres/cat0.obj", "meshes/tosca-lowres/cat2.obj",
+                     "truth/tosca-lowres/cat0--cat2.map", what, 3397, 0.35f, 2.5f, 0, plain, removed))
+        return;
+    REQUIRE(cut_figures("meshes/tosca-lowres/cat0.obj", "meshes/tosca-lowres/cat2.obj",
+                        "truth/tosca-lowres/cat0--cat2.map", what, 3397, 0.35f, 2.5f, RAVAC_NO_CUT_TIPS,
+                        flag, removed));
+    CHECK(removed > 150);
+    CHECK(flag.error < 0.08);
+    CHECK(flag.coverage > 0.9);
+    CHECK(plain.error > 0.1); /* what the flag mends */
 }
 
 /* A crop cut across a broad part, not at a narrow wrist: tosca-lowres horse5 -> horse0
@@ -1368,4 +1406,5 @@ TEST_CASE("memory: the match estimate bounds a real pair with many extremities")
         CHECK((double)estimate <= 1.6 * (double)st.peak_bytes);
     }
 }
+
 
