@@ -2979,7 +2979,7 @@ RAVAC_API ravac_status ravac_shape_geodesics(const ravac_shape *shape, const uin
 typedef struct ravac__side {
     const ravac_shape *shape;
     uint32_t n;                                  /* extremities taking part */
-    uint32_t all;                                /* with those left out (ravac__rim_mates),
+    uint32_t all;                                /* with those left out (RAVAC_NO_CUT_TIPS),
                                                     which follow them: the dense stage's */
     uint32_t index[RAVAC__MAX_MATCH];            /* the shape's extremity of each */
     uint32_t vertex[RAVAC__MAX_MATCH];           /* welded */

@@ -1206,7 +1206,7 @@ static ravac_shape *crowned_tube(int top, int bottom)
     return shape_of(p, t);
 }
 
-/* ravac__rim_mates on a tube with 3 points above and 5 below: the upper cut holds fewer than
+/* ravac__leave_cut_tips on a tube with 3 points above and 5 below: the upper cut holds fewer than
    half of the 8 extremities, so its extremities leave the match; the lower rim holds more
    than half (it is the shape's outline, as a patch's rim is: every extremity of a patch
    lies on it) and its extremities stay. Those left out follow the others, in the shape's
