@@ -1230,14 +1230,12 @@ struct CutBounds {
     double false_share, coverage, error;
 };
 
-/* Checks the vertex map of source -> target cut by without_ball around target vertex tip
-   (RAVAC_NO_MATCH: its extremity of least y), radius times g_max, and scaled by scale,
-   against bounds; the truth (truth_file, or NULL: one template, the identity) carried
-   through the cut. A given tip must be an extremity of the target. Nothing checked without
-   the corpus. */
-/* The figures of check_cut's match (flags: of the match options) into f, and the number
-   of source vertices the cut left without a counterpart into removed; false without the
-   corpus. */
+/* The figures of the vertex map of source -> target cut by without_ball around target
+   vertex tip (RAVAC_NO_MATCH: its extremity of least y), radius times g_max, and scaled by
+   scale, into f (the match's options default but flags), and the number of source vertices
+   the cut left without a counterpart into removed; the truth (truth_file, or NULL: one
+   template, the identity) carried through the cut. A given tip must be an extremity of the
+   target. false without the corpus. */
 static bool cut_figures(const char *source, const char *target, const char *truth_file,
                         const char *what, uint32_t tip, float radius, float scale, unsigned flags,
                         CorpusMapFigures &f, size_t &removed)
@@ -1275,6 +1273,8 @@ static bool cut_figures(const char *source, const char *target, const char *trut
     return true;
 }
 
+/* Checks the figures of cut_figures (default options) against bounds. Nothing checked
+   without the corpus. */
 static void check_cut(const char *source, const char *target, const char *truth_file,
                       const char *what, uint32_t tip, float radius, const CutBounds &bounds,
                       float scale = 1.0f)
@@ -1288,11 +1288,11 @@ static void check_cut(const char *source, const char *target, const char *truth_
     CHECK(f.error < bounds.error);
 }
 
-/* RAVAC_NO_CUT_TIPS: tosca-lowres cat0 -> cat2 without the vertices within 0.35 g_max of
-   the tip of its tail (vertex 3397), scaled by 2.5: the tail cut off, its rim on the back.
-   mu lies level along the rim, and its maxima there took the cat's tips. Measured: without
-   the flag vertex map D_grd 0.141, coverage 0.913; with it 0.056 and 0.948 (false matches
-   0.06 -> 0.25: the tail's end is mapped onto the stump). */
+/* RAVAC_NO_CUT_TIPS: tosca-lowres cat0 -> cat2 without the 207 vertices within 0.35 g_max
+   of its extremity of largest mu (vertex 3397, the end of its tail), scaled by 2.5. mu lies
+   level along the cut's rim, and the maxima there took the cat's tips. Measured: without
+   the flag vertex map D_grd 0.141, coverage 0.913; with it 0.056 and 0.948 (but false
+   matches 0.06 -> 0.25: more of the removed end is mapped). */
 TEST_CASE("match: RAVAC_NO_CUT_TIPS keeps a crop's rim off the other shape's tips")
 {
     CorpusMapFigures plain, flag;
