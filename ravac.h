@@ -3039,7 +3039,7 @@ static void ravac__leave_cut_tips(ravac__side *side, uint32_t *rim, unsigned cha
     memset(out, 0, sizeof out);
     memset(done, 0, sizeof done);
     for (e = 0; e < n; ++e) {
-        float far = 0.0f;
+        float extent = 0.0f;
         if (done[e] || !m->boundary[side->vertex[e]]) continue;
         count = 0;
         seen[side->vertex[e]] = 1;
@@ -3053,9 +3053,9 @@ static void ravac__leave_cut_tips(ravac__side *side, uint32_t *rim, unsigned cha
             }
         for (i = 0; i < count; ++i) {
             seen[rim[i]] = 0;
-            if (side->field[e][rim[i]] > far) far = side->field[e][rim[i]];
+            if (side->field[e][rim[i]] > extent) extent = side->field[e][rim[i]];
         }
-        if (!(far >= reach)) continue; /* a hole */
+        if (!(extent >= reach)) continue; /* a hole */
         for (f = e + 1, mates = 0; f < n; ++f) {
             if (done[f] || side->is_max[f] != side->is_max[e]) continue;
             for (i = 0; i < count && !done[f]; ++i) done[f] = side->field[f][rim[i]] <= reach;
