@@ -378,12 +378,14 @@ RAVAC_API ravac_status ravac_geodesic_errors(const ravac_shape *target, const ra
 #define RAVAC_NO_CUT_TIPS    0x400u /* not in the paper: the extremities on the rim of a cut (a
                                       crop's; the boundary reaching 0.05 of the diameter from
                                       the tip) take no part in the extremity map, when the rim
-                                      holds fewer than half of the shape's extremities (else it
-                                      is the shape's outline, as a patch's rim is). mu is about
-                                      level along a rim, so its maxima lie all along it, and
-                                      they take the other shape's tips. Better on crops cut
-                                      across a part, worse where a removed part has a mirror
-                                      twin that then takes its place (see README) */
+                                      holds at least 3 of them (fewer: a limb's stump) and
+                                      fewer than half of the shape's (else it is the shape's
+                                      outline, as a patch's rim is). mu is about level along a
+                                      rim, so its maxima lie all along it, and they take the
+                                      other shape's tips. Better on crops cut across a broad
+                                      part, the same bits on whole shapes and the corpus's
+                                      parts; one crop of the tests (a horse without its face)
+                                      flips whole with it (see README) */
 
 #define RAVAC_DEFAULT_GENERATOR_THRESHOLD 0.15f
 #define RAVAC_DEFAULT_MAX_TUPLE 5
@@ -3017,14 +3019,20 @@ static void ravac__side_init(ravac__side *side, const ravac_shape *s, const uint
 #ifndef RAVAC__CUT_RIM
 #define RAVAC__CUT_RIM 0.05 /* a rim reaching this share of the diameter from its tip: a cut */
 #endif
+#ifndef RAVAC__CUT_TIPS_MIN
+#define RAVAC__CUT_TIPS_MIN 3 /* a cut's rim with fewer extremities: a limb's stump, kept */
+#endif
 
 /* RAVAC_NO_CUT_TIPS (not in the paper): the extremities of a cut leave the match. An
    extremity on the mesh boundary whose rim (the boundary vertices linked to it through
    graph links between boundary vertices) reaches RAVAC__CUT_RIM times the diameter from it
    (a cut, not one of the small holes of the corpus meshes) starts a rim; the later
    extremities of its kind within that distance of the rim are its mates. When the rim and
-   its mates are fewer than half of the side's extremities, they all leave the ranking, the
-   voting and the combining; else the rim is the shape's outline (a patch's) and they stay.
+   its mates are at least RAVAC__CUT_TIPS_MIN and fewer than half of the side's extremities,
+   they all leave the ranking, the voting and the combining. Fewer: the rim is a limb's
+   stump, whose extremity the removed tip of the other shape wins (the cut filter then drops
+   that pair; without the stump the tip took its mirror twin). Half or more: the rim is the
+   shape's outline (a patch's), and they stay.
    The side's extremities are reordered, those taking part first (side->n of side->all),
    each part in the shape's order; the dense stage, whose tests of the cut read every tip on
    the boundary, takes them all. rim and seen: scratch of the shape's vertex count, seen all
@@ -3061,7 +3069,7 @@ static void ravac__leave_cut_tips(ravac__side *side, uint32_t *rim, unsigned cha
             for (i = 0; i < count && !done[f]; ++i) done[f] = side->field[f][rim[i]] <= reach;
             mates += done[f];
         }
-        if (2 * (mates + 1) < n) { /* a cut holds the fewer; else the rim is the outline */
+        if (mates + 1 >= RAVAC__CUT_TIPS_MIN && 2 * (mates + 1) < n) { /* see above */
             out[e] = 1;
             for (f = e + 1; f < n; ++f) out[f] |= done[f] == 1;
         }

@@ -1206,13 +1206,27 @@ static ravac_shape *crowned_tube(int top, int bottom)
     return shape_of(p, t);
 }
 
-/* ravac__leave_cut_tips on a tube with 3 points above and 5 below: the upper cut holds fewer than
-   half of the 8 extremities, so its extremities leave the match; the lower rim holds more
-   than half (it is the shape's outline, as a patch's rim is: every extremity of a patch
-   lies on it) and its extremities stay. Those left out follow the others, in the shape's
-   order, with their fields and geodesics, for the dense stage. */
-TEST_CASE("the extremities of a cut's rim leave the match, those of a shape's outline stay")
+/* ravac__leave_cut_tips on a tube with 3 points above and 5 below: the upper cut holds 3
+   (RAVAC__CUT_TIPS_MIN), fewer than half of the 8 extremities, so its extremities leave the
+   match; the lower rim holds more than half (it is the shape's outline, as a patch's rim
+   is: every extremity of a patch lies on it) and its extremities stay. Those left out
+   follow the others, in the shape's order, with their fields and geodesics, for the dense
+   stage. With 2 points above (a stump's few) all 7 stay. */
+TEST_CASE("the extremities of a cut's rim leave the match, those of a stump or an outline stay")
 {
+    {
+        ravac_shape *stump = crowned_tube(2, 5);
+        const uint32_t vn = stump->mesh.vertex_count;
+        REQUIRE(stump->extremity_count == 7);
+        ravac__side side;
+        ravac__side_init(&side, stump, nullptr, 0);
+        std::vector<uint32_t> rim(vn);
+        std::vector<unsigned char> seen(vn, 0);
+        ravac__leave_cut_tips(&side, rim.data(), seen.data());
+        CHECK(side.n == 7);
+        CHECK(side.all == 7);
+        ravac_shape_destroy(stump);
+    }
     ravac_shape *shape = crowned_tube(3, 5);
     const uint32_t n = (uint32_t)shape->extremity_count, vn = shape->mesh.vertex_count;
     uint32_t up = 0;
