@@ -3023,6 +3023,38 @@ static void ravac__side_init(ravac__side *side, const ravac_shape *s, const uint
 #define RAVAC__CUT_TIPS_MIN 3 /* a cut's rim with fewer extremities: a limb's stump, kept */
 #endif
 
+/* The rim through vertex v: the boundary vertices linked to it through graph links between
+   boundary vertices (v first), into rim; returns their count, 0 when v is not on the
+   boundary. seen: the mesh's vertex count, all 0, and left so. */
+static uint32_t ravac__rim_of(const ravac__mesh *m, uint32_t v, uint32_t *rim, unsigned char *seen)
+{
+    const ravac__graph *g = &m->graph;
+    uint32_t count = 0, i, j;
+    if (!m->boundary[v]) return 0;
+    seen[v] = 1;
+    rim[count++] = v;
+    for (i = 0; i < count; ++i) /* breadth first: rim is the queue */
+        for (j = g->offsets[rim[i]]; j < g->edge_end[rim[i]]; ++j) {
+            uint32_t u = g->targets[j];
+            if (!m->boundary[u] || seen[u]) continue;
+            seen[u] = 1;
+            rim[count++] = u;
+        }
+    for (i = 0; i < count; ++i) seen[rim[i]] = 0;
+    return count;
+}
+
+/* Is a rim (count vertices, ravac__rim_of) through extremity e a cut: does it reach
+   RAVAC__CUT_RIM times the diameter from e? The small holes of the corpus meshes do not. */
+static int ravac__rim_is_cut(const ravac__side *side, uint32_t e, const uint32_t *rim, uint32_t count)
+{
+    const float reach = (float)RAVAC__CUT_RIM * side->shape->diameter;
+    uint32_t i;
+    for (i = 0; i < count; ++i)
+        if (side->field[e][rim[i]] >= reach) return 1;
+    return 0;
+}
+
 /* RAVAC_NO_CUT_TIPS (not in the paper): the extremities of a cut leave the match. An
    extremity on the mesh boundary whose rim (the boundary vertices linked to it through
    graph links between boundary vertices) reaches RAVAC__CUT_RIM times the diameter from it
@@ -3039,31 +3071,15 @@ static void ravac__side_init(ravac__side *side, const ravac_shape *s, const uint
    0 and left so. Measured: see the README ("Cuts"). */
 static void ravac__leave_cut_tips(ravac__side *side, uint32_t *rim, unsigned char *seen)
 {
-    const ravac__mesh *m = &side->shape->mesh;
-    const ravac__graph *g = &m->graph;
     const float reach = (float)RAVAC__CUT_RIM * side->shape->diameter;
-    uint32_t n = side->n, e, f, i, j, count, kept = 0, mates, order[RAVAC__MAX_MATCH];
+    uint32_t n = side->n, e, f, i, count, kept = 0, mates, order[RAVAC__MAX_MATCH];
     unsigned char out[RAVAC__MAX_MATCH], done[RAVAC__MAX_MATCH];
     memset(out, 0, sizeof out);
     memset(done, 0, sizeof done);
     for (e = 0; e < n; ++e) {
-        float extent = 0.0f;
-        if (done[e] || !m->boundary[side->vertex[e]]) continue;
-        count = 0;
-        seen[side->vertex[e]] = 1;
-        rim[count++] = side->vertex[e];
-        for (i = 0; i < count; ++i) /* breadth first: rim is the queue */
-            for (j = g->offsets[rim[i]]; j < g->edge_end[rim[i]]; ++j) {
-                uint32_t u = g->targets[j];
-                if (!m->boundary[u] || seen[u]) continue;
-                seen[u] = 1;
-                rim[count++] = u;
-            }
-        for (i = 0; i < count; ++i) {
-            seen[rim[i]] = 0;
-            if (side->field[e][rim[i]] > extent) extent = side->field[e][rim[i]];
-        }
-        if (!(extent >= reach)) continue; /* a hole */
+        if (done[e]) continue;
+        count = ravac__rim_of(&side->shape->mesh, side->vertex[e], rim, seen);
+        if (!ravac__rim_is_cut(side, e, rim, count)) continue; /* off the boundary, or a hole */
         for (f = e + 1, mates = 0; f < n; ++f) {
             if (done[f] || side->is_max[f] != side->is_max[e]) continue;
             for (i = 0; i < count && !done[f]; ++i) done[f] = side->field[f][rim[i]] <= reach;
@@ -6062,32 +6078,12 @@ static uint32_t ravac__agreeing_vertex(const ravac__side *S, const ravac__side *
    it (through graph links between boundary vertices) as far as RAVAC__CUT_RIM times the
    shape's diameter from it? A crop's cut limb has a rim of about the limb's width (SCAPE
    crops: 0.08); the small holes of the corpus meshes, some at a tip, reach at most 0.03.
-   seen and stack: scratch of vertex_count entries; seen all 0, and left so. */
+   seen and stack: scratch of vertex_count entries (ravac__rim_of's); seen all 0, and left
+   so. */
 static int ravac__on_cut(const ravac__side *side, uint32_t e, unsigned char *seen, uint32_t *stack)
 {
-    const ravac__mesh *mesh = &side->shape->mesh;
-    const ravac__graph *g = &mesh->graph;
-    const float *f = side->field[e];
-    float reach = (float)RAVAC__CUT_RIM * side->shape->diameter;
-    uint32_t top = 0, count = 0, v = side->vertex[e], j, i;
-    int cut = 0;
-    if (!mesh->boundary[v]) return 0;
-    seen[v] = 1;
-    stack[top++] = v;
-    while (top && !cut) {
-        v = stack[--top];
-        stack[mesh->vertex_count - 1 - count++] = v; /* visited, from the back, to clear */
-        if (f[v] >= reach) cut = 1;
-        for (j = g->offsets[v]; j < g->edge_end[v]; ++j) {
-            uint32_t u = g->targets[j];
-            if (!mesh->boundary[u] || seen[u]) continue;
-            seen[u] = 1;
-            stack[top++] = u;
-        }
-    }
-    for (i = 0; i < top; ++i) seen[stack[i]] = 0;
-    for (i = 0; i < count; ++i) seen[stack[mesh->vertex_count - 1 - i]] = 0;
-    return cut;
+    uint32_t count = ravac__rim_of(&side->shape->mesh, side->vertex[e], stack, seen);
+    return ravac__rim_is_cut(side, e, stack, count);
 }
 
 /* Beyond the paper: a cut (a crop's removed hand) leaves a stump whose rim holds its mu
