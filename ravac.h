@@ -375,17 +375,20 @@ RAVAC_API ravac_status ravac_geodesic_errors(const ravac_shape *target, const ra
                                       region vertex), so that the extremity map does not
                                       depend on the vertex numbering (but through ties). Better
                                       on whole shapes, worse on parts and crops (see README) */
-#define RAVAC_NO_CUT_TIPS    0x400u /* not in the paper: the extremities on the rim of a cut (a
-                                      crop's; the boundary reaching 0.05 of the diameter from
-                                      the tip) take no part in the extremity map, when the rim
-                                      holds at least 3 of them (fewer: a limb's stump) and
+#define RAVAC_KEEP_CUT_TIPS  0x400u /* the paper's: every extremity takes part in the
+                                      extremity map, those on the rim of a cut too. Without
+                                      it (not in the paper), the extremities on the rim of a
+                                      cut (a crop's; the boundary reaching 0.05 of the
+                                      diameter from the tip) leave the extremity map when the
+                                      rim holds at least 3 of them (fewer: a limb's stump),
                                       fewer than half of the shape's (else it is the shape's
-                                      outline, as a patch's rim is). mu is about level along a
-                                      rim, so its maxima lie all along it, and they take the
-                                      other shape's tips. Better on crops cut across a broad
-                                      part, the same bits on whole shapes and the corpus's
-                                      parts; one crop of the tests (a horse without its face)
-                                      flips whole with it (see README) */
+                                      outline, as a patch's rim is) and at least 8 others
+                                      remain (fewer: the map could flip whole). mu is about
+                                      level along a rim, so its maxima lie all along it, and
+                                      they take the other shape's tips. Leaving them out is
+                                      better on crops cut across a broad part, and the same
+                                      bits on whole shapes and the corpus's parts (see
+                                      README, "Cut tips") */
 
 #define RAVAC_DEFAULT_GENERATOR_THRESHOLD 0.15f
 #define RAVAC_DEFAULT_MAX_TUPLE 5
@@ -2981,7 +2984,8 @@ RAVAC_API ravac_status ravac_shape_geodesics(const ravac_shape *shape, const uin
 typedef struct ravac__side {
     const ravac_shape *shape;
     uint32_t n;                                  /* extremities taking part */
-    uint32_t all;                                /* with those left out (RAVAC_NO_CUT_TIPS),
+    uint32_t all;                                /* with those left out (see
+                                                    ravac__leave_cut_tips),
                                                     which follow them: the dense stage's */
     uint32_t index[RAVAC__MAX_MATCH];            /* the shape's extremity of each */
     uint32_t vertex[RAVAC__MAX_MATCH];           /* welded */
@@ -3022,6 +3026,9 @@ static void ravac__side_init(ravac__side *side, const ravac_shape *s, const uint
 #ifndef RAVAC__CUT_TIPS_MIN
 #define RAVAC__CUT_TIPS_MIN 3 /* a cut's rim with fewer extremities: a limb's stump, kept */
 #endif
+#ifndef RAVAC__CUT_TIPS_LEFT
+#define RAVAC__CUT_TIPS_LEFT 8 /* fewer extremities off the cuts' rims: they all stay */
+#endif
 
 /* The rim through vertex v: the boundary vertices linked to it through graph links between
    boundary vertices (v first), into rim; returns their count, 0 when v is not on the
@@ -3055,7 +3062,7 @@ static int ravac__rim_is_cut(const ravac__side *side, uint32_t e, const uint32_t
     return 0;
 }
 
-/* RAVAC_NO_CUT_TIPS (not in the paper): the extremities of a cut leave the match. An
+/* Not in the paper (off with RAVAC_KEEP_CUT_TIPS): the extremities of a cut leave the match. An
    extremity on the mesh boundary whose rim (the boundary vertices linked to it through
    graph links between boundary vertices) reaches RAVAC__CUT_RIM times the diameter from it
    (a cut, not one of the small holes of the corpus meshes) starts a rim; the later
@@ -3064,7 +3071,10 @@ static int ravac__rim_is_cut(const ravac__side *side, uint32_t e, const uint32_t
    they all leave the ranking, the voting and the combining. Fewer: the rim is a limb's
    stump, whose extremity the removed tip of the other shape wins (the cut filter then drops
    that pair; without the stump the tip took its mirror twin). Half or more: the rim is the
-   shape's outline (a patch's), and they stay.
+   shape's outline (a patch's), and they stay. And all stay when fewer than
+   RAVAC__CUT_TIPS_LEFT would remain: a tosca-lowres horse without its face keeps 6 of 11, and
+   their votes flipped its map whole, front for back (vertex map D_grd 0.07 -> 0.49), where
+   the rim's tips had taken the removed head's and left the legs to the legs.
    The side's extremities are reordered, those taking part first (side->n of side->all),
    each part in the shape's order; the dense stage, whose tests of the cut read every tip on
    the boundary, takes them all. rim and seen: scratch of the shape's vertex count, seen all
@@ -3093,7 +3103,7 @@ static void ravac__leave_cut_tips(ravac__side *side, uint32_t *rim, unsigned cha
     }
     for (e = 0; e < n; ++e)
         if (!out[e]) order[kept++] = side->index[e];
-    if (kept == n || kept < 3) return; /* fewer than 3 could not be matched: all stay */
+    if (kept == n || kept < 3 || kept < RAVAC__CUT_TIPS_LEFT) return; /* see above */
     for (e = 0, i = kept; e < n; ++e)
         if (out[e]) order[i++] = side->index[e];
     ravac__side_init(side, side->shape, order, n);
@@ -7807,7 +7817,7 @@ static ravac_status ravac__match_run(const ravac_shape *source, const ravac_shap
     T = S + 1;
     ravac__side_init(S, source, NULL, 0);
     ravac__side_init(T, target, NULL, 0);
-    if (cfg->flags & RAVAC_NO_CUT_TIPS) {
+    if (!(cfg->flags & RAVAC_KEEP_CUT_TIPS)) {
         size_t most = source->mesh.vertex_count > target->mesh.vertex_count ? source->mesh.vertex_count
                                                                             : target->mesh.vertex_count;
         uint32_t *rim = RAVAC__ALLOC(scratch, uint32_t, most);
@@ -7877,7 +7887,7 @@ static ravac_status ravac__match_run(const ravac_shape *source, const ravac_shap
     c->pair_count = count;
     if (ravac__progress(hooks, 1.0f, "combining")) return RAVAC_ERROR_CANCELLED;
     if (cfg->flags & RAVAC_NO_DENSE) return RAVAC_OK;
-    S->n = S->all; /* the tips of cuts too (RAVAC_NO_CUT_TIPS) */
+    S->n = S->all; /* the tips of cuts too (ravac__leave_cut_tips) */
     T->n = T->all;
     return ravac__dense_run(S, T, matches, count, cfg, hooks, spare, c, scratch);
 }

@@ -41,7 +41,7 @@ static const char kUsage[] =
     "usage: " PROG " SOURCE TARGET [--out PAIRS.tsv] [--vertex-map MAP.txt] [--ply PREFIX]\n"
     "                   [--png FILE]\n"
     "                   [--source-scale H] [--target-scale H] [--ablate voting|pruning|ranking]\n"
-    "                   [--handedness] [--numbering-free] [--no-cut-tips] [--threads N]\n"
+    "                   [--handedness] [--numbering-free] [--keep-cut-tips] [--threads N]\n"
     "                   [--quiet] [--help]\n"
     "  SOURCE, TARGET    meshes (.obj, .off, .ply); output indices follow their vertex order\n"
     "  --out FILE        write the pairs TSV, extremity and dense rows, to FILE ('-': stdout);\n"
@@ -59,8 +59,8 @@ static const char kUsage[] =
     "                    (RAVAC_HANDEDNESS; see the README)\n"
     "  --numbering-free  an extremity map that does not depend on the vertex numbering\n"
     "                    (RAVAC_NUMBERING_FREE; see the README)\n"
-    "  --no-cut-tips     the extremities on a cut's rim take no part in the extremity map\n"
-    "                    (RAVAC_NO_CUT_TIPS, for crops; see the README)\n"
+    "  --keep-cut-tips   the extremities on a cut's rim take part in the extremity map,\n"
+    "                    as in the paper (RAVAC_KEEP_CUT_TIPS; see the README)\n"
     "  --quiet           no progress line (the one-line summary is still printed)\n"
     "  --help            this text\n";
 
@@ -199,7 +199,7 @@ static int parse_option(int argc, char **argv, int *i, cli_args *a)
         if (strcmp(name, "quiet") == 0) a->quiet = 1;
         else if (strcmp(name, "handedness") == 0) a->flags |= RAVAC_HANDEDNESS;
         else if (strcmp(name, "numbering-free") == 0) a->flags |= RAVAC_NUMBERING_FREE;
-        else if (strcmp(name, "no-cut-tips") == 0) a->flags |= RAVAC_NO_CUT_TIPS;
+        else if (strcmp(name, "keep-cut-tips") == 0) a->flags |= RAVAC_KEEP_CUT_TIPS;
         else return bad_usage("unknown option", argv[*i]);
         return PARSE_OK;
     }

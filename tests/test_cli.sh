@@ -136,9 +136,9 @@ corpus_checks() {
     if [ "$rc" -ne 0 ]; then fail "--numbering-free" "exit status $rc ($(first_err))"
     else check_tsv "--numbering-free" "$tmp/out"
     fi
-    run "$horses/horse0.obj" "$horses/horse5.obj" --no-cut-tips --quiet
-    if [ "$rc" -ne 0 ]; then fail "--no-cut-tips" "exit status $rc ($(first_err))"
-    else check_tsv "--no-cut-tips" "$tmp/out"
+    run "$horses/horse0.obj" "$horses/horse5.obj" --keep-cut-tips --quiet
+    if [ "$rc" -ne 0 ]; then fail "--keep-cut-tips" "exit status $rc ($(first_err))"
+    else check_tsv "--keep-cut-tips" "$tmp/out"
     fi
 }
 

@@ -1206,28 +1206,31 @@ static ravac_shape *crowned_tube(int top, int bottom)
     return shape_of(p, t);
 }
 
-/* ravac__leave_cut_tips on a tube with 3 points above and 5 below: the upper cut holds 3
-   (RAVAC__CUT_TIPS_MIN), fewer than half of the 8 extremities, so its extremities leave the
-   match; the lower rim holds more than half (it is the shape's outline, as a patch's rim
-   is: every extremity of a patch lies on it) and its extremities stay. Those left out
-   follow the others, in the shape's order, with their fields and geodesics, for the dense
-   stage. With 2 points above (a stump's few) all 7 stay. */
+/* ravac__leave_cut_tips on a tube with 3 points above and 8 below: the upper cut holds 3
+   (RAVAC__CUT_TIPS_MIN), fewer than half of the 11 extremities, and 8 remain
+   (RAVAC__CUT_TIPS_LEFT), so its extremities leave the match; the lower rim holds more than
+   half (it is the shape's outline, as a patch's rim is: every extremity of a patch lies on
+   it) and its extremities stay. Those left out follow the others, in the shape's order, with
+   their fields and geodesics, for the dense stage. With 2 points above (a stump's few) all
+   10 stay, and with 3 above and 5 below (5 would remain) all 8. */
 TEST_CASE("the extremities of a cut's rim leave the match, those of a stump or an outline stay")
 {
-    {
-        ravac_shape *stump = crowned_tube(2, 5);
-        const uint32_t vn = stump->mesh.vertex_count;
-        REQUIRE(stump->extremity_count == 7);
+    for (int below : {8, 5}) {
+        const int above = below == 8 ? 2 : 3;
+        ravac_shape *kept = crowned_tube(above, below);
+        const uint32_t vn = kept->mesh.vertex_count;
+        REQUIRE(kept->extremity_count == (size_t)(above + below));
         ravac__side side;
-        ravac__side_init(&side, stump, nullptr, 0);
+        ravac__side_init(&side, kept, nullptr, 0);
         std::vector<uint32_t> rim(vn);
         std::vector<unsigned char> seen(vn, 0);
         ravac__leave_cut_tips(&side, rim.data(), seen.data());
-        CHECK(side.n == 7);
-        CHECK(side.all == 7);
-        ravac_shape_destroy(stump);
+        CHECK(side.n == (uint32_t)(above + below));
+        CHECK(side.all == (uint32_t)(above + below));
+        for (uint32_t i = 0; i < side.all; ++i) CHECK(side.index[i] == i);
+        ravac_shape_destroy(kept);
     }
-    ravac_shape *shape = crowned_tube(3, 5);
+    ravac_shape *shape = crowned_tube(3, 8);
     const uint32_t n = (uint32_t)shape->extremity_count, vn = shape->mesh.vertex_count;
     uint32_t up = 0;
     for (uint32_t e = 0; e < n; ++e) {
@@ -1235,7 +1238,7 @@ TEST_CASE("the extremities of a cut's rim leave the match, those of a stump or a
         up += shape->mesh.positions[3 * (size_t)shape->extremity_welded[e] + 2] > 3.0f;
     }
     REQUIRE(up == 3);
-    REQUIRE(n == 8);
+    REQUIRE(n == 11);
     ravac__side side;
     ravac__side_init(&side, shape, nullptr, 0);
     std::vector<uint32_t> rim(vn);

@@ -676,7 +676,7 @@ TEST_CASE("match: allocation failure at every allocation of a whole match on a s
        (about 250) is failed once, the whole pipeline each time */
     ShapeHolder sa, sb;
     if (!horse_patches(150, 8.0f, sa, sb, "allocation failure through a match of corpus patches")) return;
-    for (unsigned flags : {0u, RAVAC_NUMBERING_FREE, RAVAC_NO_CUT_TIPS}) { /* the flags' work memory too */
+    for (unsigned flags : {0u, RAVAC_NUMBERING_FREE, RAVAC_KEEP_CUT_TIPS}) { /* the flags' work memory too */
         CAPTURE(flags);
         check_every_allocation_failure(
             [&](ravac_allocator allocator) {
@@ -1288,26 +1288,27 @@ static void check_cut(const char *source, const char *target, const char *truth_
     CHECK(f.error < bounds.error);
 }
 
-/* RAVAC_NO_CUT_TIPS: tosca-lowres cat0 -> cat2 without the 207 vertices within 0.35 g_max
-   of its extremity of largest mu (vertex 3397, the end of its tail), scaled by 2.5. mu lies
-   level along the cut's rim, and the maxima there took the cat's tips. Measured: without
-   the flag vertex map D_grd 0.141, coverage 0.913; with it 0.056 and 0.948 (but false
-   matches 0.06 -> 0.25: more of the removed end is mapped). */
-TEST_CASE("match: RAVAC_NO_CUT_TIPS keeps a crop's rim off the other shape's tips")
+/* The extremities of a cut's rim leave the match (ravac__leave_cut_tips; RAVAC_KEEP_CUT_TIPS
+   keeps them, as the paper does): tosca-lowres cat0 -> cat2 without the 207 vertices within
+   0.35 g_max of its extremity of largest mu (vertex 3397, the end of its tail), scaled by
+   2.5. mu lies level along the cut's rim, and the maxima there took the cat's tips.
+   Measured: with the flag vertex map D_grd 0.141, coverage 0.913; without it 0.056 and 0.948
+   (but false matches 0.06 -> 0.25: more of the removed end is mapped). */
+TEST_CASE("match: a crop's rim is kept off the other shape's tips, but with RAVAC_KEEP_CUT_TIPS")
 {
-    CorpusMapFigures plain, flag;
+    CorpusMapFigures kept, plain;
     size_t removed = 0;
     const char *what = "a cat to a crop without its tail";
     if (!cut_figures("meshes/tosca-lowres/cat0.obj", "meshes/tosca-lowres/cat2.obj",
                      "truth/tosca-lowres/cat0--cat2.map", what, 3397, 0.35f, 2.5f, 0, plain, removed))
         return;
     REQUIRE(cut_figures("meshes/tosca-lowres/cat0.obj", "meshes/tosca-lowres/cat2.obj",
-                        "truth/tosca-lowres/cat0--cat2.map", what, 3397, 0.35f, 2.5f, RAVAC_NO_CUT_TIPS,
-                        flag, removed));
+                        "truth/tosca-lowres/cat0--cat2.map", what, 3397, 0.35f, 2.5f, RAVAC_KEEP_CUT_TIPS,
+                        kept, removed));
     CHECK(removed > 150);
-    CHECK(flag.error < 0.08);
-    CHECK(flag.coverage > 0.9);
-    CHECK(plain.error > 0.1); /* what the flag mends */
+    CHECK(plain.error < 0.08);
+    CHECK(plain.coverage > 0.9);
+    CHECK(kept.error > 0.1); /* what leaving them out mends */
 }
 
 /* A crop cut across a broad part, not at a narrow wrist: tosca-lowres horse5 -> horse0
@@ -1316,7 +1317,9 @@ TEST_CASE("match: RAVAC_NO_CUT_TIPS keeps a crop's rim off the other shape's tip
    its images near the boundary but seldom on it, so the boundary check kept them: false
    matches 0.334. The rim test (ravac__beyond_rim) compares, at the rim, the distances to the
    vertices mapped away from it on both sides. Measured now: false matches 0.046, coverage
-   0.923, D_grd 0.071 (a wrong extremity pair near the cut). */
+   0.923, D_grd 0.071 (a wrong extremity pair near the cut). The crop keeps 6 of its 11
+   extremities off the cut's rim; leaving the rim's 5 out of the match flipped the map whole,
+   front for back (D_grd 0.494, coverage 0.65), so they stay (RAVAC__CUT_TIPS_LEFT). */
 TEST_CASE("dense: a horse to a crop without its face leaves the face unmatched")
 {
     check_cut("meshes/tosca-lowres/horse5.obj", "meshes/tosca-lowres/horse0.obj",
