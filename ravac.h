@@ -3026,6 +3026,9 @@ static void ravac__side_init(ravac__side *side, const ravac_shape *s, const uint
 #ifndef RAVAC__CUT_TIPS_MIN
 #define RAVAC__CUT_TIPS_MIN 3 /* a cut's rim with fewer extremities: a limb's stump, kept */
 #endif
+#ifndef RAVAC__CUT_TIPS_REACH
+#define RAVAC__CUT_TIPS_REACH 0.15 /* a cut's rim reaching less of the diameter: a stump, kept */
+#endif
 #ifndef RAVAC__CUT_TIPS_LEFT
 #define RAVAC__CUT_TIPS_LEFT 8 /* fewer extremities off the cuts' rims: they all stay */
 #endif
@@ -3051,15 +3054,22 @@ static uint32_t ravac__rim_of(const ravac__mesh *m, uint32_t v, uint32_t *rim, u
     return count;
 }
 
+/* How far a rim (count vertices, ravac__rim_of) reaches from extremity e: its largest
+   geodesic from e (0 for no rim). */
+static float ravac__rim_reach(const ravac__side *side, uint32_t e, const uint32_t *rim, uint32_t count)
+{
+    float most = 0.0f;
+    uint32_t i;
+    for (i = 0; i < count; ++i)
+        if (side->field[e][rim[i]] > most) most = side->field[e][rim[i]];
+    return most;
+}
+
 /* Is a rim (count vertices, ravac__rim_of) through extremity e a cut: does it reach
    RAVAC__CUT_RIM times the diameter from e? The small holes of the corpus meshes do not. */
 static int ravac__rim_is_cut(const ravac__side *side, uint32_t e, const uint32_t *rim, uint32_t count)
 {
-    const float reach = (float)RAVAC__CUT_RIM * side->shape->diameter;
-    uint32_t i;
-    for (i = 0; i < count; ++i)
-        if (side->field[e][rim[i]] >= reach) return 1;
-    return 0;
+    return ravac__rim_reach(side, e, rim, count) >= (float)RAVAC__CUT_RIM * side->shape->diameter;
 }
 
 /* Not in the paper (off with RAVAC_KEEP_CUT_TIPS): the extremities of a cut leave the match. An
@@ -3068,20 +3078,24 @@ static int ravac__rim_is_cut(const ravac__side *side, uint32_t e, const uint32_t
    (a cut, not one of the small holes of the corpus meshes) starts a rim; the later
    extremities of its kind within that distance of the rim are its mates. When the rim and
    its mates are at least RAVAC__CUT_TIPS_MIN and fewer than half of the side's extremities,
-   they all leave the ranking, the voting and the combining. Fewer: the rim is a limb's
-   stump, whose extremity the removed tip of the other shape wins (the cut filter then drops
-   that pair; without the stump the tip took its mirror twin). Half or more: the rim is the
-   shape's outline (a patch's), and they stay. And all stay when fewer than
-   RAVAC__CUT_TIPS_LEFT would remain: a tosca-lowres horse without its face keeps 6 of 11, and
+   and the rim reaches RAVAC__CUT_TIPS_REACH times the diameter from its starter, they all
+   leave the ranking, the voting and the combining. Fewer, or a shorter rim: the rim is a
+   limb's stump, whose extremity the removed tip of the other shape wins (the cut filter then
+   drops that pair; without the stump the tip took its mirror twin, or another tip: on two
+   tosca-lowres centaur crops of ravac-bench --crop 1 and 2, 138 and 99 vertices cut away,
+   rims of 3 extremities reaching 0.128 and 0.115, the vertex maps' false matches went from
+   0 to 0.81 and 1.0 without them). Half or more: the rim is the shape's outline (a
+   patch's), and they stay. And all stay when fewer than RAVAC__CUT_TIPS_LEFT would remain: a tosca-lowres horse without its face keeps 6 of 11, and
    their votes flipped its map whole, front for back (vertex map D_grd 0.07 -> 0.49), where
    the rim's tips had taken the removed head's and left the legs to the legs.
    The side's extremities are reordered, those taking part first (side->n of side->all),
    each part in the shape's order; the dense stage, whose tests of the cut read every tip on
    the boundary, takes them all. rim and seen: scratch of the shape's vertex count, seen all
-   0 and left so. Measured: see the README ("Cuts"). */
+   0 and left so. Measured: see the README ("Cut tips"). */
 static void ravac__leave_cut_tips(ravac__side *side, uint32_t *rim, unsigned char *seen)
 {
     const float reach = (float)RAVAC__CUT_RIM * side->shape->diameter;
+    float extent;
     uint32_t n = side->n, e, f, i, count, kept = 0, mates, order[RAVAC__MAX_MATCH];
     unsigned char out[RAVAC__MAX_MATCH], done[RAVAC__MAX_MATCH];
     memset(out, 0, sizeof out);
@@ -3089,13 +3103,15 @@ static void ravac__leave_cut_tips(ravac__side *side, uint32_t *rim, unsigned cha
     for (e = 0; e < n; ++e) {
         if (done[e]) continue;
         count = ravac__rim_of(&side->shape->mesh, side->vertex[e], rim, seen);
-        if (!ravac__rim_is_cut(side, e, rim, count)) continue; /* off the boundary, or a hole */
+        extent = ravac__rim_reach(side, e, rim, count);
+        if (!(extent >= reach)) continue; /* off the boundary, or a hole (ravac__rim_is_cut) */
         for (f = e + 1, mates = 0; f < n; ++f) {
             if (done[f] || side->is_max[f] != side->is_max[e]) continue;
             for (i = 0; i < count && !done[f]; ++i) done[f] = side->field[f][rim[i]] <= reach;
             mates += done[f];
         }
-        if (mates + 1 >= RAVAC__CUT_TIPS_MIN && 2 * (mates + 1) < n) { /* see above */
+        if (mates + 1 >= RAVAC__CUT_TIPS_MIN && 2 * (mates + 1) < n &&
+            extent >= (float)RAVAC__CUT_TIPS_REACH * side->shape->diameter) { /* see above */
             out[e] = 1;
             for (f = e + 1; f < n; ++f) out[f] |= done[f] == 1;
         }

@@ -1311,6 +1311,20 @@ TEST_CASE("match: a crop's rim is kept off the other shape's tips, but with RAVA
     CHECK(kept.error > 0.1); /* what leaving them out mends */
 }
 
+/* A short rim is a stump's, and its extremities stay in the match (RAVAC__CUT_TIPS_REACH):
+   tosca-lowres gorilla1 -> gorilla5 without the 192 vertices within 0.25 g_max of its
+   extremity 599 (a foot's tip). The cut's rim holds 3 extremities, and reaches 0.113 of the
+   diameter from the first. Left out of the match (RAVAC__CUT_TIPS_REACH 0), the removed foot
+   took another tip and the map broke: vertex map D_grd 0.169, false matches 0.44, coverage
+   0.78. Kept, the removed foot wins the stump and the cut filter drops that pair: 0.022, 0
+   and 0.895 (ravac-bench on the same cut: extremity D_grd 0.197 -> 0.014). */
+TEST_CASE("match: the extremities of a foot's stump stay in the match")
+{
+    check_cut("meshes/tosca-lowres/gorilla1.obj", "meshes/tosca-lowres/gorilla5.obj",
+              "truth/tosca-lowres/gorilla1--gorilla5.map", "a gorilla to a crop without a foot",
+              599, 0.25f, CutBounds{150, 0.15, 0.85, 0.06});
+}
+
 /* A crop cut across a broad part, not at a narrow wrist: tosca-lowres horse5 -> horse0
    without the 563 vertices within 0.19 g_max of the tip of its muzzle (the extremity of
    least y): the face and the ears. The full map pressed the removed head against the cut,
