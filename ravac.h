@@ -380,7 +380,8 @@ RAVAC_API ravac_status ravac_geodesic_errors(const ravac_shape *target, const ra
                                       it (not in the paper), the extremities on the rim of a
                                       cut (a crop's; the boundary reaching 0.05 of the
                                       diameter from the tip) leave the extremity map when the
-                                      rim holds at least 3 of them (fewer: a limb's stump),
+                                      rim holds at least 3 of them and reaches 0.15 of the
+                                      diameter (fewer, or shorter: a limb's stump), holds
                                       fewer than half of the shape's (else it is the shape's
                                       outline, as a patch's rim is) and at least 8 others
                                       remain (fewer: the map could flip whole). mu is about
@@ -3085,9 +3086,10 @@ static int ravac__rim_is_cut(const ravac__side *side, uint32_t e, const uint32_t
    tosca-lowres centaur crops of ravac-bench --crop 1 and 2, 138 and 99 vertices cut away,
    rims of 3 extremities reaching 0.128 and 0.115, the vertex maps' false matches went from
    0 to 0.81 and 1.0 without them). Half or more: the rim is the shape's outline (a
-   patch's), and they stay. And all stay when fewer than RAVAC__CUT_TIPS_LEFT would remain: a tosca-lowres horse without its face keeps 6 of 11, and
-   their votes flipped its map whole, front for back (vertex map D_grd 0.07 -> 0.49), where
-   the rim's tips had taken the removed head's and left the legs to the legs.
+   patch's), and they stay. And all stay when fewer than RAVAC__CUT_TIPS_LEFT would remain:
+   a tosca-lowres horse without its face keeps 6 of 11, and their votes flipped its map
+   whole, front for back (vertex map D_grd 0.07 -> 0.49), where the rim's tips had taken the
+   removed head's and left the legs to the legs.
    The side's extremities are reordered, those taking part first (side->n of side->all),
    each part in the shape's order; the dense stage, whose tests of the cut read every tip on
    the boundary, takes them all. rim and seen: scratch of the shape's vertex count, seen all
