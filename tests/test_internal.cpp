@@ -1183,18 +1183,19 @@ TEST_CASE("a triplet's region also gives way within the radius of an extra field
     ravac__pool_release(&pool);
 }
 
-/* A tube (radius 1, length 6) open at both ends, each a cut whose rim is a crown of points
-   1.5 high: `top` points above, `bottom` below. mu peaks at every point of both crowns. */
-static ravac_shape *crowned_tube(int top, int bottom)
+/* A tube (radius 1, length 6 or `length`) open at both ends, each a cut whose rim is a
+   crown of points 1.5 high: `top` points above, `bottom` below. mu peaks at every point of
+   both crowns. */
+static ravac_shape *crowned_tube(int top, int bottom, double length = 6.0)
 {
     const double pi = 3.14159265358979323846;
-    const int around = 60, rings = 50;
+    const int around = 60, rings = (int)(50.0 * length / 6.0);
     std::vector<float> p;
     std::vector<uint32_t> t;
     for (int i = 0; i < rings; ++i)
         for (int a = 0; a < around; ++a) {
             const double theta = 2.0 * pi * a / around, u = (double)i / (rings - 1);
-            const double z = 6.0 * u + 1.5 * std::pow(u, 4.0) * (0.5 + 0.5 * std::cos(top * theta)) -
+            const double z = length * u + 1.5 * std::pow(u, 4.0) * (0.5 + 0.5 * std::cos(top * theta)) -
                              1.5 * std::pow(1.0 - u, 4.0) * (0.5 + 0.5 * std::cos(bottom * theta));
             p.insert(p.end(), {(float)std::cos(theta), (float)std::sin(theta), (float)z});
         }
@@ -1212,12 +1213,17 @@ static ravac_shape *crowned_tube(int top, int bottom)
    half (it is the shape's outline, as a patch's rim is: every extremity of a patch lies on
    it) and its extremities stay. Those left out follow the others, in the shape's order, with
    their fields and geodesics, for the dense stage. With 2 points above (a stump's few) all
-   10 stay, and with 3 above and 5 below (5 would remain) all 8. */
+   10 stay, with 3 above and 5 below (5 would remain) all 8, and on a tube of length 30 all
+   11: the upper rim reaches less than RAVAC__CUT_TIPS_REACH of the diameter (a limb's
+   stump). */
 TEST_CASE("the extremities of a cut's rim leave the match, those of a stump or an outline stay")
 {
-    for (int below : {8, 5}) {
-        const int above = below == 8 ? 2 : 3;
-        ravac_shape *kept = crowned_tube(above, below);
+    const struct { int above, below; double length; } stays[] = {{2, 8, 6.0}, {3, 5, 6.0}, {3, 8, 30.0}};
+    for (const auto &c : stays) {
+        const int above = c.above, below = c.below;
+        CAPTURE(above);
+        CAPTURE(below);
+        ravac_shape *kept = crowned_tube(above, below, c.length);
         const uint32_t vn = kept->mesh.vertex_count;
         REQUIRE(kept->extremity_count == (size_t)(above + below));
         ravac__side side;
@@ -1228,6 +1234,16 @@ TEST_CASE("the extremities of a cut's rim leave the match, those of a stump or a
         CHECK(side.n == (uint32_t)(above + below));
         CHECK(side.all == (uint32_t)(above + below));
         for (uint32_t i = 0; i < side.all; ++i) CHECK(side.index[i] == i);
+        if (c.length > 6.0) { /* the upper rim is a cut, but a short one */
+            uint32_t top = 0;
+            for (uint32_t e = 1; e < side.all; ++e)
+                if (kept->mesh.positions[3 * (size_t)side.vertex[e] + 2] >
+                    kept->mesh.positions[3 * (size_t)side.vertex[top] + 2])
+                    top = e;
+            const uint32_t count = ravac__rim_of(&kept->mesh, side.vertex[top], rim.data(), seen.data());
+            CHECK(ravac__rim_is_cut(&side, top, rim.data(), count));
+            CHECK(ravac__rim_reach(&side, top, rim.data(), count) < RAVAC__CUT_TIPS_REACH * kept->diameter);
+        }
         ravac_shape_destroy(kept);
     }
     ravac_shape *shape = crowned_tube(3, 8);
