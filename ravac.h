@@ -3066,13 +3066,6 @@ static float ravac__rim_reach(const ravac__side *side, uint32_t e, const uint32_
     return most;
 }
 
-/* Is a rim (count vertices, ravac__rim_of) through extremity e a cut: does it reach
-   RAVAC__CUT_RIM times the diameter from e? The small holes of the corpus meshes do not. */
-static int ravac__rim_is_cut(const ravac__side *side, uint32_t e, const uint32_t *rim, uint32_t count)
-{
-    return ravac__rim_reach(side, e, rim, count) >= (float)RAVAC__CUT_RIM * side->shape->diameter;
-}
-
 /* Not in the paper (off with RAVAC_KEEP_CUT_TIPS): the extremities of a cut leave the match. An
    extremity on the mesh boundary whose rim (the boundary vertices linked to it through
    graph links between boundary vertices) reaches RAVAC__CUT_RIM times the diameter from it
@@ -3106,7 +3099,7 @@ static void ravac__leave_cut_tips(ravac__side *side, uint32_t *rim, unsigned cha
         if (done[e]) continue;
         count = ravac__rim_of(&side->shape->mesh, side->vertex[e], rim, seen);
         extent = ravac__rim_reach(side, e, rim, count);
-        if (!(extent >= reach)) continue; /* off the boundary, or a hole (ravac__rim_is_cut) */
+        if (!(extent >= reach)) continue; /* off the boundary, or a hole (ravac__on_cut) */
         for (f = e + 1, mates = 0; f < n; ++f) {
             if (done[f] || side->is_max[f] != side->is_max[e]) continue;
             for (i = 0; i < count && !done[f]; ++i) done[f] = side->field[f][rim[i]] <= reach;
@@ -6111,7 +6104,7 @@ static uint32_t ravac__agreeing_vertex(const ravac__side *S, const ravac__side *
 static int ravac__on_cut(const ravac__side *side, uint32_t e, unsigned char *seen, uint32_t *stack)
 {
     uint32_t count = ravac__rim_of(&side->shape->mesh, side->vertex[e], stack, seen);
-    return ravac__rim_is_cut(side, e, stack, count);
+    return ravac__rim_reach(side, e, stack, count) >= (float)RAVAC__CUT_RIM * side->shape->diameter;
 }
 
 /* Beyond the paper: a cut (a crop's removed hand) leaves a stump whose rim holds its mu

@@ -1240,8 +1240,8 @@ TEST_CASE("the extremities of a cut's rim leave the match, those of a stump or a
                 if (kept->mesh.positions[3 * (size_t)side.vertex[e] + 2] >
                     kept->mesh.positions[3 * (size_t)side.vertex[top] + 2])
                     top = e;
+            CHECK(ravac__on_cut(&side, top, seen.data(), rim.data()));
             const uint32_t count = ravac__rim_of(&kept->mesh, side.vertex[top], rim.data(), seen.data());
-            CHECK(ravac__rim_is_cut(&side, top, rim.data(), count));
             CHECK(ravac__rim_reach(&side, top, rim.data(), count) < RAVAC__CUT_TIPS_REACH * kept->diameter);
         }
         ravac_shape_destroy(kept);
