@@ -1200,18 +1200,16 @@ TEST_CASE("match: a full body to a crop without its left forearm keeps the hand 
                        "truth/scape--scape-part/mesh012--crop-of-mesh010-left-hand.map", 0.03);
 }
 
-/* m without the vertices within radius (geodesic, on shape) of vertex tip and their
-   triangles; index[v] gets v's index in the result, or RAVAC_NO_MATCH. */
-static TestMesh without_ball(const TestMesh &m, const ravac_shape *shape, uint32_t tip, float radius,
-                             std::vector<uint32_t> &index)
+/* m without the vertices marked in cut and their triangles; index[v] gets v's index in the
+   result, or RAVAC_NO_MATCH. */
+static TestMesh without_vertices(const TestMesh &m, const std::vector<bool> &cut,
+                                 std::vector<uint32_t> &index)
 {
-    std::vector<float> g(m.vertex_count());
-    REQUIRE(ravac_shape_geodesics(shape, &tip, 1, g.data()) == RAVAC_OK);
     index.assign(m.vertex_count(), RAVAC_NO_MATCH);
     TestMesh out;
     for (uint32_t t = 0; t < m.triangle_count(); ++t) {
         const uint32_t *v = &m.indices[3 * t];
-        if (g[v[0]] <= radius || g[v[1]] <= radius || g[v[2]] <= radius) continue;
+        if (cut[v[0]] || cut[v[1]] || cut[v[2]]) continue;
         for (int k = 0; k < 3; ++k) {
             if (index[v[k]] == RAVAC_NO_MATCH) {
                 index[v[k]] = (uint32_t)out.vertex_count();
@@ -1223,12 +1221,59 @@ static TestMesh without_ball(const TestMesh &m, const ravac_shape *shape, uint32
     return out;
 }
 
+/* m without the vertices within radius (geodesic, on shape) of vertex tip and their
+   triangles; index as without_vertices'. */
+static TestMesh without_ball(const TestMesh &m, const ravac_shape *shape, uint32_t tip, float radius,
+                             std::vector<uint32_t> &index)
+{
+    std::vector<float> g(m.vertex_count());
+    REQUIRE(ravac_shape_geodesics(shape, &tip, 1, g.data()) == RAVAC_OK);
+    std::vector<bool> cut(m.vertex_count());
+    for (size_t v = 0; v < cut.size(); ++v) cut[v] = g[v] <= radius;
+    return without_vertices(m, cut, index);
+}
+
+/* m without the vertices above the plane across coordinate axis at fraction of m's extent
+   along it (from its lowest vertex), and their triangles; index as without_vertices'. */
+static TestMesh below_plane(const TestMesh &m, int axis, float fraction, std::vector<uint32_t> &index)
+{
+    float lo = m.positions[axis], hi = lo;
+    for (size_t v = 0; v < m.vertex_count(); ++v) {
+        lo = std::min(lo, m.positions[3 * v + axis]);
+        hi = std::max(hi, m.positions[3 * v + axis]);
+    }
+    std::vector<bool> cut(m.vertex_count());
+    for (size_t v = 0; v < cut.size(); ++v) cut[v] = m.positions[3 * v + axis] > lo + fraction * (hi - lo);
+    return without_vertices(m, cut, index);
+}
+
 /* What a cut case must show: more than removed source vertices without a counterpart, false
    matches below false_share, coverage above coverage, vertex map D_grd below error. */
 struct CutBounds {
     size_t removed;
     double false_share, coverage, error;
 };
+
+/* The figures of the vertex map of source -> crop scaled by scale into f (the match's
+   options default but flags), and into removed the number of source vertices without a
+   counterpart. index: the crop's index of each target vertex (without_vertices); truth:
+   per source vertex its target vertex (empty: one template, the identity), carried through
+   the cut. */
+static void crop_figures(const ravac_shape *source, TestMesh crop, float scale,
+                         const std::vector<uint32_t> &index, std::vector<uint32_t> truth,
+                         unsigned flags, CorpusMapFigures &f, size_t &removed)
+{
+    for (float &x : crop.positions) x *= scale;
+    ShapeHolder t(create_shape(crop));
+    REQUIRE(t.shape);
+    if (truth.empty()) truth = index; /* one template: the identity, through the cut */
+    else
+        for (uint32_t &x : truth)
+            if (x != RAVAC_NO_MATCH) x = index[x];
+    removed = 0;
+    for (uint32_t x : truth) removed += x == RAVAC_NO_MATCH;
+    map_figures(source, t.shape, truth, f, flags);
+}
 
 /* The figures of the vertex map of source -> target cut by without_ball around target
    vertex tip (RAVAC_NO_MATCH: its extremity of least y), radius times g_max, and scaled by
@@ -1261,15 +1306,7 @@ static bool cut_figures(const char *source, const char *target, const char *trut
         REQUIRE(is_extremity);
     }
     TestMesh crop = without_ball(b, whole.shape, tip, radius * ravac_shape_diameter(whole.shape), index);
-    for (float &x : crop.positions) x *= scale;
-    ShapeHolder t(create_shape(crop));
-    REQUIRE(t.shape);
-    if (!truth_file) truth = index; /* one template: the identity, through the cut */
-    else
-        for (uint32_t &x : truth)
-            if (x != RAVAC_NO_MATCH) x = index[x];
-    for (uint32_t x : truth) removed += x == RAVAC_NO_MATCH;
-    map_figures(s.shape, t.shape, truth, f, flags);
+    crop_figures(s.shape, crop, scale, index, truth, flags, f, removed);
     return true;
 }
 
@@ -1323,6 +1360,31 @@ TEST_CASE("match: the extremities of a foot's stump stay in the match")
     check_cut("meshes/tosca-lowres/gorilla1.obj", "meshes/tosca-lowres/gorilla5.obj",
               "truth/tosca-lowres/gorilla1--gorilla5.map", "a gorilla to a crop without a foot",
               599, 0.25f, CutBounds{150, 0.15, 0.85, 0.06});
+}
+
+/* A half body: SCAPE mesh000 -> mesh001 below the plane at 45% of its height (the legs
+   and the hips; 8239 of 12500 vertices cut away), which keeps 4 of mesh001's 7
+   extremities (the heels and the toes). Measured: vertex map D_grd 0.021, coverage 0.898,
+   false matches 0.0023. Without the voting (RAVAC_ABLATE_VOTING) coverage 0.36; without the
+   rim test (RAVAC__RIM_TEST 0) false matches 0.039. An upper half is a weak case (see the
+   README, "Half bodies"), so none is tested. */
+TEST_CASE("match: a body to its lower half maps the legs and leaves the rest unmatched")
+{
+    TestMesh a, b;
+    if (!load_corpus_pair("meshes/scape/mesh000.obj", "meshes/scape/mesh001.obj", a, b,
+                          "a body to its lower half"))
+        return;
+    ShapeHolder s(create_shape(a));
+    REQUIRE(s.shape);
+    std::vector<uint32_t> index;
+    const TestMesh half = below_plane(b, 0, 0.45f, index);
+    CorpusMapFigures f;
+    size_t removed = 0;
+    crop_figures(s.shape, half, 1.0f, index, {}, 0, f, removed);
+    CHECK(removed > 8000);
+    CHECK(f.error < 0.04);
+    CHECK(f.coverage > 0.85);
+    CHECK(f.false_share < 0.02);
 }
 
 /* A crop cut across a broad part, not at a narrow wrist: tosca-lowres horse5 -> horse0
