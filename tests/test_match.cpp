@@ -1254,6 +1254,15 @@ struct CutBounds {
     double false_share, coverage, error;
 };
 
+/* Checks the figures of a cut case against its bounds. */
+static void check_bounds(const CorpusMapFigures &f, size_t removed, const CutBounds &bounds)
+{
+    CHECK(removed > bounds.removed);
+    CHECK(f.false_share < bounds.false_share);
+    CHECK(f.coverage > bounds.coverage);
+    CHECK(f.error < bounds.error);
+}
+
 /* The figures of the vertex map of source -> crop scaled by scale into f (the match's
    options default but flags), and into removed the number of source vertices without a
    counterpart. index: the crop's index of each target vertex (without_vertices); truth:
@@ -1319,10 +1328,7 @@ static void check_cut(const char *source, const char *target, const char *truth_
     CorpusMapFigures f;
     size_t removed = 0;
     if (!cut_figures(source, target, truth_file, what, tip, radius, scale, 0, f, removed)) return;
-    CHECK(removed > bounds.removed);
-    CHECK(f.false_share < bounds.false_share);
-    CHECK(f.coverage > bounds.coverage);
-    CHECK(f.error < bounds.error);
+    check_bounds(f, removed, bounds);
 }
 
 /* The extremities of a cut's rim leave the match (ravac__leave_cut_tips; RAVAC_KEEP_CUT_TIPS
@@ -1381,10 +1387,7 @@ TEST_CASE("match: a body to its lower half maps the legs and leaves the rest unm
     CorpusMapFigures f;
     size_t removed = 0;
     crop_figures(s.shape, half, 1.0f, index, {}, 0, f, removed);
-    CHECK(removed > 8000);
-    CHECK(f.error < 0.04);
-    CHECK(f.coverage > 0.85);
-    CHECK(f.false_share < 0.02);
+    check_bounds(f, removed, CutBounds{8000, 0.02, 0.85, 0.04});
 }
 
 /* A crop cut across a broad part, not at a narrow wrist: tosca-lowres horse5 -> horse0
