@@ -4457,7 +4457,8 @@ static ravac_status ravac__voting_buffers(ravac__voting *V, ravac__pool *pool)
 
 /* A candidate triplet map of the plan. */
 typedef struct ravac__planned_map {
-    double score;          /* summed ranking estimates of its three pairs */
+    double score;          /* summed ranking estimates of its three pairs, plus the
+                              triangle's own distortion (ravac__triplet_distortion) */
     uint32_t generator, rank;
     int permutation;
 } ravac__planned_map;
@@ -4471,8 +4472,41 @@ static int ravac__planned_compare(const void *pa, const void *pb)
     return a->permutation - b->permutation;
 }
 
+/* The weight of a triplet map's own distortion in the plan's score (0: the summed ranking
+   estimates alone, as before). See the README's "The triangle's shape". */
+#ifndef RAVAC__PLAN_SHAPE_WEIGHT
+#define RAVAC__PLAN_SHAPE_WEIGHT 1.0
+#endif
+
+/* How far the map a -> b (b permuted by permutation p) bends its own triangle: the mean
+   over its three sides of |g_S / m_S - g_T / m_T|, each shape's side divided by that
+   shape's longest side (m_S, m_T), as the ranking's estimates are normalised. The
+   estimates judge each pair by the best maps of 2 to 5 pairs anywhere, so alike parts
+   (four hooves, two hands) get alike estimates, and the least summed estimates can prefer
+   a map that crosses the triangle (a front hoof for a hind one); the triangle's own sides
+   tell those maps apart (not a mirror image, which the voting's fits decide). 0 when a
+   side is 0 or infinite. */
+static double ravac__triplet_distortion(const ravac__voting *V, const uint32_t *a,
+                                        const uint32_t *b, int p)
+{
+    double gs[3], gt[3], ms = 0.0, mt = 0.0, d = 0.0;
+    int l;
+    for (l = 0; l < 3; ++l) {
+        int k = (l + 1) % 3;
+        gs[l] = ravac__g(V->S, a[l], a[k]);
+        gt[l] = ravac__g(V->T, b[ravac__permutations[p][l]], b[ravac__permutations[p][k]]);
+        if (gs[l] > ms) ms = gs[l];
+        if (gt[l] > mt) mt = gt[l];
+    }
+    if (!(ms > 0.0 && mt > 0.0) || ms == INFINITY || mt == INFINITY) return 0.0;
+    for (l = 0; l < 3; ++l) d += fabs(gs[l] / ms - gt[l] / mt);
+    return d / 3.0;
+}
+
 /* Every allowed map, then (unless every map votes, v.4) the max_maps_per_triplet of each
-   source triplet with the least summed ranking estimates. */
+   source triplet with the least score: the summed ranking estimates of its three pairs
+   plus RAVAC__PLAN_SHAPE_WEIGHT times the triangle's own distortion (not in the paper,
+   where every qualified map votes). */
 static ravac_status ravac__plan_maps(ravac__voting *V, const ravac__keyset *G3,
                                      ravac__planned_map **out, size_t *count, ravac__pool *pool)
 {
@@ -4487,9 +4521,11 @@ static ravac_status ravac__plan_maps(ravac__voting *V, const ravac__keyset *G3,
         for (p = 0; p < 6; ++p) {
             if (!ravac__map_allowed(V, A, B, p)) continue;
             m[n].score = 0.0;
-            if (!V->all_maps)
+            if (!V->all_maps) {
                 for (l = 0; l < 3; ++l)
                     m[n].score += V->ranking->estimate[a[l] * RAVAC__MAX_MATCH + b[ravac__permutations[p][l]]];
+                m[n].score += RAVAC__PLAN_SHAPE_WEIGHT * ravac__triplet_distortion(V, a, b, p);
+            }
             m[n].generator = (uint32_t)g;
             m[n].rank = (uint32_t)ravac__triplet_rank(A);
             m[n].permutation = p;
