@@ -422,8 +422,9 @@ typedef struct ravac_match_options {
     size_t max_generators;     /* cap per G(k): past it the level is rebuilt with a tighter
                                   threshold; 65536 (reached past ~12 extremities) */
     size_t max_maps_per_triplet; /* of the qualified maps of a source triplet, this many with
-                                  the least summed ranking estimates vote (not in the paper,
-                                  where all vote: SIZE_MAX); RAVAC_DEFAULT_MAX_MAPS_PER_TRIPLET */
+                                  the least summed ranking estimates plus the distortion of
+                                  the map's own triangle vote (not in the paper, where all
+                                  vote: SIZE_MAX); RAVAC_DEFAULT_MAX_MAPS_PER_TRIPLET */
     float vote_scale;          /* votes are exp(-d / (vote_scale * g_lmax)), d the pair's
                                   distortion over the dense map, g_lmax the largest geodesic
                                   of the source triplet (the paper is silent);
