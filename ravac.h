@@ -4486,7 +4486,7 @@ static int ravac__planned_compare(const void *pa, const void *pb)
    (four hooves, two hands) get alike estimates, and the least summed estimates can prefer
    a map that crosses the triangle (a front hoof for a hind one); the triangle's own sides
    tell those maps apart (not a mirror image, which the voting's fits decide). 0 when a
-   side is 0 or infinite. */
+   shape's longest side is 0 or infinite (extremities of separate components). */
 static double ravac__triplet_distortion(const ravac__voting *V, const uint32_t *a,
                                         const uint32_t *b, int p)
 {
