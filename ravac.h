@@ -4971,6 +4971,8 @@ typedef struct ravac__flip_search {
     double chirality;       /* the weight of the chirality term (0 with RAVAC_HANDEDNESS) */
     const ravac__sides *sides_s, *sides_t; /* NULL without normals */
     double sides;           /* the weight of the sides term */
+    int sides_local;        /* its votes weighted by each triangle's own distortion (the
+                               guided start: RAVAC__FLIP_GUIDED_WEIGHT) */
     uint32_t part[RAVAC__MAX_MATCH]; /* per target extremity: its part (ravac__flip_parts) */
     uint32_t part_s[RAVAC__MAX_MATCH]; /* per source extremity: its part (ravac__flip_source_parts) */
     double central;         /* the weight of the central-order term (0: off) */
@@ -5129,10 +5131,49 @@ static int ravac__sides_vote(const ravac__flip_search *f, const uint32_t *s, con
     return hs * ht > 0.0 ? 1 : -1;
 }
 
+/* How far the geodesics of a triangle s -> t agree: 1 - their distortion (summed |g_S - kappa
+   g_T| over its three sides, relative to its summed g_S) / RAVAC__FLIP_SIDES_GATE; at most
+   1, not positive when they disagree by the gate or more or are undefined. */
+static double ravac__triangle_agreement(const ravac__flip_search *f, const uint32_t *s,
+                                        const uint32_t *t, double kappa)
+{
+    double gs = 0.0, deviation = 0.0;
+    int q;
+    for (q = 0; q < 3; ++q) {
+        double a = ravac__g(f->S, s[q], s[(q + 1) % 3]), b = ravac__g(f->T, t[q], t[(q + 1) % 3]);
+        gs += a;
+        deviation += fabs(a - kappa * b);
+    }
+    return gs > 0.0 && gs != INFINITY ? 1.0 - deviation / gs / RAVAC__FLIP_SIDES_GATE : 0.0;
+}
+
+/* The sides agreement of f's choice (ravac__sides_vote over every three matches). With
+   f->sides_local each triangle's vote is also weighted by its ravac__triangle_agreement
+   (kappa: the choice's scale), and triangles that do not agree are left out: the witness
+   points of a triangle correspond where its own geodesics do, whatever the rest of the
+   shapes (a centaur's human half against a man). */
 static double ravac__sides_agreement(const ravac__flip_search *f)
 {
-    double agree, total;
-    ravac__triple_votes(f, ravac__sides_vote, &agree, &total);
+    double agree = 0.0, total = 0.0, kappa, w, local;
+    ravac__match_pair m[RAVAC__MAX_MATCH];
+    uint32_t i, j, k, s[3], t[3];
+    int v;
+    if (!f->sides_local) {
+        ravac__triple_votes(f, ravac__sides_vote, &agree, &total);
+        return total > 0.0 ? agree / total : 0.0;
+    }
+    ravac__flip_matches(f, m);
+    kappa = ravac__pair_scale(f->S, f->T, m, f->n);
+    for (i = 0; i < f->n; ++i)
+        for (j = i + 1; j < f->n; ++j)
+            for (k = j + 1; k < f->n; ++k) {
+                s[0] = f->source[i], s[1] = f->source[j], s[2] = f->source[k];
+                t[0] = f->target[i], t[1] = f->target[j], t[2] = f->target[k];
+                if ((v = ravac__sides_vote(f, s, t, &w)) == 0) continue;
+                if (!((local = ravac__triangle_agreement(f, s, t, kappa)) > 0.0)) continue;
+                agree += v > 0 ? w * local : -w * local;
+                total += w * local;
+            }
     return total > 0.0 ? agree / total : 0.0;
 }
 
@@ -5921,26 +5962,71 @@ static void ravac__flip_drop(ravac__flip_search *f, double tolerance, double *fi
     }
 }
 
+/* The two sides tables of f into *sides, built once (and the outward normals when still
+   NULL), and f's pointers to them. */
+static ravac_status ravac__flip_sides_tables(ravac__flip_search *f, float **normal_s,
+                                             float **normal_t, ravac__sides **sides,
+                                             ravac__pool *pool)
+{
+    if (!*sides) {
+        if (!*normal_s) *normal_s = ravac__outward_normals(&f->S->shape->mesh, pool);
+        if (!*normal_t) *normal_t = ravac__outward_normals(&f->T->shape->mesh, pool);
+        if (!*normal_s || !*normal_t) return RAVAC_ERROR_OUT_OF_MEMORY;
+        *sides = RAVAC__ALLOC(pool, ravac__sides, 2);
+        if (!*sides) return RAVAC_ERROR_OUT_OF_MEMORY;
+        ravac__sides_build(f->S, *normal_s, &(*sides)[0]);
+        ravac__sides_build(f->T, *normal_t, &(*sides)[1]);
+    }
+    f->sides_s = &(*sides)[0];
+    f->sides_t = &(*sides)[1];
+    return RAVAC_OK;
+}
+
 /* Between near-isometric shapes, the sides term (ravac__sides_agreement) with its gate: when
    the geodesic distortion of f's choice is below RAVAC__FLIP_SIDES_GATE, builds the two
-   sides tables into *sides (and the outward normals when still NULL) and sets f->sides;
-   else leaves f as it is. */
+   sides tables (ravac__flip_sides_tables) and sets f->sides; else leaves f as it is. */
 static ravac_status ravac__flip_sides_on(ravac__flip_search *f, float **normal_s, float **normal_t,
                                          ravac__sides **sides, ravac__pool *pool)
 {
     double gate = 1.0 - ravac__flip_distortion(f) / RAVAC__FLIP_SIDES_GATE;
+    ravac_status status;
     if (!(RAVAC__FLIP_SIDES_WEIGHT > 0.0) || !(gate > 0.0)) return RAVAC_OK;
-    if (!*normal_s) *normal_s = ravac__outward_normals(&f->S->shape->mesh, pool);
-    if (!*normal_t) *normal_t = ravac__outward_normals(&f->T->shape->mesh, pool);
-    *sides = RAVAC__ALLOC(pool, ravac__sides, 2);
-    if (!*normal_s || !*normal_t || !*sides) return RAVAC_ERROR_OUT_OF_MEMORY;
-    ravac__sides_build(f->S, *normal_s, &(*sides)[0]);
-    ravac__sides_build(f->T, *normal_t, &(*sides)[1]);
-    f->sides_s = &(*sides)[0];
-    f->sides_t = &(*sides)[1];
+    status = ravac__flip_sides_tables(f, normal_s, normal_t, sides, pool);
+    if (status != RAVAC_OK) return status;
     f->sides = RAVAC__FLIP_SIDES_WEIGHT * gate;
     return RAVAC_OK;
 }
+
+/* The guided start: the targets searched once more from the combining choice (start), with
+   the sides term at this weight whatever the gate, each triangle's vote weighted by how far
+   its own geodesics agree (f->sides_local, ravac__triangle_agreement); then a local search
+   from that end with the objective as it was, whose end is kept when its objective is lower
+   than *fit. The gate reads the distortion of a whole choice, and between shapes that share
+   only some parts (a centaur and a man) it closes, or opens a little, while the shared parts
+   agree closely. On tosca-hires centaur0 -> michael0 the search then ended on the arms and
+   legs mirrored (objective 0.532, sides agreement -0.10), while the right map scores 0.300:
+   no move or swap leads there through better choices, and the local votes do. The guided
+   end only widens the search; the objective still decides. Measured (extremity D_grd,
+   ravac-bench --threads 1 --flags 3 --limit 8; file order / --renumber 1 / --renumber 2):
+   - the 32 hi-res pairs of set (3): 0.0590 / 0.0612 / 0.0631 -> 0.0434 / 0.0555 / 0.0436
+     (tosca-hires centaur-horse 0.0606 -> 0.0463, centaur-human 0.1012 -> 0.0531; centaur0 ->
+     michael0 0.415 -> 0.030 and 0.404 -> 0.030, centaur0 -> horse5 0.159 -> 0.045, gorilla1
+     -> victoria0 0.291 -> 0.050 with --renumber 2);
+   - the 88 pairs of sets (1) and (2): 0.0302 / 0.0482 / 0.0515 -> 0.0321 / 0.0483 / 0.0511:
+     tosca-lowres michael0 -> centaur1 0.024 -> 0.183 (the objective prefers the upper body
+     mirrored, 0.598 against 0.702, and the sides agree with it), cat1 -> cat0 0.021 -> 0.030
+     (0.064 -> 0.018 with --renumber 2);
+   - the 35 partial pairs and the generated crops (--limit 4 --crop 1 / 2 / 3, and 1 / 2 with
+     --renumber 1): the same figures.
+   - 46 other-class pairs with truth (13 suites, --limit 4) 0.0961 -> 0.0917 (tosca-hires
+     cat1 -> wolf1 0.216 -> 0.025); 188 self-made cuts 0.1090 -> 0.1100 (10 moved, tosca-lowres
+     dog0 -> its cuts up to 0.05 worse); the 17 full -> crop pairs the same figures.
+   Weights 0.4 and 1.5 gave the same maps but two. Cost: the sides tables are now built for
+   every pair; combining 0.089 -> 0.092 s (mean of the 88 pairs), 0.52 -> 0.64 s (the 32).
+   Not with RAVAC_HANDEDNESS. */
+#ifndef RAVAC__FLIP_GUIDED_WEIGHT
+#define RAVAC__FLIP_GUIDED_WEIGHT 0.75
+#endif
 
 /* The sides term can also come late: the gate is read on the first search's choice, and the
    moves of the sources (ravac__flip_sources, ravac__flip_joint) can bring the distortion
@@ -5964,7 +6050,8 @@ static ravac_status ravac__flip_sides_on(ravac__flip_search *f, float **normal_s
    (ravac__flip_targets). Between near-isometric shapes the search runs again with the
    sides term, weighted by the distortion of the first search's choice
    (RAVAC__FLIP_SIDES_WEIGHT), from that choice and from the combining choice; the better
-   end is kept. Then the sources move (ravac__flip_sources, and whole source parts:
+   end is kept. Then the guided start (RAVAC__FLIP_GUIDED_WEIGHT) may replace it. Then the
+   sources move (ravac__flip_sources, and whole source parts:
    ravac__flip_source_parts), then sources and targets together (ravac__flip_joint), then a
    source moves and a match is dropped (ravac__flip_drop: *count can fall); when the sides term's gate opens only then, the targets are searched
    once more with it (RAVAC__FLIP_LATE_SIDES). The central-order term is on from the
@@ -6028,13 +6115,29 @@ static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side
             else memcpy(f->target, end, n * sizeof *end);
         }
     }
+    if (!handedness && RAVAC__FLIP_GUIDED_WEIGHT > 0.0) { /* the guided start */
+        double weight = f->sides, guided;
+        status = ravac__flip_sides_tables(f, normal_s, normal_t, &sides, pool);
+        if (status != RAVAC_OK) return status;
+        memcpy(end, f->target, n * sizeof *end);
+        memcpy(f->target, start, n * sizeof *start);
+        f->sides = RAVAC__FLIP_GUIDED_WEIGHT;
+        f->sides_local = 1;
+        ravac__flip_targets(f, &exhaustive);
+        f->sides = weight;
+        f->sides_local = 0;
+        guided = ravac__flip_fit(f, INFINITY);
+        ravac__flip_local(f, &guided);
+        if (guided < fit) fit = guided;
+        else memcpy(f->target, end, n * sizeof *end);
+    }
     if (!handedness) ravac__flip_sources(f, tolerance, &fit);
     for (i = 0; !handedness && RAVAC__FLIP_SOURCE_PARTS && i < RAVAC__MAX_MATCH &&
                 ravac__flip_source_parts(f, tolerance, &fit); ++i)
         ravac__flip_sources(f, tolerance, &fit);
     if (!handedness && RAVAC__FLIP_JOINT) ravac__flip_joint(f, rank, tolerance, &fit);
     if (!handedness && RAVAC__FLIP_DROP) ravac__flip_drop(f, tolerance, &fit);
-    if (RAVAC__FLIP_LATE_SIDES && !sides) { /* the gate opened after the moves of the sources */
+    if (RAVAC__FLIP_LATE_SIDES && !(f->sides > 0.0)) { /* the gate opened after the moves of the sources */
         status = ravac__flip_sides_on(f, normal_s, normal_t, &sides, pool);
         if (status != RAVAC_OK) return status;
         if (f->sides > 0.0) ravac__flip_targets(f, &exhaustive);

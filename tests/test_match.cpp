@@ -958,7 +958,7 @@ static std::vector<uint32_t> landmark_truth(const ravac_shape *source, const cha
    at least min_pairs extremity pairs, at least 5 of them evaluated, extremity D_grd below
    0.1. Reports the skip without the corpus. */
 static void check_landmark_pair(const char *source, const char *target, const char *truth_file,
-                                size_t min_pairs)
+                                size_t min_pairs, size_t min_evaluated = 5)
 {
     TestMesh a, b;
     ShapeHolder s, t;
@@ -972,7 +972,7 @@ static void check_landmark_pair(const char *source, const char *target, const ch
     REQUIRE(ravac_geodesic_error(t.shape, ravac_correspondence_extremities(c.c), n, truth.data(), &error,
                                  &evaluated) == RAVAC_OK);
     CHECK(n >= min_pairs);
-    CHECK(evaluated >= 5);
+    CHECK(evaluated >= min_evaluated);
     CHECK(error < 0.1);
 }
 
@@ -995,6 +995,22 @@ TEST_CASE("match: a hand matched to its mirror twin as a whole is swapped back o
 {
     check_landmark_pair("meshes/tosca-hires/gorilla1.obj", "meshes/tosca-hires/victoria0.obj",
                         "truth/tosca-hires/gorilla1--victoria0.pairs", 10);
+}
+
+/* The guided start of the mirror-twin search (RAVAC__FLIP_GUIDED_WEIGHT). On tosca-hires
+   centaur0 -> michael0 (16K and 53K vertices, landmark truth: the head, the hands and the
+   elbows, so 4 extremities are evaluated) the sides term's gate, read on the whole choice,
+   hardly opens (distortion 0.084: the horse half against the legs), and the search ended
+   on the arms and legs mirrored; on centaur0 -> horse5 (19K) the search ended on a map
+   that the guided end beats. Measured (extremity D_grd): 0.415 and 0.159 without the
+   guided start (-DRAVAC__FLIP_GUIDED_WEIGHT=0), 0.030 and 0.045 with it. */
+TEST_CASE("match: the guided start finds the right side on real centaur -> man and horse pairs" *
+          doctest::test_suite("heavy"))
+{
+    check_landmark_pair("meshes/tosca-hires/centaur0.obj", "meshes/tosca-hires/michael0.obj",
+                        "truth/tosca-hires/centaur0--michael0.pairs", 10, 4);
+    check_landmark_pair("meshes/tosca-hires/centaur0.obj", "meshes/tosca-hires/horse5.obj",
+                        "truth/tosca-hires/centaur0--horse5.pairs", 8);
 }
 
 /* The vertex map of a corpus pair against its per-vertex truth file (-1: no counterpart):
