@@ -6000,8 +6000,8 @@ static ravac_status ravac__flip_sides_on(ravac__flip_search *f, float **normal_s
 /* The guided start: the targets searched once more from the combining choice (start), with
    the sides term at this weight whatever the gate, each triangle's vote weighted by how far
    its own geodesics agree (f->sides_local, ravac__triangle_agreement); then a local search
-   from that end with the objective as it was, whose end is kept when its objective is lower
-   than *fit. The gate reads the distortion of a whole choice, and between shapes that share
+   from that end with the objective as it was, whose end replaces the search's when its
+   objective is lower. The gate reads the distortion of a whole choice, and between shapes that share
    only some parts (a centaur and a man) it closes, or opens a little, while the shared parts
    agree closely. On tosca-hires centaur0 -> michael0 the search then ended on the arms and
    legs mirrored (objective 0.532, sides agreement -0.10), while the right map scores 0.300:
