@@ -5090,13 +5090,31 @@ static double ravac__chirality(const double *x, const double *y, uint32_t n)
 typedef int (*ravac__triple_vote)(const ravac__flip_search *f, const uint32_t *s, const uint32_t *t,
                                   double *weight);
 
+/* How far the geodesics of a triangle s -> t agree: 1 - their distortion (summed |g_S - kappa
+   g_T| over its three sides, relative to its summed g_S) / RAVAC__FLIP_SIDES_GATE; at most
+   1, not positive when they disagree by the gate or more or are undefined. */
+static double ravac__triangle_agreement(const ravac__flip_search *f, const uint32_t *s,
+                                        const uint32_t *t, double kappa)
+{
+    double gs = 0.0, deviation = 0.0;
+    int q;
+    for (q = 0; q < 3; ++q) {
+        double a = ravac__g(f->S, s[q], s[(q + 1) % 3]), b = ravac__g(f->T, t[q], t[(q + 1) % 3]);
+        gs += a;
+        deviation += fabs(a - kappa * b);
+    }
+    return gs > 0.0 && gs != INFINITY ? 1.0 - deviation / gs / RAVAC__FLIP_SIDES_GATE : 0.0;
+}
+
 /* The weighted sum of the votes of every three matches (in index order) into *agree, and
-   of their weights into *total. */
-static void ravac__triple_votes(const ravac__flip_search *f, ravac__triple_vote vote, double *agree,
-                                double *total)
+   of their weights into *total. With kappa > 0 each weight is also multiplied by the
+   triangle's ravac__triangle_agreement at that scale, and triangles without a positive one
+   are left out. */
+static void ravac__triple_votes(const ravac__flip_search *f, ravac__triple_vote vote, double kappa,
+                                double *agree, double *total)
 {
     uint32_t i, j, k, s[3], t[3];
-    double w;
+    double w, local;
     int v;
     *agree = *total = 0.0;
     for (i = 0; i < f->n; ++i)
@@ -5105,6 +5123,10 @@ static void ravac__triple_votes(const ravac__flip_search *f, ravac__triple_vote 
                 s[0] = f->source[i], s[1] = f->source[j], s[2] = f->source[k];
                 t[0] = f->target[i], t[1] = f->target[j], t[2] = f->target[k];
                 if ((v = vote(f, s, t, &w)) == 0) continue;
+                if (kappa > 0.0) {
+                    if (!((local = ravac__triangle_agreement(f, s, t, kappa)) > 0.0)) continue;
+                    w *= local;
+                }
                 *agree += v > 0 ? w : -w;
                 *total += w;
             }
@@ -5131,22 +5153,6 @@ static int ravac__sides_vote(const ravac__flip_search *f, const uint32_t *s, con
     return hs * ht > 0.0 ? 1 : -1;
 }
 
-/* How far the geodesics of a triangle s -> t agree: 1 - their distortion (summed |g_S - kappa
-   g_T| over its three sides, relative to its summed g_S) / RAVAC__FLIP_SIDES_GATE; at most
-   1, not positive when they disagree by the gate or more or are undefined. */
-static double ravac__triangle_agreement(const ravac__flip_search *f, const uint32_t *s,
-                                        const uint32_t *t, double kappa)
-{
-    double gs = 0.0, deviation = 0.0;
-    int q;
-    for (q = 0; q < 3; ++q) {
-        double a = ravac__g(f->S, s[q], s[(q + 1) % 3]), b = ravac__g(f->T, t[q], t[(q + 1) % 3]);
-        gs += a;
-        deviation += fabs(a - kappa * b);
-    }
-    return gs > 0.0 && gs != INFINITY ? 1.0 - deviation / gs / RAVAC__FLIP_SIDES_GATE : 0.0;
-}
-
 /* The sides agreement of f's choice (ravac__sides_vote over every three matches). With
    f->sides_local each triangle's vote is also weighted by its ravac__triangle_agreement
    (kappa: the choice's scale), and triangles that do not agree are left out: the witness
@@ -5154,26 +5160,13 @@ static double ravac__triangle_agreement(const ravac__flip_search *f, const uint3
    shapes (a centaur's human half against a man). */
 static double ravac__sides_agreement(const ravac__flip_search *f)
 {
-    double agree = 0.0, total = 0.0, kappa, w, local;
-    ravac__match_pair m[RAVAC__MAX_MATCH];
-    uint32_t i, j, k, s[3], t[3];
-    int v;
-    if (!f->sides_local) {
-        ravac__triple_votes(f, ravac__sides_vote, &agree, &total);
-        return total > 0.0 ? agree / total : 0.0;
+    double agree, total, kappa = 0.0;
+    if (f->sides_local) {
+        ravac__match_pair m[RAVAC__MAX_MATCH];
+        ravac__flip_matches(f, m);
+        kappa = ravac__pair_scale(f->S, f->T, m, f->n);
     }
-    ravac__flip_matches(f, m);
-    kappa = ravac__pair_scale(f->S, f->T, m, f->n);
-    for (i = 0; i < f->n; ++i)
-        for (j = i + 1; j < f->n; ++j)
-            for (k = j + 1; k < f->n; ++k) {
-                s[0] = f->source[i], s[1] = f->source[j], s[2] = f->source[k];
-                t[0] = f->target[i], t[1] = f->target[j], t[2] = f->target[k];
-                if ((v = ravac__sides_vote(f, s, t, &w)) == 0) continue;
-                if (!((local = ravac__triangle_agreement(f, s, t, kappa)) > 0.0)) continue;
-                agree += v > 0 ? w * local : -w * local;
-                total += w * local;
-            }
+    ravac__triple_votes(f, ravac__sides_vote, kappa, &agree, &total);
     return total > 0.0 ? agree / total : 0.0;
 }
 
@@ -5254,7 +5247,7 @@ static int ravac__central_vote(const ravac__flip_search *f, const uint32_t *s, c
 static double ravac__central_agreement(const ravac__flip_search *f)
 {
     double agree, total;
-    ravac__triple_votes(f, ravac__central_vote, &agree, &total);
+    ravac__triple_votes(f, ravac__central_vote, 0.0, &agree, &total);
     return total > 0.0 ? fabs(agree) / total : 1.0;
 }
 
