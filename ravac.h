@@ -5994,9 +5994,9 @@ static ravac_status ravac__flip_sides_on(ravac__flip_search *f, float **normal_s
    the sides term at this weight whatever the gate, each triangle's vote weighted by how far
    its own geodesics agree (f->sides_local, ravac__triangle_agreement); then a local search
    from that end with the objective as it was, whose end replaces the search's when its
-   objective is lower. The gate reads the distortion of a whole choice, and between shapes that share
-   only some parts (a centaur and a man) it closes, or opens a little, while the shared parts
-   agree closely. On tosca-hires centaur0 -> michael0 the search then ended on the arms and
+   objective is lower. The gate reads the distortion of a whole choice, and between shapes
+   that share only some parts (a centaur and a man) it closes, or opens a little, while the
+   shared parts agree closely. On tosca-hires centaur0 -> michael0 the search then ended on the arms and
    legs mirrored (objective 0.532, sides agreement -0.10), while the right map scores 0.300:
    no move or swap leads there through better choices, and the local votes do. The guided
    end only widens the search; the objective still decides. Measured (extremity D_grd,
@@ -6010,7 +6010,7 @@ static ravac_status ravac__flip_sides_on(ravac__flip_search *f, float **normal_s
      mirrored, 0.598 against 0.702, and the sides agree with it), cat1 -> cat0 0.021 -> 0.030
      (0.064 -> 0.018 with --renumber 2);
    - the 35 partial pairs and the generated crops (--limit 4 --crop 1 / 2 / 3, and 1 / 2 with
-     --renumber 1): the same figures.
+     --renumber 1): the same figures;
    - 46 other-class pairs with truth (13 suites, --limit 4) 0.0961 -> 0.0917 (tosca-hires
      cat1 -> wolf1 0.216 -> 0.025); 188 self-made cuts 0.1090 -> 0.1100 (10 moved, tosca-lowres
      dog0 -> its cuts up to 0.05 worse); the 17 full -> crop pairs the same figures.
@@ -6130,7 +6130,7 @@ static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side
         ravac__flip_sources(f, tolerance, &fit);
     if (!handedness && RAVAC__FLIP_JOINT) ravac__flip_joint(f, rank, tolerance, &fit);
     if (!handedness && RAVAC__FLIP_DROP) ravac__flip_drop(f, tolerance, &fit);
-    if (RAVAC__FLIP_LATE_SIDES && !(f->sides > 0.0)) { /* the gate opened after the moves of the sources */
+    if (RAVAC__FLIP_LATE_SIDES && !(f->sides > 0.0)) { /* the gate opened after the source moves */
         status = ravac__flip_sides_on(f, normal_s, normal_t, &sides, pool);
         if (status != RAVAC_OK) return status;
         if (f->sides > 0.0) ravac__flip_targets(f, &exhaustive);
