@@ -5990,6 +5990,103 @@ static ravac_status ravac__flip_sides_on(ravac__flip_search *f, float **normal_s
     return RAVAC_OK;
 }
 
+/* How far geodesics x and y of one shape differ, for the twins' costs: |x - y|, 0 when both
+   are INFINITY (between the same two components), far (the longest geodesic) when one is. */
+static double ravac__twin_term(double x, double y, double far)
+{
+    if (x == INFINITY || y == INFINITY) return x == y ? 0.0 : far;
+    return fabs(x - y);
+}
+
+/* The geodesic distortion of sigma as a self-map of extremities e[0..n) of side X: summed
+   |g(e_c, e_k) - g(e_sigma(c), e_sigma(k))| over the pairs, relative to their summed g. */
+static double ravac__twin_distortion(const ravac__side *X, const uint32_t *e, uint32_t n,
+                                     const uint32_t *sigma, double far)
+{
+    double deviation = 0.0, sum = 0.0;
+    uint32_t c, k;
+    for (c = 0; c < n; ++c)
+        for (k = c + 1; k < n; ++k) {
+            double x = ravac__g(X, e[c], e[k]);
+            deviation += ravac__twin_term(x, ravac__g(X, e[sigma[c]], e[sigma[k]]), far);
+            if (x != INFINITY) sum += x;
+        }
+    return sum > 0.0 ? deviation / sum : INFINITY;
+}
+
+/* The mirror twins of extremities e[0..n) of side X (distinct): the permutation sigma of
+   0..n-1, not the identity, that best keeps their geodesics and swaps a far pair (one at
+   least half the longest geodesic among them apart): an intrinsic reflection of the set. For
+   each far pair (a, b), sigma swaps a and b and takes every other c to the d whose distances
+   to b and a are c's to a and b (the assignment solver); then, three times, to the d whose
+   distances to every sigma(k) are c's to every k; then single exchanges of two images while
+   one lowers the distortion (ravac__twin_distortion). The least distorted sigma over the far
+   pairs is kept. *found is 0 when there is none (fewer than 3 extremities). O(n^6) at worst
+   for n matches (n <= RAVAC__MAX_MATCH). */
+static ravac_status ravac__flip_twins(const ravac__side *X, const uint32_t *e, uint32_t n,
+                                      uint32_t *sigma, int *found, ravac__pool *pool)
+{
+    float *cost;
+    ravac__matrix matrix;
+    ravac__assign_pair forced[2];
+    uint32_t a, b, c, d, k, pass, twin[RAVAC__MAX_MATCH];
+    double far = 0.0, best = INFINITY;
+    ravac_status status = RAVAC_OK;
+    *found = 0;
+    if (n < 3) return RAVAC_OK;
+    cost = RAVAC__ALLOC(pool, float, (size_t)n * n);
+    if (!cost) return RAVAC_ERROR_OUT_OF_MEMORY;
+    matrix.data = cost, matrix.rows = matrix.cols = n;
+    for (a = 0; a < n; ++a)
+        for (b = a + 1; b < n; ++b)
+            if (ravac__g(X, e[a], e[b]) != INFINITY && ravac__g(X, e[a], e[b]) > far)
+                far = ravac__g(X, e[a], e[b]);
+    for (a = 0; a < n && status == RAVAC_OK; ++a)
+        for (b = a + 1; b < n && status == RAVAC_OK; ++b) {
+            double gab = ravac__g(X, e[a], e[b]), now;
+            int moved = 1;
+            if (gab == INFINITY || gab < 0.5 * far) continue;
+            forced[0].row = a, forced[0].col = b, forced[1].row = b, forced[1].col = a;
+            for (pass = 0; pass < 4 && status == RAVAC_OK; ++pass) {
+                for (c = 0; c < n; ++c)
+                    for (d = 0; d < n; ++d) {
+                        double x = 0.0;
+                        if (pass == 0)
+                            x = ravac__twin_term(ravac__g(X, e[c], e[a]), ravac__g(X, e[d], e[b]), far) +
+                                ravac__twin_term(ravac__g(X, e[c], e[b]), ravac__g(X, e[d], e[a]), far);
+                        else
+                            for (k = 0; k < n; ++k)
+                                x += ravac__twin_term(ravac__g(X, e[c], e[k]), ravac__g(X, e[d], e[twin[k]]), far);
+                        cost[c * n + d] = (float)x;
+                    }
+                status = ravac__assign(&matrix, forced, 2, twin, NULL, pool);
+            }
+            if (status != RAVAC_OK) break;
+            for (c = 0; c < n && twin[c] < n; ++c) {}
+            if (c < n) continue; /* not a permutation (cannot happen for a square problem) */
+            now = ravac__twin_distortion(X, e, n, twin, far);
+            while (moved) { /* single exchanges of two images, the far pair kept */
+                moved = 0;
+                for (c = 0; c < n; ++c)
+                    for (d = c + 1; d < n; ++d) {
+                        double x;
+                        if (c == a || c == b || d == a || d == b) continue;
+                        k = twin[c], twin[c] = twin[d], twin[d] = k;
+                        x = ravac__twin_distortion(X, e, n, twin, far);
+                        if (x < now) now = x, moved = 1;
+                        else k = twin[c], twin[c] = twin[d], twin[d] = k;
+                    }
+            }
+            if (now < best) {
+                best = now;
+                memcpy(sigma, twin, n * sizeof *twin);
+                *found = 1;
+            }
+        }
+    ravac__free(pool, cost);
+    return status;
+}
+
 /* The guided start: the targets searched once more from the combining choice (start), with
    the sides term at this weight whatever the gate, each triangle's vote weighted by how far
    its own geodesics agree (f->sides_local, ravac__triangle_agreement); then a local search
@@ -6019,6 +6116,22 @@ static ravac_status ravac__flip_sides_on(ravac__flip_search *f, float **normal_s
    Not with RAVAC_HANDEDNESS. */
 #ifndef RAVAC__FLIP_GUIDED_WEIGHT
 #define RAVAC__FLIP_GUIDED_WEIGHT 0.75
+#endif
+
+/* The mirror start: after the guided start, every target is replaced by its mirror twin
+   (ravac__flip_twins: the intrinsic reflection of the chosen targets) and searched from
+   there as the guided start is; call its end the mirror end. When the mirror end distorts
+   the geodesics less than the search's end, the shapes are at least that near-isometric,
+   and the sides term's gate opens as far as the mirror end's distortion says (it never
+   closes here). Then a local search from the mirror end under that objective, whose end
+   replaces the search's when its objective is lower. A whole mirror image is as isometric as
+   the right map between symmetric shapes, but not between two people in two poses: on
+   faust-scaled tr_reg_001-rot -> tr_reg_024 the search ended on the whole mirror image
+   (extremity D_grd 0.672, geodesic distortion 0.081, so the sides weight was 0.29 and the
+   layout terms, which the poses fool, decided), while the right map distorts 0.047; no
+   sequence of single moves and swaps leads there through better choices. MEASURED */
+#ifndef RAVAC__FLIP_MIRROR_START
+#define RAVAC__FLIP_MIRROR_START 1
 #endif
 
 /* The sides term can also come late: the gate is read on the first search's choice, and the
@@ -6123,6 +6236,39 @@ static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side
         ravac__flip_local(f, &guided);
         if (guided < fit) fit = guided;
         else memcpy(f->target, end, n * sizeof *end);
+    }
+    if (!handedness && RAVAC__FLIP_MIRROR_START) { /* the mirror start */
+        uint32_t sigma[RAVAC__MAX_MATCH], mirror[RAVAC__MAX_MATCH];
+        int found;
+        status = ravac__flip_twins(T, f->target, n, sigma, &found, pool);
+        if (status != RAVAC_OK) return status;
+        if (found) {
+            double weight = f->sides, mirrored, least;
+            status = ravac__flip_sides_tables(f, normal_s, normal_t, &sides, pool);
+            if (status != RAVAC_OK) return status;
+            memcpy(end, f->target, n * sizeof *end);
+            for (i = 0; i < n; ++i) f->target[i] = end[sigma[i]];
+            f->sides = RAVAC__FLIP_GUIDED_WEIGHT; /* searched as the guided start is */
+            f->sides_local = 1;
+            mirrored = ravac__flip_fit(f, INFINITY);
+            ravac__flip_local(f, &mirrored);
+            f->sides = weight;
+            f->sides_local = 0;
+            memcpy(mirror, f->target, n * sizeof *mirror);
+            least = ravac__flip_distortion(f);
+            memcpy(f->target, end, n * sizeof *end);
+            if (least < ravac__flip_distortion(f) &&
+                RAVAC__FLIP_SIDES_WEIGHT * (1.0 - least / RAVAC__FLIP_SIDES_GATE) > weight) {
+                /* the shapes are as isometric as the mirror end: the gate opens that far */
+                f->sides = RAVAC__FLIP_SIDES_WEIGHT * (1.0 - least / RAVAC__FLIP_SIDES_GATE);
+                fit = ravac__flip_fit(f, INFINITY);
+            }
+            memcpy(f->target, mirror, n * sizeof *mirror);
+            mirrored = ravac__flip_fit(f, INFINITY);
+            ravac__flip_local(f, &mirrored);
+            if (mirrored < fit) fit = mirrored;
+            else memcpy(f->target, end, n * sizeof *end);
+        }
     }
     if (!handedness) ravac__flip_sources(f, tolerance, &fit);
     for (i = 0; !handedness && RAVAC__FLIP_SOURCE_PARTS && i < RAVAC__MAX_MATCH &&

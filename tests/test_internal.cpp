@@ -1071,6 +1071,58 @@ TEST_CASE("the central order tells twins swapped alone from a proper map and a w
     CHECK(reversed == defined);
 }
 
+/* The mirror twins (ravac__flip_twins) of a layout symmetric under x -> -x: a body's head top,
+   ears, hands, feet and back, listed out of order and with extremity indices that are not
+   0..n-1. Every lateral point's twin is its reflection and every point on the mid-plane is
+   its own, also with the points moved a little off the symmetry (by up to 2% of the body's
+   size). Fewer than three extremities have no twins, and a refused allocation is reported. */
+TEST_CASE("the mirror twins of a symmetric layout are its reflection")
+{
+    /* x, y, z; the mirror of point i is the point with x negated */
+    const double body[8][3] = {{0, 1.8, 0},       {-0.15, 1.6, 0}, {0.15, 1.6, 0},  {-1, 0.6, 0.2},
+                               {1, 0.6, 0.2},     {-0.4, -1.5, 0.3}, {0.4, -1.5, 0.3}, {0, 0.2, -0.5}};
+    const uint32_t mirror_of[8] = {0, 2, 1, 4, 3, 6, 5, 7};
+    const uint32_t order[8] = {5, 0, 3, 7, 2, 6, 1, 4}; /* e[k] is body point order[k] */
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(-0.02, 0.02);
+    for (int noisy = 0; noisy < 2; ++noisy) {
+        CAPTURE(noisy);
+        /* the side's extremity 2 + k is body point order[k] (0 and 1 are far decoys) */
+        std::vector<double> p(3 * 10, 0.0);
+        p[0] = 50, p[3] = -50;
+        for (uint32_t k = 0; k < 8; ++k)
+            for (int c = 0; c < 3; ++c) p[3 * (2 + k) + c] = body[order[k]][c] + (noisy ? u(rng) : 0.0);
+        ravac__side side;
+        points_side(side, p);
+        uint32_t e[8], sigma[8];
+        for (uint32_t k = 0; k < 8; ++k) e[k] = 2 + k;
+        ravac_allocator none;
+        std::memset(&none, 0, sizeof none);
+        ravac__pool pool;
+        ravac__pool_init(&pool, &none);
+        int found = 0;
+        REQUIRE(ravac__flip_twins(&side, e, 8, sigma, &found, &pool) == RAVAC_OK);
+        REQUIRE(found);
+        for (uint32_t k = 0; k < 8; ++k) {
+            CAPTURE(k);
+            REQUIRE(sigma[k] < 8);
+            CHECK(order[sigma[k]] == mirror_of[order[k]]);
+        }
+        CHECK(ravac__flip_twins(&side, e, 2, sigma, &found, &pool) == RAVAC_OK);
+        CHECK(!found);
+        CHECK(pool.bytes == 0);
+        ravac__pool_release(&pool);
+
+        ravac_allocator refuse{};
+        refuse.allocate = refuse_allocation;
+        refuse.deallocate = unused_deallocation;
+        ravac__pool_init(&pool, &refuse);
+        CHECK(ravac__flip_twins(&side, e, 8, sigma, &found, &pool) == RAVAC_ERROR_OUT_OF_MEMORY);
+        CHECK(!found);
+        ravac__pool_release(&pool);
+    }
+}
+
 /* The dense stage's cover cache (ravac__disks): regions sampled with every sample's disk
    computed once give the samples that the incremental runs give, also when a later region
    asks for a larger radius than a disk holds (it is then computed again), and they leave

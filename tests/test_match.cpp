@@ -1013,6 +1013,22 @@ TEST_CASE("match: the guided start finds the right side on real centaur -> man a
                         "truth/tosca-hires/centaur0--horse5.pairs", 8);
 }
 
+/* The mirror start of the mirror-twin search (RAVAC__FLIP_MIRROR_START). On faust-scaled
+   tr_reg_001-rot -> tr_reg_024 (two people in two poses, 6.9K vertices; one template, so the
+   truth is the identity) the search ended on the whole mirror image: its geodesic
+   distortion, 0.081, kept the sides term's weight at 0.29, and the layout terms, which the
+   poses fool, preferred it. The mirror start reaches the right map (distortion 0.047), whose
+   distortion opens the gate further. On tosca-lowres michael0 -> centaur1 (landmark truth)
+   the guided start had put the man's hands and ears on the centaur's other side, and the
+   search from their twins finds them back. Measured (extremity D_grd): 0.672 and 0.183
+   without the mirror start (-DRAVAC__FLIP_MIRROR_START=0), 0.009 and 0.048 with it. */
+TEST_CASE("match: the mirror start turns a whole mirror image back on real pairs")
+{
+    check_template_pair("meshes/faust-lps/tr_reg_001-rot.obj", "meshes/faust/tr_reg_024.obj", 10);
+    check_landmark_pair("meshes/tosca-lowres/michael0.obj", "meshes/tosca-lowres/centaur1.obj",
+                        "truth/tosca-lowres/michael0--centaur1.pairs", 6, 4);
+}
+
 /* The vertex map of a corpus pair against its per-vertex truth file (-1: no counterpart):
    D_grd of the mapped vertices with a counterpart, coverage and false matches. Returns
    false (and reports the skip) without the corpus. */
