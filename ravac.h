@@ -6129,7 +6129,25 @@ static ravac_status ravac__flip_twins(const ravac__side *X, const uint32_t *e, u
    faust-scaled tr_reg_001-rot -> tr_reg_024 the search ended on the whole mirror image
    (extremity D_grd 0.672, geodesic distortion 0.081, so the sides weight was 0.29 and the
    layout terms, which the poses fool, decided), while the right map distorts 0.047; no
-   sequence of single moves and swaps leads there through better choices. MEASURED */
+   sequence of single moves and swaps leads there through better choices. Measured
+   (extremity D_grd, ravac-bench --threads 1 --flags 3 --limit 8; file order / --renumber 1 /
+   --renumber 2):
+   - the 88 pairs of sets (1) and (2): 0.0321 / 0.0483 / 0.0511 -> 0.0229 / 0.0405 / 0.0511
+     (that pair 0.672 -> 0.009; tosca-lowres michael0 -> centaur1 0.183 -> 0.048, whose
+     guided end had the man's hands and ears on the centaur's other side; gorilla1 ->
+     michael1 0.703 -> 0.021 with --renumber 1);
+   - the 32 hi-res pairs of set (3): 0.0434 / 0.0555 / 0.0436 -> 0.0434 / 0.0446 / 0.0436
+     (gorilla1 -> victoria0 0.399 -> 0.052 with --renumber 1);
+   - all 36 faust-scaled pairs 0.0761 -> 0.0395; the partial pairs, the 17 full -> crop
+     pairs, the 46 other-class pairs and the ablations the same; the generated crops the same
+     but one (tosca-lowres gorilla1 -> gorilla5 0.182 -> 0.088, with --renumber 1 0.167 ->
+     0.151 but false matches 0.098 -> 0.456); 188 self-made cuts 0.1100 -> 0.1105 (a gorilla
+     cut 0.018 -> 0.100).
+   Without the gate's rule (the mirror end only searched from) the 88 pairs 0.0304 in file
+   order; with a local search from the search's choice under the opened gate before the
+   mirror end competes, 0.0290 (the FAUST pair ends on a choice mixing both sides). Cost:
+   combining 0.64 -> 1.03 s (mean of the 32 hi-res pairs, runs sharing the machine). Not
+   with RAVAC_HANDEDNESS. */
 #ifndef RAVAC__FLIP_MIRROR_START
 #define RAVAC__FLIP_MIRROR_START 1
 #endif
@@ -6156,11 +6174,13 @@ static ravac_status ravac__flip_twins(const ravac__side *X, const uint32_t *e, u
    (ravac__flip_targets). Between near-isometric shapes the search runs again with the
    sides term, weighted by the distortion of the first search's choice
    (RAVAC__FLIP_SIDES_WEIGHT), from that choice and from the combining choice; the better
-   end is kept. Then the guided start (RAVAC__FLIP_GUIDED_WEIGHT) may replace it. Then the
+   end is kept. Then the guided start (RAVAC__FLIP_GUIDED_WEIGHT) may replace it, then the
+   mirror start (RAVAC__FLIP_MIRROR_START), which may also open the sides term's gate. Then the
    sources move (ravac__flip_sources, and whole source parts:
    ravac__flip_source_parts), then sources and targets together (ravac__flip_joint), then a
-   source moves and a match is dropped (ravac__flip_drop: *count can fall); when the sides term's gate opens only then, the targets are searched
-   once more with it (RAVAC__FLIP_LATE_SIDES). The central-order term is on from the
+   source moves and a match is dropped (ravac__flip_drop: *count can fall); when the sides
+   term's gate opens only then, the targets are searched once more with it
+   (RAVAC__FLIP_LATE_SIDES). The central-order term is on from the
    start when enough of both shapes' extremities are matched (RAVAC__FLIP_CENTRAL_SHARE). Its
    outward normals are *normal_s and *normal_t, computed here when still NULL and left there.
    With handedness (RAVAC_HANDEDNESS) its votes tell the twins apart: no estimates, no
