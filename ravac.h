@@ -5991,24 +5991,25 @@ static ravac_status ravac__flip_sides_on(ravac__flip_search *f, float **normal_s
 }
 
 /* How far geodesics x and y of one shape differ, for the twins' costs: |x - y|, 0 when both
-   are INFINITY (between the same two components), far (the longest geodesic) when one is. */
-static double ravac__twin_term(double x, double y, double far)
+   are INFINITY (between the same two components), longest (the longest geodesic among the
+   extremities) when one is. */
+static double ravac__twin_term(double x, double y, double longest)
 {
-    if (x == INFINITY || y == INFINITY) return x == y ? 0.0 : far;
+    if (x == INFINITY || y == INFINITY) return x == y ? 0.0 : longest;
     return fabs(x - y);
 }
 
 /* The geodesic distortion of sigma as a self-map of extremities e[0..n) of side X: summed
    |g(e_c, e_k) - g(e_sigma(c), e_sigma(k))| over the pairs, relative to their summed g. */
 static double ravac__twin_distortion(const ravac__side *X, const uint32_t *e, uint32_t n,
-                                     const uint32_t *sigma, double far)
+                                     const uint32_t *sigma, double longest)
 {
     double deviation = 0.0, sum = 0.0;
     uint32_t c, k;
     for (c = 0; c < n; ++c)
         for (k = c + 1; k < n; ++k) {
             double x = ravac__g(X, e[c], e[k]);
-            deviation += ravac__twin_term(x, ravac__g(X, e[sigma[c]], e[sigma[k]]), far);
+            deviation += ravac__twin_term(x, ravac__g(X, e[sigma[c]], e[sigma[k]]), longest);
             if (x != INFINITY) sum += x;
         }
     return sum > 0.0 ? deviation / sum : INFINITY;
@@ -6030,7 +6031,7 @@ static ravac_status ravac__flip_twins(const ravac__side *X, const uint32_t *e, u
     ravac__matrix matrix;
     ravac__assign_pair forced[2];
     uint32_t a, b, c, d, k, pass, twin[RAVAC__MAX_MATCH];
-    double far = 0.0, best = INFINITY;
+    double longest = 0.0, best = INFINITY;
     ravac_status status = RAVAC_OK;
     *found = 0;
     if (n < 3) return RAVAC_OK;
@@ -6039,24 +6040,29 @@ static ravac_status ravac__flip_twins(const ravac__side *X, const uint32_t *e, u
     matrix.data = cost, matrix.rows = matrix.cols = n;
     for (a = 0; a < n; ++a)
         for (b = a + 1; b < n; ++b)
-            if (ravac__g(X, e[a], e[b]) != INFINITY && ravac__g(X, e[a], e[b]) > far)
-                far = ravac__g(X, e[a], e[b]);
+            if (ravac__g(X, e[a], e[b]) != INFINITY && ravac__g(X, e[a], e[b]) > longest)
+                longest = ravac__g(X, e[a], e[b]);
     for (a = 0; a < n && status == RAVAC_OK; ++a)
         for (b = a + 1; b < n && status == RAVAC_OK; ++b) {
             double gab = ravac__g(X, e[a], e[b]), now;
             int moved = 1;
-            if (gab == INFINITY || gab < 0.5 * far) continue;
+            if (gab == INFINITY || gab < 0.5 * longest) continue;
             forced[0].row = a, forced[0].col = b, forced[1].row = b, forced[1].col = a;
             for (pass = 0; pass < 4 && status == RAVAC_OK; ++pass) {
                 for (c = 0; c < n; ++c)
                     for (d = 0; d < n; ++d) {
+                        const uint32_t p = e[c], q = e[d];
                         double x = 0.0;
-                        if (pass == 0)
-                            x = ravac__twin_term(ravac__g(X, e[c], e[a]), ravac__g(X, e[d], e[b]), far) +
-                                ravac__twin_term(ravac__g(X, e[c], e[b]), ravac__g(X, e[d], e[a]), far);
-                        else
-                            for (k = 0; k < n; ++k)
-                                x += ravac__twin_term(ravac__g(X, e[c], e[k]), ravac__g(X, e[d], e[twin[k]]), far);
+                        if (pass == 0) {
+                            double to_a = ravac__g(X, p, e[a]), to_b = ravac__g(X, p, e[b]);
+                            x = ravac__twin_term(to_a, ravac__g(X, q, e[b]), longest) +
+                                ravac__twin_term(to_b, ravac__g(X, q, e[a]), longest);
+                        } else {
+                            for (k = 0; k < n; ++k) {
+                                double own = ravac__g(X, p, e[k]);
+                                x += ravac__twin_term(own, ravac__g(X, q, e[twin[k]]), longest);
+                            }
+                        }
                         cost[c * n + d] = (float)x;
                     }
                 status = ravac__assign(&matrix, forced, 2, twin, NULL, pool);
@@ -6064,7 +6070,7 @@ static ravac_status ravac__flip_twins(const ravac__side *X, const uint32_t *e, u
             if (status != RAVAC_OK) break;
             for (c = 0; c < n && twin[c] < n; ++c) {}
             if (c < n) continue; /* not a permutation (cannot happen for a square problem) */
-            now = ravac__twin_distortion(X, e, n, twin, far);
+            now = ravac__twin_distortion(X, e, n, twin, longest);
             while (moved) { /* single exchanges of two images, the far pair kept */
                 moved = 0;
                 for (c = 0; c < n; ++c)
@@ -6072,7 +6078,7 @@ static ravac_status ravac__flip_twins(const ravac__side *X, const uint32_t *e, u
                         double x;
                         if (c == a || c == b || d == a || d == b) continue;
                         k = twin[c], twin[c] = twin[d], twin[d] = k;
-                        x = ravac__twin_distortion(X, e, n, twin, far);
+                        x = ravac__twin_distortion(X, e, n, twin, longest);
                         if (x < now) now = x, moved = 1;
                         else k = twin[c], twin[c] = twin[d], twin[d] = k;
                     }
@@ -6093,9 +6099,10 @@ static ravac_status ravac__flip_twins(const ravac__side *X, const uint32_t *e, u
    from that end with the objective as it was, whose end replaces the search's when its
    objective is lower. The gate reads the distortion of a whole choice, and between shapes
    that share only some parts (a centaur and a man) it closes, or opens a little, while the
-   shared parts agree closely. On tosca-hires centaur0 -> michael0 the search then ended on the arms and
-   legs mirrored (objective 0.532, sides agreement -0.10), while the right map scores 0.300:
-   no move or swap leads there through better choices, and the local votes do. The guided
+   shared parts agree closely. On tosca-hires centaur0 -> michael0 the search then ended on
+   the arms and legs mirrored (objective 0.532, sides agreement -0.10), while the right map
+   scores 0.300: no move or swap leads there through better choices, and the local votes
+   do. The guided
    end only widens the search; the objective still decides. Measured (extremity D_grd,
    ravac-bench --threads 1 --flags 3 --limit 8; file order / --renumber 1 / --renumber 2):
    - the 32 hi-res pairs of set (3): 0.0590 / 0.0612 / 0.0631 -> 0.0434 / 0.0555 / 0.0436
