@@ -6152,9 +6152,10 @@ static ravac_status ravac__flip_twins(const ravac__side *X, const uint32_t *e, u
      cut 0.018 -> 0.100).
    Without the gate's rule (the mirror end only searched from) the 88 pairs 0.0304 in file
    order; with a local search from the search's choice under the opened gate before the
-   mirror end competes, 0.0290 (the FAUST pair ends on a choice mixing both sides). Cost:
-   combining 0.64 -> 1.03 s (mean of the 32 hi-res pairs, runs sharing the machine). Not
-   with RAVAC_HANDEDNESS. */
+   mirror end competes, 0.0290 (the FAUST pair ends on a choice mixing both sides). Cost
+   (ravac-match, medians of alternating runs): combining 1.97 -> 2.02 s on tosca-hires
+   gorilla1 -> gorilla5 (this block 0.03 s of it), 0.52 -> 0.54 s on michael1 -> michael0;
+   unchanged at 0.01 s on SCAPE and tosca-lowres pairs. Not with RAVAC_HANDEDNESS. */
 #ifndef RAVAC__FLIP_MIRROR_START
 #define RAVAC__FLIP_MIRROR_START 1
 #endif
