@@ -6102,9 +6102,9 @@ static ravac_status ravac__flip_twins(const ravac__side *X, const uint32_t *e, u
    shared parts agree closely. On tosca-hires centaur0 -> michael0 the search then ended on
    the arms and legs mirrored (objective 0.532, sides agreement -0.10), while the right map
    scores 0.300: no move or swap leads there through better choices, and the local votes
-   do. The guided
-   end only widens the search; the objective still decides. Measured (extremity D_grd,
-   ravac-bench --threads 1 --flags 3 --limit 8; file order / --renumber 1 / --renumber 2):
+   do. The guided end only widens the search; the objective still decides. Measured
+   (extremity D_grd, ravac-bench --threads 1 --flags 3 --limit 8; file order / --renumber 1
+   / --renumber 2):
    - the 32 hi-res pairs of set (3): 0.0590 / 0.0612 / 0.0631 -> 0.0434 / 0.0555 / 0.0436
      (tosca-hires centaur-horse 0.0606 -> 0.0463, centaur-human 0.1012 -> 0.0531; centaur0 ->
      michael0 0.415 -> 0.030 and 0.404 -> 0.030, centaur0 -> horse5 0.159 -> 0.045, gorilla1
