@@ -5975,18 +5975,25 @@ static ravac_status ravac__flip_sides_tables(ravac__flip_search *f, float **norm
     return RAVAC_OK;
 }
 
+/* The sides term's weight at geodesic distortion d of a choice: RAVAC__FLIP_SIDES_WEIGHT at 0,
+   falling linearly to 0 at RAVAC__FLIP_SIDES_GATE (negative beyond: off). */
+static double ravac__sides_weight(double d)
+{
+    return RAVAC__FLIP_SIDES_WEIGHT * (1.0 - d / RAVAC__FLIP_SIDES_GATE);
+}
+
 /* Between near-isometric shapes, the sides term (ravac__sides_agreement) with its gate: when
    the geodesic distortion of f's choice is below RAVAC__FLIP_SIDES_GATE, builds the two
    sides tables (ravac__flip_sides_tables) and sets f->sides; else leaves f as it is. */
 static ravac_status ravac__flip_sides_on(ravac__flip_search *f, float **normal_s, float **normal_t,
                                          ravac__sides **sides, ravac__pool *pool)
 {
-    double gate = 1.0 - ravac__flip_distortion(f) / RAVAC__FLIP_SIDES_GATE;
+    double weight = ravac__sides_weight(ravac__flip_distortion(f));
     ravac_status status;
-    if (!(RAVAC__FLIP_SIDES_WEIGHT > 0.0) || !(gate > 0.0)) return RAVAC_OK;
+    if (!(weight > 0.0)) return RAVAC_OK;
     status = ravac__flip_sides_tables(f, normal_s, normal_t, sides, pool);
     if (status != RAVAC_OK) return status;
-    f->sides = RAVAC__FLIP_SIDES_WEIGHT * gate;
+    f->sides = weight;
     return RAVAC_OK;
 }
 
@@ -6160,6 +6167,26 @@ static ravac_status ravac__flip_twins(const ravac__side *X, const uint32_t *e, u
 #define RAVAC__FLIP_MIRROR_START 1
 #endif
 
+/* Searches from f's choice as the guided start does: the sides term at
+   RAVAC__FLIP_GUIDED_WEIGHT whatever the gate, each triangle's vote weighted by its own
+   agreement (f->sides_local); the whole search over the targets (ravac__flip_targets) when
+   whole, else a local search. The weights are restored after. */
+static void ravac__flip_guided_search(ravac__flip_search *f, int whole)
+{
+    double weight = f->sides, fit;
+    int exhaustive;
+    f->sides = RAVAC__FLIP_GUIDED_WEIGHT;
+    f->sides_local = 1;
+    if (whole) {
+        ravac__flip_targets(f, &exhaustive);
+    } else {
+        fit = ravac__flip_fit(f, INFINITY);
+        ravac__flip_local(f, &fit);
+    }
+    f->sides = weight;
+    f->sides_local = 0;
+}
+
 /* The sides term can also come late: the gate is read on the first search's choice, and the
    moves of the sources (ravac__flip_sources, ravac__flip_joint) can bring the distortion
    below it after all (SCAPE mesh070 -> mesh000: 0.30 after the first search, 0.048 at the
@@ -6250,16 +6277,12 @@ static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side
         }
     }
     if (!handedness && RAVAC__FLIP_GUIDED_WEIGHT > 0.0) { /* the guided start */
-        double weight = f->sides, guided;
+        double guided;
         status = ravac__flip_sides_tables(f, normal_s, normal_t, &sides, pool);
         if (status != RAVAC_OK) return status;
         memcpy(end, f->target, n * sizeof *end);
         memcpy(f->target, start, n * sizeof *start);
-        f->sides = RAVAC__FLIP_GUIDED_WEIGHT;
-        f->sides_local = 1;
-        ravac__flip_targets(f, &exhaustive);
-        f->sides = weight;
-        f->sides_local = 0;
+        ravac__flip_guided_search(f, 1);
         guided = ravac__flip_fit(f, INFINITY);
         ravac__flip_local(f, &guided);
         if (guided < fit) fit = guided;
@@ -6271,24 +6294,19 @@ static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side
         status = ravac__flip_twins(T, f->target, n, sigma, &found, pool);
         if (status != RAVAC_OK) return status;
         if (found) {
-            double weight = f->sides, mirrored, least;
+            double mirrored, least, raised;
             status = ravac__flip_sides_tables(f, normal_s, normal_t, &sides, pool);
             if (status != RAVAC_OK) return status;
             memcpy(end, f->target, n * sizeof *end);
             for (i = 0; i < n; ++i) f->target[i] = end[sigma[i]];
-            f->sides = RAVAC__FLIP_GUIDED_WEIGHT; /* searched as the guided start is */
-            f->sides_local = 1;
-            mirrored = ravac__flip_fit(f, INFINITY);
-            ravac__flip_local(f, &mirrored);
-            f->sides = weight;
-            f->sides_local = 0;
+            ravac__flip_guided_search(f, 0);
             memcpy(mirror, f->target, n * sizeof *mirror);
             least = ravac__flip_distortion(f);
+            raised = ravac__sides_weight(least);
             memcpy(f->target, end, n * sizeof *end);
-            if (least < ravac__flip_distortion(f) &&
-                RAVAC__FLIP_SIDES_WEIGHT * (1.0 - least / RAVAC__FLIP_SIDES_GATE) > weight) {
+            if (least < ravac__flip_distortion(f) && raised > f->sides) {
                 /* the shapes are as isometric as the mirror end: the gate opens that far */
-                f->sides = RAVAC__FLIP_SIDES_WEIGHT * (1.0 - least / RAVAC__FLIP_SIDES_GATE);
+                f->sides = raised;
                 fit = ravac__flip_fit(f, INFINITY);
             }
             memcpy(f->target, mirror, n * sizeof *mirror);
