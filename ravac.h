@@ -391,6 +391,12 @@ RAVAC_API ravac_status ravac_geodesic_errors(const ravac_shape *target, const ra
                                       bits on whole shapes and the corpus's parts (see
                                       README, "Cut tips") */
 
+#define RAVAC_SAMPLE_VOTES   0x800u /* the paper's: a triplet map's votes read its distortion at
+                                      the target's dense samples matched. Without it (not in
+                                      the paper), at the vertex of each matched target
+                                      sample's cell that fits the source sample best, so that
+                                      the votes do not move with where the samples fall
+                                      (the vertex numbering, the meshing; see README) */
 #define RAVAC_DEFAULT_GENERATOR_THRESHOLD 0.15f
 #define RAVAC_DEFAULT_MAX_TUPLE 5
 #define RAVAC_DEFAULT_REGION_AREA_RATIO 2.0f
@@ -523,11 +529,12 @@ RAVAC_API size_t ravac_estimate_shape_memory(size_t vertex_count, size_t triangl
    (ravac_match_stats.peak_bytes measures it): with S = the parallel tasks (8 with a
    parallel_for, else 1), V = both welded vertex counts added, N = the larger extremity
    count (at most 32),
-     bytes = 1 MiB + 2.8 MiB x S + 84 V x S + (1251 + 60 N) V + 80 x max_generators
+     bytes = 1 MiB + 2.8 MiB x S + 92 V x S + (1251 + 60 N) V + 80 x max_generators
              + 16 C(N, 5)
    (the fifth term smaller when few extremities bound the generators; 20 V x S + 384 V are
    the voting's cover disks, allocated at their budget, whose memory the dense stage then
-   reuses in part; 717 V the vertex map's landmark fields), plus with RAVAC_HANDEDNESS 12 V
+   reuses in part; 8 V x S the voting's target cells, without RAVAC_SAMPLE_VOTES; 717 V the
+   vertex map's landmark fields), plus with RAVAC_HANDEDNESS 12 V
    + 3 KiB per source extremity triplet, and with RAVAC_NUMBERING_FREE 16 V x S. An upper
    estimate: 1.45 to 3.4 times the measured peak on 4 corpus pairs of 3.4K to 52K vertices,
    with and without a parallel_for (bench-memory; 1.2 to 3.3 times before the disks, 1.45
@@ -3804,6 +3811,13 @@ typedef struct ravac__sampling_work {
     uint32_t *region, region_count; /* the region's vertices, in index order (or see keys) */
     uint64_t *keys;         /* 2 n, or NULL: the region's vertices stay in index order (see
                                ravac__region_order) */
+    /* The cells of the last dense sampling, or all NULL (not wanted): sample i's cell is
+       the region vertices whose nearest sample it is, cell_list[cell_start[i] ..
+       cell_start[i + 1]) (see ravac__cells) */
+    uint32_t *owner;        /* n: per covered vertex, the index of its nearest sample */
+    uint32_t *cell_start;   /* RAVAC__MAX_DENSE + 1 */
+    uint32_t *cell_list;    /* n */
+    uint32_t cover_index;   /* the index of the sample being covered */
 } ravac__sampling_work;
 
 static ravac_status ravac__sampling_work_init(ravac__sampling_work *w, uint32_t n,
@@ -3816,6 +3830,8 @@ static ravac_status ravac__sampling_work_init(ravac__sampling_work *w, uint32_t 
     w->region = RAVAC__ALLOC(pool, uint32_t, n);
     w->disks = NULL;
     w->keys = NULL;
+    w->owner = w->cell_start = w->cell_list = NULL;
+    w->cover_index = 0;
     if (status != RAVAC_OK || !w->nearest || !w->dirty || !w->mask || !w->region)
         return RAVAC_ERROR_OUT_OF_MEMORY;
     w->region_count = 0;
@@ -3826,6 +3842,9 @@ static ravac_status ravac__sampling_work_init(ravac__sampling_work *w, uint32_t 
 
 static void ravac__sampling_work_free(ravac__sampling_work *w, ravac__pool *pool)
 {
+    ravac__free(pool, w->cell_list);
+    ravac__free(pool, w->cell_start);
+    ravac__free(pool, w->owner);
     ravac__free(pool, w->keys);
     ravac__free(pool, w->region);
     ravac__free(pool, w->mask);
@@ -3973,7 +3992,8 @@ static double ravac__region(const ravac__side *side, const uint32_t *m,
    tosca-lowres gorilla1 -> gorilla5 got 5 more dense samples (dense D_grd 0.039 -> 0.032,
    full map 0.0238 -> 0.0240, coverage 0.80 -> 0.89). A cache with a late count (the
    voting's) gives a vertex its disk only at its late-th cover, the ones before plain runs;
-   one with fixed chunks makes no disk once one does not fit in them. */
+   one with fixed chunks makes no disk once one does not fit in them. With w->owner, every
+   vertex v makes nearer is marked as sample w->cover_index's. */
 static void ravac__cover(const ravac_shape *shape, ravac__sampling_work *w, uint32_t v, float radius)
 {
     uint32_t i;
@@ -4016,11 +4036,14 @@ static void ravac__cover(const ravac_shape *shape, ravac__sampling_work *w, uint
             if (r[i].dist <= radius && r[i].dist < w->nearest[r[i].id]) {
                 w->nearest[r[i].id] = r[i].dist;
                 w->dirty[w->dirty_count++] = r[i].id;
+                if (w->owner) w->owner[r[i].id] = w->cover_index;
             }
     } else {
         ravac__dijkstra_run(&shape->mesh.graph, d, w->nearest, &v, 1, radius, 1,
                             RAVAC_NO_MATCH);
         for (i = 0; i < d->touched_count; ++i) w->dirty[w->dirty_count++] = d->touched[i];
+        if (w->owner)
+            for (i = 0; i < d->touched_count; ++i) w->owner[d->touched[i]] = w->cover_index;
         ravac__dijkstra_clear(d, NULL);
     }
     if (w->dirty_count > shape->mesh.vertex_count) {
@@ -4037,9 +4060,36 @@ static void ravac__cover(const ravac_shape *shape, ravac__sampling_work *w, uint
     }
 }
 
+/* The cells of count samples just covered (w->owner set): the covered region vertices
+   (w->mask) by their nearest sample, in the order of w->dirty within a cell. Resets
+   w->nearest and w->dirty as ravac__dense_samples does. A vertex is listed in dirty once
+   per improvement; -1 in nearest marks it as counted. */
+static void ravac__cells(ravac__sampling_work *w, uint32_t count)
+{
+    uint32_t i, *start = w->cell_start;
+    for (i = 0; i <= count; ++i) start[i] = 0;
+    for (i = 0; i < w->dirty_count; ++i) {
+        uint32_t x = w->dirty[i];
+        if (!(w->nearest[x] >= 0.0f) || w->nearest[x] == INFINITY) continue;
+        w->nearest[x] = -1.0f;
+        if (w->mask[x]) ++start[w->owner[x] + 1];
+    }
+    for (i = 0; i < count; ++i) start[i + 1] += start[i];
+    for (i = 0; i < w->dirty_count; ++i) {
+        uint32_t x = w->dirty[i];
+        if (w->nearest[x] != -1.0f) continue;
+        w->nearest[x] = INFINITY;
+        if (w->mask[x]) w->cell_list[start[w->owner[x]]++] = x;
+    }
+    for (i = count; i > 0; --i) start[i] = start[i - 1]; /* each start had moved to the next */
+    start[0] = 0;
+    w->dirty_count = 0;
+}
+
 /* Section 5.2: the first samples (the map's extremities), then repeatedly the lowest
    uncovered region vertex, each covering the region within radius. At most
-   RAVAC__MAX_DENSE samples. Returns the count. */
+   RAVAC__MAX_DENSE samples. Returns the count. With w->cell_start (and w->owner), the
+   samples' cells too (ravac__cells). */
 static uint32_t ravac__dense_samples(const ravac_shape *shape, ravac__sampling_work *w,
                                      const uint32_t *first, uint32_t first_count, float radius,
                                      uint32_t *samples)
@@ -4047,13 +4097,19 @@ static uint32_t ravac__dense_samples(const ravac_shape *shape, ravac__sampling_w
     uint32_t v, i, count = 0;
     for (count = 0; count < first_count; ++count) {
         samples[count] = first[count];
+        w->cover_index = count;
         ravac__cover(shape, w, first[count], radius);
     }
     for (i = 0; i < w->region_count && count < RAVAC__MAX_DENSE; ++i) {
         v = w->region[i];
         if (w->nearest[v] <= radius) continue;
+        w->cover_index = count;
         samples[count++] = v;
         ravac__cover(shape, w, v, radius);
+    }
+    if (w->cell_start) {
+        ravac__cells(w, count);
+        return count;
     }
     for (i = 0; i < w->dirty_count; ++i) w->nearest[w->dirty[i]] = INFINITY;
     w->dirty_count = 0;
@@ -4216,6 +4272,8 @@ typedef struct ravac__voting {
     ravac__sap *sap;                    /* per task */
     uint32_t **row_to_col;              /* per task */
     double **xyz;                       /* per task: 2 * 3 * RAVAC__MAX_DENSE */
+    uint32_t **image;                   /* per task: per source sample, its target vertex
+                                           (see ravac__dense_images) */
 } ravac__voting;
 
 /* The rank of a 3-subset in the combinatorial number system: C(a,1) + C(b,2) + C(c,3). */
@@ -4268,10 +4326,47 @@ static void ravac__source_region_task(size_t task, void *context)
     }
 }
 
+/* The images of a map's matched source samples (samples[p] matched to target sample
+   r2c[p], RAVAC_NO_MATCH: none) into image[p]. Beyond the paper (off with
+   RAVAC_SAMPLE_VOTES, which keeps the target sample): the vertex of the target sample's
+   cell (tw's, see ravac__cells) whose distances to the map's three target extremities,
+   scaled by kappa, differ least from the source sample's (summed), the target sample
+   itself unless another is strictly nearer. The forced pairs (p < 3, extremity to
+   extremity) keep theirs. A vote then reads the distortion of the map at the target
+   surface, not at the target's samples: the samples of two meshes fall at corresponding
+   places only where their numberings correspond (the next sample is the lowest-numbered
+   uncovered vertex), so a sample's image lay up to a sampling radius from the nearest
+   target sample, by an amount that moved with the vertex numbering and the meshing.
+   Measured in the README ("Votes at the surface"). */
+static void ravac__dense_images(const ravac__sampling_work *tw, const uint32_t *samples, uint32_t ns,
+                                const uint32_t *ts, const uint32_t *r2c, const float *const *fs,
+                                const float *const *ft, double kappa, uint32_t *image)
+{
+    uint32_t p, j;
+    for (p = 0; p < ns; ++p) {
+        uint32_t q = r2c[p], best;
+        double x0, x1, x2, best_d;
+        if (q == RAVAC_NO_MATCH) continue;
+        best = image[p] = ts[q];
+        if (!tw->cell_start || p < 3) continue;
+        x0 = fs[0][samples[p]], x1 = fs[1][samples[p]], x2 = fs[2][samples[p]];
+        best_d = fabs(x0 - kappa * ft[0][best]) + fabs(x1 - kappa * ft[1][best]) +
+                 fabs(x2 - kappa * ft[2][best]);
+        for (j = tw->cell_start[q]; j < tw->cell_start[q + 1]; ++j) {
+            uint32_t x = tw->cell_list[j];
+            double d = fabs(x0 - kappa * ft[0][x]) + fabs(x1 - kappa * ft[1][x]) +
+                       fabs(x2 - kappa * ft[2][x]);
+            if (d < best_d) best_d = d, best = x;
+        }
+        image[p] = best;
+    }
+}
+
 /* The dense matching of one map and its three votes (sections 5.3, 5.4). The cost of a
    pair of samples is the distortion over the map's three pairs, target distances scaled
    by kappa; the three extremity pairs are forced. Votes are exp(-distortion of the pair
-   over the dense map), distances divided by the source triplet's g_lmax.
+   over the dense map, at the sample's image (ravac__dense_images)), distances divided by
+   the source triplet's g_lmax.
    Beyond the paper (off with RAVAC_INTRINSIC_ONLY): a map whose dense pairs fit better by
    a similarity with a reflection than by one with a proper rotation maps the region onto
    its mirror image (a left limb onto a right one) and does not vote. Measured over 12
@@ -4282,7 +4377,7 @@ static void ravac__vote_map(ravac__voting *V, size_t task, const ravac__source_r
                             ravac__map_vote *out)
 {
     const uint32_t *ts = V->target_samples[task];
-    uint32_t p, q, l, ns = R->count, *r2c = V->row_to_col[task];
+    uint32_t p, q, l, ns = R->count, *r2c = V->row_to_col[task], *image = V->image[task];
     float *c = V->costs[task];
     const float *fs[3], *ft[3];
     ravac__matrix cost;
@@ -4333,12 +4428,13 @@ static void ravac__vote_map(ravac__voting *V, size_t task, const ravac__source_r
             return;
         }
     }
+    ravac__dense_images(&V->target_work[task], R->samples, ns, ts, r2c, fs, ft, kappa, image);
     for (l = 0; l < 3; ++l) {
         double sum = 0.0;
         uint32_t used = 0;
         for (p = 0; p < ns; ++p) {
             if (r2c[p] == RAVAC_NO_MATCH || p == l) continue;
-            sum += fabs(fs[l][R->samples[p]] - kappa * ft[l][ts[r2c[p]]]);
+            sum += fabs(fs[l][R->samples[p]] - kappa * ft[l][image[p]]);
             ++used;
         }
         out->gamma[l] = (float)exp(-(used ? sum / used : 0.0) / (V->cfg->vote_scale * R->g_lmax));
@@ -4418,11 +4514,12 @@ static ravac_status ravac__voting_buffers(ravac__voting *V, ravac__pool *pool)
     V->sap = RAVAC__ALLOC(pool, ravac__sap, slots);
     V->row_to_col = RAVAC__ALLOC(pool, uint32_t *, slots);
     V->xyz = RAVAC__ALLOC(pool, double *, slots);
+    V->image = RAVAC__ALLOC(pool, uint32_t *, slots);
     V->region_target = RAVAC__ALLOC(pool, uint32_t, slots);
     V->region_area = RAVAC__ALLOC(pool, double, slots);
     V->disks = RAVAC__ALLOC(pool, ravac__disks, 2 * slots);
     if (!V->disks || !V->source_work || !V->target_work || !V->target_samples || !V->costs || !V->sap ||
-        !V->row_to_col || !V->xyz || !V->region_target || !V->region_area)
+        !V->row_to_col || !V->xyz || !V->image || !V->region_target || !V->region_area)
         return RAVAC_ERROR_OUT_OF_MEMORY;
     memset(V->region_target, 0, slots * sizeof *V->region_target);
     for (t = 0; t < slots; ++t) {
@@ -4446,11 +4543,19 @@ static ravac_status ravac__voting_buffers(ravac__voting *V, ravac__pool *pool)
         }
         V->source_work[t].disks = &V->disks[2 * t];
         V->target_work[t].disks = &V->disks[2 * t + 1];
+        if (!(V->cfg->flags & RAVAC_SAMPLE_VOTES)) { /* the target samples' cells */
+            ravac__sampling_work *w = &V->target_work[t];
+            w->owner = RAVAC__ALLOC(pool, uint32_t, nt);
+            w->cell_list = RAVAC__ALLOC(pool, uint32_t, nt);
+            w->cell_start = RAVAC__ALLOC(pool, uint32_t, RAVAC__MAX_DENSE + 1);
+            if (!w->owner || !w->cell_list || !w->cell_start) return RAVAC_ERROR_OUT_OF_MEMORY;
+        }
         V->target_samples[t] = RAVAC__ALLOC(pool, uint32_t, RAVAC__MAX_DENSE);
         V->costs[t] = RAVAC__ALLOC(pool, float, (size_t)RAVAC__MAX_DENSE * RAVAC__MAX_DENSE);
         V->row_to_col[t] = RAVAC__ALLOC(pool, uint32_t, RAVAC__MAX_DENSE);
         V->xyz[t] = RAVAC__ALLOC(pool, double, 6 * (size_t)RAVAC__MAX_DENSE);
-        if (!V->target_samples[t] || !V->costs[t] || !V->row_to_col[t] || !V->xyz[t])
+        V->image[t] = RAVAC__ALLOC(pool, uint32_t, RAVAC__MAX_DENSE);
+        if (!V->target_samples[t] || !V->costs[t] || !V->row_to_col[t] || !V->xyz[t] || !V->image[t])
             return RAVAC_ERROR_OUT_OF_MEMORY;
     }
     return RAVAC_OK;
@@ -8332,6 +8437,8 @@ RAVAC_API size_t ravac_estimate_match_memory(const ravac_shape *source, const ra
     /* the voting's cover disks: their arrays per task, their chunks at the budget (they
        then go on to the dense stage, which may leave them unused) */
     bytes += 20.0 * v * slots + 8.0 * RAVAC__VOTING_DISK_BUDGET * v;
+    if (!(options && (options->flags & RAVAC_SAMPLE_VOTES)))
+        bytes += 8.0 * v * slots; /* the voting's target cells (ravac__cells) */
     bytes += 8.0 * keys / 3.0; /* the voting's order of its generators (of G(3), a third) */
     /* the full map's landmark fields: about 25-45 landmarks per vertex at 3.2 radii (more
        on a fine mesh), 8 bytes each on the source and up to 32 on the target (its lists,

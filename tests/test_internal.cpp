@@ -1187,6 +1187,118 @@ TEST_CASE("cached covers give the dense samples that fresh covers give")
     ravac_shape_destroy(shape);
 }
 
+/* The cells of a dense sampling (ravac__cells): every region vertex within the radius of a
+   sample is in exactly one cell, that of its nearest sample (the earliest on a tie; the
+   distances from each sample alone, along the edges as the covers run), and nothing else
+   is; with and without the cover cache. Then ravac__dense_images: a source sample whose
+   distances equal a vertex of its target sample's cell takes that vertex, the forced
+   pairs and the unmatched keep theirs, and without cells every image is the sample. */
+TEST_CASE("the cells of a dense sampling: each covered region vertex in its nearest sample's")
+{
+    ravac_shape *shape = wavy_grid(40);
+    const uint32_t n = shape->mesh.vertex_count;
+    ravac_allocator none;
+    std::memset(&none, 0, sizeof none);
+    ravac__pool pool;
+    ravac__pool_init(&pool, &none);
+    ravac__dijkstra d;
+    REQUIRE(ravac__dijkstra_init(&d, n, &pool) == RAVAC_OK);
+    std::vector<float> field(n);
+    for (int cached = 0; cached < 2; ++cached) {
+        CAPTURE(cached);
+        ravac__sampling_work w;
+        ravac__disks disks;
+        REQUIRE(ravac__sampling_work_init(&w, n, &pool) == RAVAC_OK);
+        REQUIRE(ravac__disks_init(&disks, n, &pool) == RAVAC_OK);
+        if (cached) w.disks = &disks;
+        std::vector<uint32_t> owner(n), list(n), start(RAVAC__MAX_DENSE + 1);
+        w.owner = owner.data();
+        w.cell_list = list.data();
+        w.cell_start = start.data();
+        std::vector<uint32_t> samples(RAVAC__MAX_DENSE), first = {5, 1200};
+        for (int r = 0; r < 3; ++r) {
+            CAPTURE(r);
+            const float radius = 1.5f + 0.5f * (float)r;
+            w.region_count = 0;
+            for (uint32_t v = 0; v < n; ++v) {
+                w.mask[v] = (v % 40 + 7 * r) % 40 < 26;
+                if (w.mask[v]) w.region[w.region_count++] = v;
+            }
+            const uint32_t count = ravac__dense_samples(shape, &w, first.data(), (uint32_t)first.size(), radius,
+                                                        samples.data());
+            REQUIRE(count > 20);
+            CHECK(w.dirty_count == 0);
+            uint32_t still = 0;
+            for (uint32_t v = 0; v < n; ++v) still += w.nearest[v] != INFINITY;
+            CHECK(still == 0);
+            /* the nearest sample of every vertex, from each sample's own field */
+            std::vector<float> best(n, INFINITY);
+            std::vector<uint32_t> nearest(n, RAVAC_NO_MATCH);
+            for (uint32_t i = 0; i < count; ++i) {
+                std::fill(field.begin(), field.end(), INFINITY);
+                ravac__dijkstra_run(&shape->mesh.graph, &d, field.data(), &samples[i], 1, radius, 1, RAVAC_NO_MATCH);
+                ravac__dijkstra_clear(&d, nullptr);
+                for (uint32_t v = 0; v < n; ++v)
+                    if (field[v] <= radius && field[v] < best[v]) best[v] = field[v], nearest[v] = i;
+            }
+            std::vector<uint32_t> cell_of(n, RAVAC_NO_MATCH);
+            CHECK(start[0] == 0);
+            for (uint32_t i = 0; i < count; ++i) {
+                REQUIRE(start[i] <= start[i + 1]);
+                for (uint32_t j = start[i]; j < start[i + 1]; ++j) {
+                    CHECK(cell_of[list[j]] == RAVAC_NO_MATCH); /* listed once */
+                    cell_of[list[j]] = i;
+                }
+            }
+            uint32_t wrong = 0, listed = 0;
+            for (uint32_t v = 0; v < n; ++v) {
+                const uint32_t want = w.mask[v] ? nearest[v] : RAVAC_NO_MATCH;
+                wrong += cell_of[v] != want;
+                listed += cell_of[v] != RAVAC_NO_MATCH;
+            }
+            CHECK(wrong == 0);
+            CHECK(listed == start[count]);
+            CHECK(listed > w.region_count / 2);
+            if (r == 2) { /* the images, on this last sampling as the target's */
+                const uint32_t big = start[count] - start[count - 1] > 1 ? count - 1 : 3;
+                REQUIRE(start[big + 1] - start[big] > 1);
+                const uint32_t chosen = list[start[big]] != samples[big] ? list[start[big]] : list[start[big] + 1];
+                REQUIRE(chosen != samples[big]);
+                /* three target fields; the source's (a copy) shifted so that sample p's
+                   distances are those of the chosen vertex */
+                std::vector<std::vector<float>> ft(3, std::vector<float>(n)), fs(3, std::vector<float>(n));
+                const uint32_t corner[3] = {0, 40, 41 * 41 - 1};
+                for (int l = 0; l < 3; ++l) {
+                    ravac__geodesic_field(&shape->mesh.graph, &d, ft[l].data(), &corner[l], 1, 0);
+                    for (uint32_t v = 0; v < n; ++v) fs[l][v] = 2.0f * ft[l][v]; /* kappa 2 */
+                }
+                std::vector<uint32_t> src(count), r2c(count), image(count, 7u);
+                for (uint32_t p = 0; p < count; ++p) src[p] = samples[p], r2c[p] = p;
+                src[big] = chosen; /* its exact image lies in the cell of target sample big */
+                r2c[4] = RAVAC_NO_MATCH;
+                const float *fsp[3] = {fs[0].data(), fs[1].data(), fs[2].data()};
+                const float *ftp[3] = {ft[0].data(), ft[1].data(), ft[2].data()};
+                ravac__dense_images(&w, src.data(), count, samples.data(), r2c.data(), fsp, ftp, 2.0, image.data());
+                CHECK(image[big] == chosen);
+                CHECK(image[4] == 7u); /* unmatched: untouched */
+                for (uint32_t p = 0; p < 3; ++p) CHECK(image[p] == samples[p]); /* forced */
+                for (uint32_t p = 3; p < count; ++p) /* the sample, or a vertex of its cell */
+                    if (r2c[p] != RAVAC_NO_MATCH) CHECK((image[p] == samples[p] || cell_of[image[p]] == p));
+                ravac__sampling_work bare = w;
+                bare.cell_start = nullptr;
+                ravac__dense_images(&bare, src.data(), count, samples.data(), r2c.data(), fsp, ftp, 2.0, image.data());
+                for (uint32_t p = 0; p < count; ++p)
+                    if (r2c[p] != RAVAC_NO_MATCH) CHECK(image[p] == samples[p]);
+            }
+            first.assign(samples.begin(), samples.begin() + 6);
+        }
+        w.owner = w.cell_list = w.cell_start = nullptr; /* the vectors' */
+        ravac__disks_free(&disks, nullptr);
+    }
+    ravac__pool_release(&pool);
+    ravac_shape_destroy(shape);
+}
+
 /* ravac__region with extra cuts (the dense stage's images of tips on a cut): a triplet of
    three corners of a grid, and a field from a fourth point; the region loses exactly the
    vertices within the radius on that field, and nothing for a radius of 0 or less. */
