@@ -41,8 +41,8 @@ static const char kUsage[] =
     "usage: " PROG " SOURCE TARGET [--out PAIRS.tsv] [--vertex-map MAP.txt] [--ply PREFIX]\n"
     "                   [--png FILE]\n"
     "                   [--source-scale H] [--target-scale H] [--ablate voting|pruning|ranking]\n"
-    "                   [--handedness] [--numbering-free] [--keep-cut-tips] [--threads N]\n"
-    "                   [--quiet] [--help]\n"
+    "                   [--handedness] [--numbering-free] [--keep-cut-tips] [--sample-votes]\n"
+    "                   [--threads N] [--quiet] [--help]\n"
     "  SOURCE, TARGET    meshes (.obj, .off, .ply); output indices follow their vertex order\n"
     "  --out FILE        write the pairs TSV, extremity and dense rows, to FILE ('-': stdout);\n"
     "                    without --out, the header and the extremity rows go to stdout\n"
@@ -61,6 +61,8 @@ static const char kUsage[] =
     "                    (RAVAC_NUMBERING_FREE; see the README)\n"
     "  --keep-cut-tips   the extremities on a cut's rim take part in the extremity map,\n"
     "                    as in the paper (RAVAC_KEEP_CUT_TIPS; see the README)\n"
+    "  --sample-votes    the triplet maps' votes read at the target's dense samples, as in\n"
+    "                    the paper (RAVAC_SAMPLE_VOTES; see the README)\n"
     "  --quiet           no progress line (the one-line summary is still printed)\n"
     "  --help            this text\n";
 
@@ -200,6 +202,7 @@ static int parse_option(int argc, char **argv, int *i, cli_args *a)
         else if (strcmp(name, "handedness") == 0) a->flags |= RAVAC_HANDEDNESS;
         else if (strcmp(name, "numbering-free") == 0) a->flags |= RAVAC_NUMBERING_FREE;
         else if (strcmp(name, "keep-cut-tips") == 0) a->flags |= RAVAC_KEEP_CUT_TIPS;
+        else if (strcmp(name, "sample-votes") == 0) a->flags |= RAVAC_SAMPLE_VOTES;
         else return bad_usage("unknown option", argv[*i]);
         return PARSE_OK;
     }

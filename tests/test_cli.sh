@@ -140,6 +140,17 @@ corpus_checks() {
     if [ "$rc" -ne 0 ]; then fail "--keep-cut-tips" "exit status $rc ($(first_err))"
     else check_tsv "--keep-cut-tips" "$tmp/out"
     fi
+    # --sample-votes changes the votes, so the confidences differ from the default's
+    run "$horses/horse0.obj" "$horses/horse5.obj" --quiet
+    cp "$tmp/out" "$tmp/out.default"
+    run "$horses/horse0.obj" "$horses/horse5.obj" --sample-votes --quiet
+    if [ "$rc" -ne 0 ]; then fail "--sample-votes" "exit status $rc ($(first_err))"
+    else
+        check_tsv "--sample-votes" "$tmp/out"
+        if cmp -s "$tmp/out" "$tmp/out.default"; then fail "--sample-votes" "the same output as without it"
+        else pass "--sample-votes: not the output without it"
+        fi
+    fi
 }
 
 # make_files: small meshes for the error cases.
