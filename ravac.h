@@ -4070,7 +4070,7 @@ static void ravac__cells(ravac__sampling_work *w, uint32_t count)
     for (i = 0; i <= count; ++i) start[i] = 0;
     for (i = 0; i < w->dirty_count; ++i) {
         uint32_t x = w->dirty[i];
-        if (!(w->nearest[x] >= 0.0f) || w->nearest[x] == INFINITY) continue;
+        if (w->nearest[x] < 0.0f) continue; /* counted (a covered vertex's is finite) */
         w->nearest[x] = -1.0f;
         if (w->mask[x]) ++start[w->owner[x] + 1];
     }
@@ -4326,6 +4326,14 @@ static void ravac__source_region_task(size_t task, void *context)
     }
 }
 
+/* The summed differences between a source point's distances x to a map's three source
+   extremities and kappa times target vertex v's to its three target extremities (fields
+   ft): the dense matching's cost of a pair, times 3. */
+static double ravac__triplet_gap(const double *x, const float *const *ft, double kappa, uint32_t v)
+{
+    return fabs(x[0] - kappa * ft[0][v]) + fabs(x[1] - kappa * ft[1][v]) + fabs(x[2] - kappa * ft[2][v]);
+}
+
 /* The images of a map's matched source samples (samples[p] matched to target sample
    r2c[p], RAVAC_NO_MATCH: none) into image[p]. Beyond the paper (off with
    RAVAC_SAMPLE_VOTES, which keeps the target sample): the vertex of the target sample's
@@ -4345,18 +4353,15 @@ static void ravac__dense_images(const ravac__sampling_work *tw, const uint32_t *
     uint32_t p, j;
     for (p = 0; p < ns; ++p) {
         uint32_t q = r2c[p], best;
-        double x0, x1, x2, best_d;
+        double x[3], best_d;
         if (q == RAVAC_NO_MATCH) continue;
         best = image[p] = ts[q];
         if (!tw->cell_start || p < 3) continue;
-        x0 = fs[0][samples[p]], x1 = fs[1][samples[p]], x2 = fs[2][samples[p]];
-        best_d = fabs(x0 - kappa * ft[0][best]) + fabs(x1 - kappa * ft[1][best]) +
-                 fabs(x2 - kappa * ft[2][best]);
+        for (j = 0; j < 3; ++j) x[j] = fs[j][samples[p]];
+        best_d = ravac__triplet_gap(x, ft, kappa, best);
         for (j = tw->cell_start[q]; j < tw->cell_start[q + 1]; ++j) {
-            uint32_t x = tw->cell_list[j];
-            double d = fabs(x0 - kappa * ft[0][x]) + fabs(x1 - kappa * ft[1][x]) +
-                       fabs(x2 - kappa * ft[2][x]);
-            if (d < best_d) best_d = d, best = x;
+            double d = ravac__triplet_gap(x, ft, kappa, tw->cell_list[j]);
+            if (d < best_d) best_d = d, best = tw->cell_list[j];
         }
         image[p] = best;
     }
@@ -4387,12 +4392,11 @@ static void ravac__vote_map(ravac__voting *V, size_t task, const ravac__source_r
         ft[l] = V->T->field[b[l]];
         forced[l].row = forced[l].col = l;
     }
-    for (p = 0; p < ns; ++p)
-        for (q = 0; q < nt; ++q) {
-            double d = 0.0;
-            for (l = 0; l < 3; ++l) d += fabs(fs[l][R->samples[p]] - kappa * ft[l][ts[q]]);
-            c[(size_t)p * nt + q] = (float)(d / 3.0);
-        }
+    for (p = 0; p < ns; ++p) {
+        double x[3];
+        for (l = 0; l < 3; ++l) x[l] = fs[l][R->samples[p]];
+        for (q = 0; q < nt; ++q) c[(size_t)p * nt + q] = (float)(ravac__triplet_gap(x, ft, kappa, ts[q]) / 3.0);
+    }
     if (R->handedness) { /* RAVAC_HANDEDNESS */
         const double *hs = R->handedness;
         double *ht = V->xyz[task], weight = RAVAC__HANDEDNESS_WEIGHT * R->g_lmax / 6.0;

@@ -541,21 +541,34 @@ static bool horse_patches(size_t limit, float h, ShapeHolder &sa, ShapeHolder &s
     return true;
 }
 
-/* The extremity pairs of source -> target under o, sorted; with new_of_old (target renumbered
-   from an original by it), the targets carried back to the original's numbering. */
-static std::vector<std::pair<uint32_t, uint32_t>> extremity_pairs(const ravac_shape *source, const ravac_shape *target,
-                                                                  const ravac_match_options &o,
-                                                                  const std::vector<uint32_t> *new_of_old = nullptr)
+/* The extremity pairs of source -> target under o with their confidences; with new_of_old
+   (target renumbered from an original by it), the targets carried back to the original's
+   numbering. */
+static std::map<std::pair<uint32_t, uint32_t>, float> extremity_confidences(const ravac_shape *source,
+                                                                          const ravac_shape *target,
+                                                                          const ravac_match_options &o,
+                                                                          const std::vector<uint32_t> *new_of_old)
 {
     CorrespondenceHolder c;
     REQUIRE(ravac_match(source, target, &o, &c.c) == RAVAC_OK);
     std::vector<uint32_t> old_of_new(new_of_old ? new_of_old->size() : 0);
     for (size_t v = 0; new_of_old && v < new_of_old->size(); ++v) old_of_new[(*new_of_old)[v]] = (uint32_t)v;
-    std::vector<std::pair<uint32_t, uint32_t>> p;
+    std::map<std::pair<uint32_t, uint32_t>, float> out;
     const ravac_pair *e = ravac_correspondence_extremities(c.c);
     for (size_t i = 0; i < ravac_correspondence_extremity_count(c.c); ++i)
-        p.push_back({e[i].source, new_of_old ? old_of_new[e[i].target] : e[i].target});
-    std::sort(p.begin(), p.end());
+        CHECK(out.emplace(std::make_pair(e[i].source, new_of_old ? old_of_new[e[i].target] : e[i].target),
+                          e[i].confidence)
+                  .second); /* one-to-one: no pair twice */
+    return out;
+}
+
+/* The extremity pairs of source -> target under o, sorted (as extremity_confidences). */
+static std::vector<std::pair<uint32_t, uint32_t>> extremity_pairs(const ravac_shape *source, const ravac_shape *target,
+                                                                  const ravac_match_options &o,
+                                                                  const std::vector<uint32_t> *new_of_old = nullptr)
+{
+    std::vector<std::pair<uint32_t, uint32_t>> p;
+    for (const auto &e : extremity_confidences(source, target, o, new_of_old)) p.push_back(e.first);
     return p;
 }
 
@@ -639,24 +652,6 @@ TEST_CASE("match: RAVAC_NUMBERING_FREE keeps the extremity pairs of a real pair 
         REQUIRE(r.shape);
         CHECK(extremity_pairs(s.shape, r.shape, o, &new_of_old) == base);
     }
-}
-
-/* The extremity pairs of a match with their confidences, the targets carried back through
-   new_of_old (when given). */
-static std::map<std::pair<uint32_t, uint32_t>, float> extremity_confidences(const ravac_shape *source,
-                                                                          const ravac_shape *target,
-                                                                          const ravac_match_options &o,
-                                                                          const std::vector<uint32_t> *new_of_old)
-{
-    CorrespondenceHolder c;
-    REQUIRE(ravac_match(source, target, &o, &c.c) == RAVAC_OK);
-    std::vector<uint32_t> old_of_new(new_of_old ? new_of_old->size() : 0);
-    for (size_t v = 0; new_of_old && v < new_of_old->size(); ++v) old_of_new[(*new_of_old)[v]] = (uint32_t)v;
-    std::map<std::pair<uint32_t, uint32_t>, float> out;
-    const ravac_pair *e = ravac_correspondence_extremities(c.c);
-    for (size_t i = 0; i < ravac_correspondence_extremity_count(c.c); ++i)
-        out[{e[i].source, new_of_old ? old_of_new[e[i].target] : e[i].target}] = e[i].confidence;
-    return out;
 }
 
 /* Votes at the surface (ravac__dense_images): a triplet map's votes read its distortion at
