@@ -6309,9 +6309,60 @@ static void ravac__flip_guided_search(ravac__flip_search *f, int whole)
    gorilla5 -> michael1 0.023 -> 0.013, tosca-hires holes-of-cat2 -> cat0 0.013 -> 0.021);
    the 32 hi-res pairs, the 17 full -> crop pairs, 36 faust-scaled pairs and 72 pairs of 20
    other suites unchanged. */
+/* The mirror start runs once more at the end, from the final choice (ravac__flip_mirror):
+   the moves of the sources, the joint moves and the drops come after the first mirror start
+   and can end in a choice whose own mirror image it never tried. On FAUST tr_reg_001-8k ->
+   tr_reg_024 the right map scores 0.886 against 0.917 for the whole mirror image the search
+   ended in. Measured (extremity D_grd, ravac-bench --threads 1 --flags 3, the sets of the
+   README's "How far a change can be read"), before -> after:
+   - the 88 pairs 0.0306 -> 0.0304 in file order, 0.0324 -> 0.0323 and 0.0350 -> 0.0350 with
+     --renumber 1 and 2 (tosca-lowres centaur0 -> horse0 0.074 -> 0.041, gorilla1 -> gorilla5
+     0.030 -> 0.021 with --renumber 1; michael0 -> centaur1 0.048 -> 0.057, centaur1 -> michael0
+     0.346 -> 0.352);
+   - the 32 hi-res pairs 0.0460 -> 0.0444 (tosca-hires centaur1 -> centaur0 0.065 -> 0.019);
+   - the 136 held-out pairs 0.1323 -> 0.1312 (bcicp-tosca-noniso gorilla_02 -> man_02 0.169 ->
+     0.038; the whole FAUST mirror images stay);
+   - the 35 partial pairs unchanged (0.0191). */
+#ifndef RAVAC__FLIP_MIRROR_END
+#define RAVAC__FLIP_MIRROR_END 1
+#endif
 #ifndef RAVAC__FLIP_LATE_SIDES
 #define RAVAC__FLIP_LATE_SIDES 1
 #endif
+
+/* The mirror start from f's choice (RAVAC__FLIP_MIRROR_START): the choice taken through the
+   twins of its targets (ravac__flip_twins), searched by the guided start and locally, replaces
+   it when its objective is lower (*fit: the choice's, updated). When the mirror end is less
+   distorted than the choice, the sides term's gate opens that far first. */
+static ravac_status ravac__flip_mirror(ravac__flip_search *f, float **normal_s, float **normal_t,
+                                       ravac__sides **sides, ravac__pool *pool, double *fit)
+{
+    uint32_t sigma[RAVAC__MAX_MATCH], mirror[RAVAC__MAX_MATCH], end[RAVAC__MAX_MATCH], i, n = f->n;
+    double mirrored, least, raised;
+    int found;
+    ravac_status status = ravac__flip_twins(f->T, f->target, n, sigma, &found, pool);
+    if (status != RAVAC_OK || !found) return status;
+    status = ravac__flip_sides_tables(f, normal_s, normal_t, sides, pool);
+    if (status != RAVAC_OK) return status;
+    memcpy(end, f->target, n * sizeof *end);
+    for (i = 0; i < n; ++i) f->target[i] = end[sigma[i]];
+    ravac__flip_guided_search(f, 0);
+    memcpy(mirror, f->target, n * sizeof *mirror);
+    least = ravac__flip_distortion(f);
+    raised = ravac__sides_weight(least);
+    memcpy(f->target, end, n * sizeof *end);
+    if (least < ravac__flip_distortion(f) && raised > f->sides) {
+        /* the shapes are as isometric as the mirror end: the gate opens that far */
+        f->sides = raised;
+        *fit = ravac__flip_fit(f, INFINITY);
+    }
+    memcpy(f->target, mirror, n * sizeof *mirror);
+    mirrored = ravac__flip_fit(f, INFINITY);
+    ravac__flip_local(f, &mirrored);
+    if (mirrored < *fit) *fit = mirrored;
+    else memcpy(f->target, end, n * sizeof *end);
+    return RAVAC_OK;
+}
 
 /* Replaces the targets of the matches by a near-equal choice (near-equal votes, or near-equal
    estimates when rank is given: RAVAC__FLIP_ESTIMATE_SLACK) that fits the layout better
@@ -6398,32 +6449,8 @@ static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side
         else memcpy(f->target, end, n * sizeof *end);
     }
     if (!handedness && RAVAC__FLIP_MIRROR_START) { /* the mirror start */
-        uint32_t sigma[RAVAC__MAX_MATCH], mirror[RAVAC__MAX_MATCH];
-        int found;
-        status = ravac__flip_twins(T, f->target, n, sigma, &found, pool);
+        status = ravac__flip_mirror(f, normal_s, normal_t, &sides, pool, &fit);
         if (status != RAVAC_OK) return status;
-        if (found) {
-            double mirrored, least, raised;
-            status = ravac__flip_sides_tables(f, normal_s, normal_t, &sides, pool);
-            if (status != RAVAC_OK) return status;
-            memcpy(end, f->target, n * sizeof *end);
-            for (i = 0; i < n; ++i) f->target[i] = end[sigma[i]];
-            ravac__flip_guided_search(f, 0);
-            memcpy(mirror, f->target, n * sizeof *mirror);
-            least = ravac__flip_distortion(f);
-            raised = ravac__sides_weight(least);
-            memcpy(f->target, end, n * sizeof *end);
-            if (least < ravac__flip_distortion(f) && raised > f->sides) {
-                /* the shapes are as isometric as the mirror end: the gate opens that far */
-                f->sides = raised;
-                fit = ravac__flip_fit(f, INFINITY);
-            }
-            memcpy(f->target, mirror, n * sizeof *mirror);
-            mirrored = ravac__flip_fit(f, INFINITY);
-            ravac__flip_local(f, &mirrored);
-            if (mirrored < fit) fit = mirrored;
-            else memcpy(f->target, end, n * sizeof *end);
-        }
     }
     if (!handedness) ravac__flip_sources(f, tolerance, &fit);
     for (i = 0; !handedness && RAVAC__FLIP_SOURCE_PARTS && i < RAVAC__MAX_MATCH &&
@@ -6435,6 +6462,11 @@ static ravac_status ravac__resolve_flips(const ravac__side *S, const ravac__side
         status = ravac__flip_sides_on(f, normal_s, normal_t, &sides, pool);
         if (status != RAVAC_OK) return status;
         if (f->sides > 0.0) ravac__flip_targets(f, &exhaustive);
+    }
+    if (!handedness && RAVAC__FLIP_MIRROR_START && RAVAC__FLIP_MIRROR_END) {
+        fit = ravac__flip_fit(f, INFINITY);
+        status = ravac__flip_mirror(f, normal_s, normal_t, &sides, pool, &fit);
+        if (status != RAVAC_OK) return status;
     }
     *count = n = f->n;
     for (i = 0; i < n; ++i) {

@@ -1023,7 +1023,7 @@ static std::vector<uint32_t> landmark_truth(const ravac_shape *source, const cha
    at least min_pairs extremity pairs, at least 5 of them evaluated, extremity D_grd below
    0.1. Reports the skip without the corpus. */
 static void check_landmark_pair(const char *source, const char *target, const char *truth_file,
-                                size_t min_pairs, size_t min_evaluated = 5)
+                                size_t min_pairs, size_t min_evaluated = 5, double max_error = 0.1)
 {
     TestMesh a, b;
     ShapeHolder s, t;
@@ -1038,7 +1038,7 @@ static void check_landmark_pair(const char *source, const char *target, const ch
                                  &evaluated) == RAVAC_OK);
     CHECK(n >= min_pairs);
     CHECK(evaluated >= min_evaluated);
-    CHECK(error < 0.1);
+    CHECK(error < max_error);
 }
 
 /* The ranking's jump test ignores gaps below RAVAC__QUALIFY_FLOOR: tosca-hires gorilla1 ->
@@ -1598,6 +1598,16 @@ TEST_CASE("match: the voting's plan keeps front and hind hooves apart on a real 
 {
     check_landmark_pair("meshes/tosca-lowres/centaur0.obj", "meshes/tosca-lowres/horse0.obj",
                         "truth/tosca-lowres/centaur0--horse0.pairs", 8);
+}
+
+/* The mirror start once more at the end (RAVAC__FLIP_MIRROR_END): on tosca-lowres centaur0
+   -> horse0 the moves of the sources after the first mirror start end in a choice whose
+   mirror image is better and was never tried. Measured: extremity D_grd 0.074 without the
+   second mirror start, 0.041 with it. */
+TEST_CASE("match: the final choice's mirror image is tried on a real centaur -> horse pair")
+{
+    check_landmark_pair("meshes/tosca-lowres/centaur0.obj", "meshes/tosca-lowres/horse0.obj",
+                        "truth/tosca-lowres/centaur0--horse0.pairs", 8, 5, 0.055);
 }
 
 /* The match estimate bounds the measured peak on a real pair with many extremities
