@@ -6313,7 +6313,8 @@ static void ravac__flip_guided_search(ravac__flip_search *f, int whole)
    the moves of the sources, the joint moves and the drops come after the first mirror start
    and can end in a choice whose own mirror image it never tried. On FAUST tr_reg_001-8k ->
    tr_reg_024 the right map scores 0.886 against 0.917 for the whole mirror image the search
-   ended in. Measured (extremity D_grd, ravac-bench --threads 1 --flags 3, the sets of the
+   ended in (that pair still fails: the mirror end's local search stops in a mix of both
+   sides). Not with RAVAC_HANDEDNESS. Measured (extremity D_grd, ravac-bench --threads 1 --flags 3, the sets of the
    README's "How far a change can be read"), before -> after:
    - the 88 pairs 0.0306 -> 0.0304 in file order, 0.0324 -> 0.0323 and 0.0350 -> 0.0350 with
      --renumber 1 and 2 (tosca-lowres centaur0 -> horse0 0.074 -> 0.041, gorilla1 -> gorilla5
