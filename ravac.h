@@ -6309,13 +6309,17 @@ static void ravac__flip_guided_search(ravac__flip_search *f, int whole)
    gorilla5 -> michael1 0.023 -> 0.013, tosca-hires holes-of-cat2 -> cat0 0.013 -> 0.021);
    the 32 hi-res pairs, the 17 full -> crop pairs, 36 faust-scaled pairs and 72 pairs of 20
    other suites unchanged. */
+#ifndef RAVAC__FLIP_LATE_SIDES
+#define RAVAC__FLIP_LATE_SIDES 1
+#endif
+
 /* The mirror start runs once more at the end, from the final choice (ravac__flip_mirror):
    the moves of the sources, the joint moves and the drops come after the first mirror start
    and can end in a choice whose own mirror image it never tried. On FAUST tr_reg_001-8k ->
    tr_reg_024 the right map scores 0.886 against 0.917 for the whole mirror image the search
    ended in (that pair still fails: the mirror end's local search stops in a mix of both
-   sides). Not with RAVAC_HANDEDNESS. Measured (extremity D_grd, ravac-bench --threads 1 --flags 3, the sets of the
-   README's "How far a change can be read"), before -> after:
+   sides). Not with RAVAC_HANDEDNESS. Measured (extremity D_grd, ravac-bench --threads 1
+   --flags 3, the sets of the README's "How far a change can be read"), before -> after:
    - the 88 pairs 0.0306 -> 0.0304 in file order, 0.0324 -> 0.0323 and 0.0350 -> 0.0350 with
      --renumber 1 and 2 (tosca-lowres centaur0 -> horse0 0.074 -> 0.041, gorilla1 -> gorilla5
      0.030 -> 0.021 with --renumber 1; michael0 -> centaur1 0.048 -> 0.057, centaur1 -> michael0
@@ -6326,9 +6330,6 @@ static void ravac__flip_guided_search(ravac__flip_search *f, int whole)
    - the 35 partial pairs unchanged (0.0191). */
 #ifndef RAVAC__FLIP_MIRROR_END
 #define RAVAC__FLIP_MIRROR_END 1
-#endif
-#ifndef RAVAC__FLIP_LATE_SIDES
-#define RAVAC__FLIP_LATE_SIDES 1
 #endif
 
 /* The mirror start from f's choice (RAVAC__FLIP_MIRROR_START): the choice taken through the

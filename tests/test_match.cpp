@@ -1020,8 +1020,8 @@ static std::vector<uint32_t> landmark_truth(const ravac_shape *source, const cha
 }
 
 /* A two-thread RAVAC_NO_DENSE match of a corpus pair with landmark truth (landmark_truth):
-   at least min_pairs extremity pairs, at least 5 of them evaluated, extremity D_grd below
-   0.1. Reports the skip without the corpus. */
+   at least min_pairs extremity pairs, at least min_evaluated of them evaluated, extremity
+   D_grd below max_error. Reports the skip without the corpus. */
 static void check_landmark_pair(const char *source, const char *target, const char *truth_file,
                                 size_t min_pairs, size_t min_evaluated = 5, double max_error = 0.1)
 {
