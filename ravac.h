@@ -6324,7 +6324,8 @@ static void ravac__flip_guided_search(ravac__flip_search *f, int whole)
      --renumber 1 and 2 (tosca-lowres centaur0 -> horse0 0.074 -> 0.041, gorilla1 -> gorilla5
      0.030 -> 0.021 with --renumber 1; michael0 -> centaur1 0.048 -> 0.057, centaur1 -> michael0
      0.346 -> 0.352);
-   - the 32 hi-res pairs 0.0460 -> 0.0444 (tosca-hires centaur1 -> centaur0 0.065 -> 0.019);
+   - the 32 hi-res pairs 0.0460 -> 0.0444 in file order (tosca-hires centaur1 -> centaur0
+     0.065 -> 0.019), 0.0368 -> 0.0372 and 0.0443 -> 0.0445 with --renumber 1 and 2;
    - the 136 held-out pairs 0.1323 -> 0.1312 (bcicp-tosca-noniso gorilla_02 -> man_02 0.169 ->
      0.038; the whole FAUST mirror images stay);
    - the 35 partial pairs unchanged (0.0191). */
